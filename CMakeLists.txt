@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.20)
+project(rotorlab LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_C_STANDARD 99)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Native builds use this machine's vector units (AVX-512 here); turn off for binaries
+# that must run on any x86-64.
+option(ROTORLAB_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+option(ROTORLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ROTORLAB_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(EMSCRIPTEN)
+  add_compile_options(-msimd128)
+elseif(ROTORLAB_NATIVE)
+  add_compile_options(-march=native)
+endif()
+# The simulator is written so loops over environments vectorise; errno-free math lets
+# sqrt and friends stay inside those loops. Full -ffast-math is avoided: NaN checks matter.
+add_compile_options(-fno-math-errno -fopenmp-simd)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(core)
+if(NOT EMSCRIPTEN)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(core/cli)
+  if(ROTORLAB_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+  if(EXISTS ${CMAKE_SOURCE_DIR}/firmware/CMakeLists.txt)
+    add_subdirectory(firmware)
+  endif()
+else()
+  add_subdirectory(wasm)
+endif()

@@ -1,0 +1,135 @@
+#include "core/batch_environment.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/observation.hpp"
+#include "core/reward.hpp"
+#include "core/simd_pack.hpp"
+
+namespace rotorlab {
+
+BatchEnvironment::BatchEnvironment(const QuadrotorModel& model, const MdpConfig& config, int size, uint64_t seed,
+                                   uint64_t stream)
+    : model_(model),
+      config_(config),
+      constants_(model, config.rotor_delay),
+      size_(size),
+      width_((size + 15) / 16 * 16),
+      rng_(seed, stream),
+      state_(static_cast<size_t>(QuadrotorState<float>::kSize) * width_, 0.0f),
+      disturbance_(6 * static_cast<size_t>(width_), 0.0f),
+      observation_(static_cast<size_t>(config.actor_observation_dim()) * width_, 0.0f),
+      noise_(static_cast<size_t>(kStateObservationDim) * width_, 0.0f),
+      reward_(width_, 0.0f),
+      terminated_(width_, 0),
+      truncated_(width_, 0),
+      steps_(width_, 0) {
+  reset_all();
+}
+
+namespace {
+
+// Column i of the structure-of-arrays storage (row stride w) as one state.
+// Environments i .. i+15 of the structure-of-arrays storage (row stride w).
+inline QuadrotorState<Pack> load_state(const float* x, int w, int i) {
+  QuadrotorState<Pack> s;
+  for (int k = 0; k < QuadrotorState<Pack>::kSize; ++k) s[k] = Pack::load(x + k * w + i);
+  return s;
+}
+
+inline void store_state(float* x, int w, int i, const QuadrotorState<Pack>& s) {
+  for (int k = 0; k < QuadrotorState<Pack>::kSize; ++k) s[k].store(x + k * w + i);
+}
+
+inline Disturbance<Pack> load_disturbance(const float* x, int w, int i) {
+  Disturbance<Pack> d;
+  for (int k = 0; k < 3; ++k) {
+    d.force[k] = Pack::load(x + k * w + i);
+    d.torque[k] = Pack::load(x + (3 + k) * w + i);
+  }
+  return d;
+}
+
+}  // namespace
+
+void BatchEnvironment::reset(int env, const EpisodeStart& start) {
+  for (int k = 0; k < QuadrotorState<float>::kSize; ++k) state_[k * width_ + env] = start.state[k];
+  for (int k = 0; k < 3; ++k) {
+    disturbance_[k * width_ + env] = start.disturbance.force[k];
+    disturbance_[(3 + k) * width_ + env] = start.disturbance.torque[k];
+  }
+  steps_[env] = 0;
+  const float initial = static_cast<float>(model_.action_for_rpm(model_.rpm_setpoint(0.0)));
+  for (int k = kStateObservationDim; k < actor_observation_dim(); ++k) observation_[k * width_ + env] = initial;
+  float column[kStateObservationDim];
+  write_state_observation(start.state, column, 1);
+  for (int k = 0; k < kStateObservationDim; ++k)
+    observation_[k * width_ + env] =
+        column[k] + (config_.observation_noise ? observation_noise_std(config_, k) * rng_.normal() : 0.0f);
+}
+
+QuadrotorState<float> BatchEnvironment::state(int env) const {
+  QuadrotorState<float> s;
+  for (int k = 0; k < QuadrotorState<float>::kSize; ++k) s[k] = state_[k * width_ + env];
+  return s;
+}
+
+void BatchEnvironment::reset_all() {
+  for (int i = 0; i < width_; ++i) restart(i);  // padding lanes too: they must hold a valid state
+}
+
+void BatchEnvironment::restart(int env) { reset(env, sample_episode_start(model_, config_, rng_)); }
+
+void BatchEnvironment::step(const float* actions, const RewardWeights& weights) {
+  const int w = width_;
+  float* state = state_.data();
+  const float* disturbance = disturbance_.data();
+  // Dynamics and reward, 16 environments at a time.
+  for (int i = 0; i < w; i += Pack::kWidth) {
+    QuadrotorState<Pack> s = load_state(state, w, i);
+    const Disturbance<Pack> d = load_disturbance(disturbance, w, i);
+    Pack a[4];
+    for (int k = 0; k < 4; ++k) a[k] = clamp_to(Pack::load(actions + k * w + i), Pack(-1), Pack(1));
+    rotorlab::reward(weights, config_, s.position(), s.orientation()[0] * s.orientation()[0], s.linear_velocity(),
+           s.angular_velocity(), a)
+        .store(&reward_[i]);
+    rk4_step(constants_, s, a, d);
+    store_state(state, w, i, s);
+  }
+  // Termination (same test as the single environment) and truncation.
+  for (int i = 0; i < w; ++i) {
+    QuadrotorState<float> s;
+    for (int k = 0; k < 13; ++k) s[k] = state[k * w + i];
+    terminated_[i] = is_terminal(s, config_);
+    steps_[i] += 1;
+    truncated_[i] = steps_[i] >= config_.episode_steps;
+  }
+  // Action history: shift one slot towards "oldest" and append the clamped actions.
+  const int n = config_.action_history;
+  if (n > 0) {
+    float* history = observation_.data() + static_cast<size_t>(kStateObservationDim) * w;
+    std::memmove(history, history + 4 * w, static_cast<size_t>(4 * (n - 1)) * w * sizeof(float));
+    float* newest = history + static_cast<size_t>(4 * (n - 1)) * w;
+    for (int k = 0; k < 4; ++k)
+      for (int i = 0; i < w; ++i) newest[k * w + i] = clamp_to(actions[k * w + i], -1.0f, 1.0f);
+  }
+  observe_state_rows();
+  for (int i = 0; i < size_; ++i)
+    if (terminated_[i] || truncated_[i]) restart(i);
+}
+
+void BatchEnvironment::observe_state_rows() {
+  const int w = width_;
+  float* obs = observation_.data();
+  for (int i = 0; i < w; i += Pack::kWidth) write_state_observation(load_state(state_.data(), w, i), obs + i, w);
+  if (!config_.observation_noise) return;
+  float* noise = noise_.data();
+  rng_.fill_normal(noise, static_cast<int>(noise_.size()));
+  for (int k = 0; k < kStateObservationDim; ++k) {
+    const float std = observation_noise_std(config_, k);
+    for (int i = 0; i < w; ++i) obs[k * w + i] += std * noise[k * w + i];
+  }
+}
+
+}  // namespace rotorlab

@@ -1,0 +1,59 @@
+#pragma once
+// Many environments stepped together, stored structure-of-arrays so the step loop runs
+// across environments in vector registers. Observations are feature-major
+// ([feature][env], stride = width()), the layout the networks take as a batch.
+// Finished environments restart from a fresh sample at the end of step(); their
+// results for that step stay readable in reward()/terminated()/truncated().
+// One Rng per batch: use one batch per thread to use several cores.
+#include <cstdint>
+#include <vector>
+
+#include "core/initial_state.hpp"
+#include "core/mdp_config.hpp"
+#include "core/quadrotor_dynamics.hpp"
+#include "core/random.hpp"
+
+namespace rotorlab {
+
+class BatchEnvironment {
+ public:
+  BatchEnvironment(const QuadrotorModel& model, const MdpConfig& config, int size, uint64_t seed,
+                   uint64_t stream = 0);
+
+  int size() const { return size_; }
+  int width() const { return width_; }  // row stride of every feature-major array
+  int actor_observation_dim() const { return config_.actor_observation_dim(); }
+  const MdpConfig& config() const { return config_; }
+
+  void reset_all();
+  void reset(int env, const EpisodeStart& start);
+
+  // actions: feature-major [4][width()]. Rewards use the state before the step.
+  void step(const float* actions, const RewardWeights& weights);
+
+  const float* observation() const { return observation_.data(); }  // [actor dim][width()]
+  const float* reward() const { return reward_.data(); }
+  const uint8_t* terminated() const { return terminated_.data(); }
+  const uint8_t* truncated() const { return truncated_.data(); }
+  const int32_t* episode_step() const { return steps_.data(); }
+  QuadrotorState<float> state(int env) const;
+
+ private:
+  void observe_state_rows();
+  void restart(int env);
+
+  QuadrotorModel model_;
+  MdpConfig config_;
+  DynamicsConstants<float> constants_;
+  int size_, width_;
+  Rng rng_;
+  std::vector<float> state_;        // [17][width]
+  std::vector<float> disturbance_;  // [6][width]
+  std::vector<float> observation_;  // [actor dim][width]
+  std::vector<float> noise_;        // [18][width], scratch
+  std::vector<float> reward_;
+  std::vector<uint8_t> terminated_, truncated_;
+  std::vector<int32_t> steps_;
+};
+
+}  // namespace rotorlab

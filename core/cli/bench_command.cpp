@@ -1,0 +1,118 @@
+// `rotorlab bench ...`: measured speed of the simulator (and later the trainer), each
+// figure the median of several repeats in one process.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <vector>
+
+#include "core/batch_environment.hpp"
+#include "core/cli/commands.hpp"
+#include "core/environment.hpp"
+
+namespace rotorlab::cli {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+// Hover command with a small alternating offset, so the drone moves and episodes end
+// and restart as they do in training.
+constexpr float kHoverAction = 0.334f;
+
+// One environment: step (dynamics, reward, termination) + actor observation, resetting
+// finished episodes; returns steps per second.
+double single_env_rate(long steps, uint64_t seed) {
+  const MdpConfig config;
+  Environment env(crazyflie_model(), config);
+  Rng rng(seed);
+  std::vector<float> obs(static_cast<size_t>(env.actor_observation_dim()));
+  env.reset(rng);
+  float action[4] = {kHoverAction, kHoverAction, kHoverAction, kHoverAction};
+  float checksum = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (long t = 0; t < steps; ++t) {
+    action[t & 3] = kHoverAction + ((t & 64) ? 0.05f : -0.05f);
+    const StepResult r = env.step(action, config.reward_weights.target);
+    if (r.terminated || r.truncated) env.reset(rng);
+    env.observe(obs.data(), nullptr, rng);
+    checksum += obs[0] + r.reward;
+  }
+  const double rate = steps / seconds_since(start);
+  if (checksum == 12345.678f) std::puts("");  // keeps the loop's results alive
+  return rate;
+}
+
+// `threads` batches of `width` environments, one per thread; returns total steps/s.
+double batched_rate(long steps_per_env, int width, int threads, uint64_t seed) {
+  const MdpConfig config;
+  std::vector<double> seconds(threads);
+  std::vector<std::thread> workers;
+  for (int t = 0; t < threads; ++t)
+    workers.emplace_back([&, t] {
+      BatchEnvironment batch(crazyflie_model(), config, width, seed, static_cast<uint64_t>(t));
+      std::vector<float> actions(4 * static_cast<size_t>(batch.width()), kHoverAction);
+      const auto start = std::chrono::steady_clock::now();
+      for (long s = 0; s < steps_per_env; ++s) {
+        for (int i = 0; i < batch.width(); ++i) actions[(s & 3) * batch.width() + i] = kHoverAction + ((s & 64) ? 0.05f : -0.05f);
+        batch.step(actions.data(), config.reward_weights.target);
+      }
+      seconds[t] = seconds_since(start);
+    });
+  for (auto& w : workers) w.join();
+  return static_cast<double>(steps_per_env) * width * threads / *std::max_element(seconds.begin(), seconds.end());
+}
+
+void bench_sim(int repeats, long steps, int width, bool as_json) {
+  const int cores = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<double> single, batched_one, batched_all;
+  for (int r = 0; r < repeats; ++r) {
+    single.push_back(single_env_rate(steps, r));
+    batched_one.push_back(batched_rate(steps / width * 4, width, 1, r));
+    batched_all.push_back(batched_rate(steps / width * 4, width, cores, r));
+  }
+  const double s = median(single), b1 = median(batched_one), b = median(batched_all);
+  if (as_json) {
+    std::cout << nlohmann::json{{"single_env_steps_per_s", s},
+                                {"batched_single_thread_steps_per_s", b1},
+                                {"batched_steps_per_s", b},
+                                {"threads", cores},
+                                {"batch_width", width},
+                                {"repeats", repeats}}
+                     .dump()
+              << "\n";
+    return;
+  }
+  std::printf("rotorlab bench sim: environment steps per second (median of %d)\n", repeats);
+  std::printf("  %-34s %8s %14s\n", "path", "threads", "steps/s");
+  std::printf("  %-34s %8d %14.3e\n", "single environment", 1, s);
+  std::printf("  %-34s %8d %14.3e\n", ("batched, " + std::to_string(width) + " envs per thread").c_str(), 1, b1);
+  std::printf("  %-34s %8d %14.3e\n", ("batched, " + std::to_string(width) + " envs per thread").c_str(), cores, b);
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "Measure speed");
+  bench->require_subcommand(1);
+  auto* sim = bench->add_subcommand("sim", "Simulator steps per second, single and batched");
+  static int repeats = 5, width = 256;
+  static long steps = 4000000;
+  static bool as_json = false;
+  sim->add_option("--repeats", repeats, "Repeats; the median is reported")->check(CLI::PositiveNumber);
+  sim->add_option("--steps", steps, "Steps per repeat for the single environment")->check(CLI::PositiveNumber);
+  sim->add_option("--width", width, "Environments per batch")->check(CLI::PositiveNumber);
+  sim->add_flag("--json", as_json, "Print one JSON object");
+  sim->callback([] { bench_sim(repeats, steps, width, as_json); });
+}
+
+}  // namespace rotorlab::cli

@@ -1,0 +1,15 @@
+#pragma once
+// Each rotorlab subcommand registers itself on the application; one file per command.
+#include <CLI/CLI.hpp>
+
+namespace rotorlab::cli {
+
+void add_simulate_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+
+// Thrown by a command to end with this message and exit code 1 (bad input, I/O errors).
+struct CommandError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace rotorlab::cli

@@ -1,0 +1,64 @@
+#include "core/environment.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/observation.hpp"
+#include "core/reward.hpp"
+
+namespace rotorlab {
+
+Environment::Environment(const QuadrotorModel& model, const MdpConfig& config)
+    : model_(model),
+      config_(config),
+      constants_(model, config.rotor_delay),
+      history_(static_cast<size_t>(2 * std::max(config.action_history, 1) * 4), 0.0f) {}
+
+void Environment::reset(Rng& rng) { reset(sample_episode_start(model_, config_, rng)); }
+
+void Environment::reset(const EpisodeStart& start) {
+  state_ = start.state;
+  disturbance_ = start.disturbance;
+  steps_ = 0;
+  const float initial = static_cast<float>(model_.action_for_rpm(model_.rpm_setpoint(0.0)));
+  std::fill(history_.begin(), history_.end(), initial);
+  head_ = 0;
+}
+
+void Environment::push_history(const float action[4]) {
+  const int n = config_.action_history;
+  if (n == 0) return;
+  head_ = head_ + 1 == n ? 0 : head_ + 1;
+  std::memcpy(&history_[head_ * 4], action, 4 * sizeof(float));
+  std::memcpy(&history_[(head_ + n) * 4], action, 4 * sizeof(float));
+}
+
+void Environment::observe(float* actor, float* critic, Rng& rng) const {
+  write_state_observation(state_, actor, 1);
+  if (config_.observation_noise)
+    for (int i = 0; i < kStateObservationDim; ++i) actor[i] += observation_noise_std(config_, i) * rng.normal();
+  const int n = config_.action_history;
+  if (n > 0) std::memcpy(actor + kStateObservationDim, action_history(), static_cast<size_t>(n) * 4 * sizeof(float));
+  if (!critic) return;
+  if (!config_.asymmetric_critic) {
+    std::memcpy(critic, actor, static_cast<size_t>(actor_observation_dim()) * sizeof(float));
+    return;
+  }
+  write_state_observation(state_, critic, 1);
+  write_privileged_tail(state_, disturbance_, config_, constants_.rpm_min, constants_.rpm_max,
+                        critic + kStateObservationDim, 1);
+}
+
+StepResult Environment::step(const float action[4], const RewardWeights& weights) {
+  float a[4];
+  for (int i = 0; i < 4; ++i) a[i] = clamp_to(action[i], -1.0f, 1.0f);
+  const auto& s = state_;
+  const float r = reward(weights, config_, s.position(), s.orientation()[0] * s.orientation()[0],
+                         s.linear_velocity(), s.angular_velocity(), a);
+  rk4_step(constants_, state_, a, disturbance_);
+  push_history(a);
+  ++steps_;
+  return {r, is_terminal(state_, config_), steps_ >= config_.episode_steps};
+}
+
+}  // namespace rotorlab

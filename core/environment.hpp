@@ -1,0 +1,64 @@
+#pragma once
+// One Crazyflie environment: the paper's MDP around the simulator (reference §2).
+// The caller owns the Rng and passes it in, so the trainer controls every random draw.
+#include <vector>
+
+#include "core/initial_state.hpp"
+#include "core/mdp_config.hpp"
+#include "core/quadrotor_dynamics.hpp"
+#include "core/quadrotor_model.hpp"
+#include "core/random.hpp"
+
+namespace rotorlab {
+
+struct StepResult {
+  float reward;
+  bool terminated;  // left the position box: no bootstrapping
+  bool truncated;   // reached the episode length: bootstraps
+};
+
+class Environment {
+ public:
+  Environment(const QuadrotorModel& model, const MdpConfig& config);
+
+  const MdpConfig& config() const { return config_; }
+  const QuadrotorModel& model() const { return model_; }
+  int actor_observation_dim() const { return config_.actor_observation_dim(); }
+  int critic_observation_dim() const { return config_.critic_observation_dim(); }
+
+  // Samples a new episode start; the action history is filled with the normalised
+  // initial rotor speed.
+  void reset(Rng& rng);
+  // Starts an episode from a given state and disturbance (simulate, tests, tracking).
+  void reset(const EpisodeStart& start);
+
+  // Actor observation (noisy when configured) and, if `critic` is not null, the critic's
+  // observation of the same instant (the same noisy vector when not asymmetric).
+  void observe(float* actor, float* critic, Rng& rng) const;
+
+  // Applies the action (clamped to [-1, 1]); the reward is computed from the state
+  // before the step with the given weights.
+  StepResult step(const float action[4], const RewardWeights& weights);
+
+  const QuadrotorState<float>& state() const { return state_; }
+  const Disturbance<float>& disturbance() const { return disturbance_; }
+  int steps() const { return steps_; }
+  // The action history oldest first, action_history x 4 values.
+  const float* action_history() const { return history_.data() + (head_ + 1) * 4; }
+
+ private:
+  void push_history(const float action[4]);
+
+  QuadrotorModel model_;
+  MdpConfig config_;
+  DynamicsConstants<float> constants_;
+  QuadrotorState<float> state_{};
+  Disturbance<float> disturbance_{};
+  int steps_ = 0;
+  // Ring buffer written twice (slots k and k + N_H) so the last N_H actions are always
+  // one contiguous window: observing copies once and nothing is shifted.
+  std::vector<float> history_;
+  int head_ = 0;
+};
+
+}  // namespace rotorlab

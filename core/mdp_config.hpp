@@ -1,0 +1,80 @@
+#pragma once
+// The paper's MDP as one plain configuration struct (reference §2 and §4). Defaults are
+// the paper's baseline; each ablation of the paper is one switch here.
+#include <cstdint>
+
+namespace rotorlab {
+
+struct RewardWeights {
+  float position;
+  float orientation;
+  float linear_velocity;
+  float angular_velocity;
+  float action;
+  bool operator==(const RewardWeights& o) const {
+    return position == o.position && orientation == o.orientation && linear_velocity == o.linear_velocity &&
+           angular_velocity == o.angular_velocity && action == o.action;
+  }
+};
+
+struct CurriculumConfig {
+  RewardWeights initial{5.0f, 5.0f, 0.01f, 0.0f, 0.01f};
+  RewardWeights target{40.0f, 5.0f, 1.0f, 0.0f, 1.0f};
+  RewardWeights factor{1.2f, 1.0f, 1.4f, 1.0f, 1.4f};  // applied every `interval` steps, capped at target
+  int64_t interval = 100000;
+};
+
+enum class DisturbanceDistribution { normal, uniform };
+
+struct MdpConfig {
+  // Ablation switches (reference §4).
+  bool observation_noise = true;
+  bool disturbances = true;
+  bool asymmetric_critic = true;   // false: the critic sees the actor's observation
+  int action_history = 32;         // N_H, 0 allowed
+  bool curriculum = true;          // false: target reward weights from the start
+  bool rotor_delay = true;         // false: rotor speed = setpoint instantly, no rotor state
+  bool reward_recalculation = true;
+  bool exploration_noise_decay = true;
+
+  // Initial-state distribution.
+  float guidance = 0.1f;                // probability of starting level at the origin
+  float initial_position = 0.2f;        // m, uniform per axis
+  float initial_max_angle = 1.5707964f; // rad, rotation angle bound (90 deg)
+  float initial_linear_velocity = 1.0f; // m/s, uniform per axis
+  float initial_angular_velocity = 1.0f;// rad/s, uniform per axis
+
+  // Actor observation noise, standard deviations.
+  float noise_position = 0.001f;
+  float noise_orientation = 0.001f;
+  float noise_linear_velocity = 0.002f;
+  float noise_angular_velocity = 0.002f;
+
+  // Per-episode disturbances, as fractions of the weight m |g|: force std in N and
+  // torque std in N m (the sheet's alternative draws uniformly within the same bounds).
+  DisturbanceDistribution disturbance_distribution = DisturbanceDistribution::normal;
+  float disturbance_force = 1.0f / 20.0f;
+  float disturbance_torque = 1.0f / 10000.0f;
+
+  // Termination and truncation.
+  float position_limit = 0.6f;
+  float linear_velocity_limit = 1000.0f;
+  float angular_velocity_limit = 1000.0f;
+  int episode_steps = 500;
+
+  // reward = -reward_scale * cost + reward_constant, cost with |a - action_baseline|^2.
+  float reward_scale = 0.5f;
+  float reward_constant = 2.0f;
+  float action_baseline = 0.334f;
+  CurriculumConfig reward_weights;
+
+  int actor_observation_dim() const { return 18 + 4 * action_history; }
+  // Privileged: the actor's 18 state values noise-free, disturbance force and torque,
+  // and (with rotor delay) the normalised rotor speeds; or the actor's own observation.
+  int critic_observation_dim() const {
+    return asymmetric_critic ? 18 + 6 + (rotor_delay ? 4 : 0) : actor_observation_dim();
+  }
+  static constexpr int action_dim() { return 4; }
+};
+
+}  // namespace rotorlab

@@ -1,0 +1,62 @@
+#pragma once
+// Observation layout (reference §2). The first 18 values are shared by actor and
+// critic: p (3), R(q) row-major (9), v (3), w (3). `stride` lets the same writer fill
+// one environment's contiguous vector (stride 1) or one column of a batch stored
+// feature-major (stride = batch width), which is how the networks read a batch.
+#include <cmath>
+#include <cstddef>
+
+#include "core/mdp_config.hpp"
+#include "core/quadrotor_state.hpp"
+#include "core/simd_pack.hpp"
+
+namespace rotorlab {
+
+constexpr int kStateObservationDim = 18;
+
+template <typename T, typename Out>
+inline void write_state_observation(const QuadrotorState<T>& s, Out* out, std::ptrdiff_t stride) {
+  const T qw = s.orientation()[0], qx = s.orientation()[1], qy = s.orientation()[2], qz = s.orientation()[3];
+  const T values[kStateObservationDim] = {
+      s.position()[0], s.position()[1], s.position()[2],
+      1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qw * qz), 2 * (qx * qz + qw * qy),
+      2 * (qx * qy + qw * qz), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qw * qx),
+      2 * (qx * qz - qw * qy), 2 * (qy * qz + qw * qx), 1 - 2 * (qx * qx + qy * qy),
+      s.linear_velocity()[0], s.linear_velocity()[1], s.linear_velocity()[2],
+      s.angular_velocity()[0], s.angular_velocity()[1], s.angular_velocity()[2]};
+  for (int i = 0; i < kStateObservationDim; ++i) put(out + i * stride, values[i]);
+}
+
+// Standard deviation of the actor's observation noise for each of the 18 state values.
+inline float observation_noise_std(const MdpConfig& c, int i) {
+  return i < 3 ? c.noise_position : i < 12 ? c.noise_orientation : i < 15 ? c.noise_linear_velocity
+                                                                           : c.noise_angular_velocity;
+}
+
+// The privileged tail of the asymmetric critic's observation after the 18 state values:
+// disturbance force and torque, then (with rotor delay) rotor speeds normalised to [-1, 1].
+template <typename T>
+inline void write_privileged_tail(const QuadrotorState<T>& s, const Disturbance<T>& d, const MdpConfig& c,
+                                  T rpm_min, T rpm_max, T* out, std::ptrdiff_t stride) {
+  for (int i = 0; i < 3; ++i) {
+    out[i * stride] = d.force[i];
+    out[(3 + i) * stride] = d.torque[i];
+  }
+  if (c.rotor_delay)
+    for (int i = 0; i < 4; ++i) out[(6 + i) * stride] = (s.rpm()[i] - rpm_min) / (rpm_max - rpm_min) * 2 - 1;
+}
+
+// The termination test of reference §2: out of the position box, or a velocity limit,
+// or a non-finite state (treated as a crash rather than propagated).
+template <typename T>
+inline bool is_terminal(const QuadrotorState<T>& s, const MdpConfig& c) {
+  bool out = false;
+  for (int i = 0; i < 3; ++i) {
+    out |= !(std::abs(s.position()[i]) <= T(c.position_limit));
+    out |= !(std::abs(s.linear_velocity()[i]) <= T(c.linear_velocity_limit));
+    out |= !(std::abs(s.angular_velocity()[i]) <= T(c.angular_velocity_limit));
+  }
+  return out;
+}
+
+}  // namespace rotorlab

@@ -1,0 +1,336 @@
+// The paper's MDP (reference §2): reward, termination, initial distribution,
+// observations, action history, curriculum, determinism, and the batch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/batch_environment.hpp"
+#include "core/curriculum.hpp"
+#include "core/environment.hpp"
+#include "core/observation.hpp"
+#include "core/reward.hpp"
+
+using namespace rotorlab;
+
+namespace {
+
+EpisodeStart level_start(float x = 0, float y = 0, float z = 0) {
+  EpisodeStart e{};
+  e.state.set(e.state.position(), {x, y, z});
+  e.state.set(e.state.orientation(), {1, 0, 0, 0});
+  const float rpm = static_cast<float>(hover_rpm(crazyflie_model()));
+  e.state.set(e.state.rpm(), {rpm, rpm, rpm, rpm});
+  return e;
+}
+
+MdpConfig noiseless() {
+  MdpConfig c;
+  c.observation_noise = false;
+  c.disturbances = false;
+  return c;
+}
+
+}  // namespace
+
+TEST(Reward, EqualsHandComputedValue) {
+  const MdpConfig c;
+  const RewardWeights w{5, 5, 0.01f, 0, 0.01f};
+  // p = (0.1, -0.2, 0.3), rotation of 60 deg about x: q_w = cos 30 deg.
+  const float p[3] = {0.1f, -0.2f, 0.3f}, v[3] = {1, 0, -1}, omega[3] = {0.5f, 0.5f, 0.5f};
+  const float a[4] = {0.334f, 1.334f - 1, -0.666f, 0.334f};
+  const float qw = std::cos(0.5236f);
+  // cost = 5 * 0.14 + 5 * (1 - 0.75) + 0.01 * 2 + 0 + 0.01 * (0 + 0 + 1 + 0) = 1.98
+  const float expected = 2.0f - 0.5f * (5 * 0.14f + 5 * (1 - qw * qw) + 0.01f * 2 + 0.01f * 1.0f);
+  EXPECT_NEAR(expected, 2.0f - 0.5f * 1.98f, 1e-4f);
+  EXPECT_NEAR(reward(w, c, p, qw * qw, v, omega, a), expected, 1e-6f);
+  // From an observation (rotation matrix) it is the same number.
+  QuadrotorState<float> s{};
+  s.set(s.position(), {p[0], p[1], p[2]});
+  s.set(s.orientation(), {qw, std::sin(0.5236f), 0, 0});
+  s.set(s.linear_velocity(), {v[0], v[1], v[2]});
+  s.set(s.angular_velocity(), {omega[0], omega[1], omega[2]});
+  float obs[kStateObservationDim];
+  write_state_observation(s, obs, 1);
+  EXPECT_NEAR(reward_from_observation(w, c, obs, a), expected, 1e-5f);
+}
+
+TEST(Reward, EnvironmentUsesStateBeforeTheStep) {
+  const MdpConfig c = noiseless();
+  Environment env(crazyflie_model(), c);
+  env.reset(level_start(0.1f, 0, 0));
+  const float a[4] = {0.334f, 0.334f, 0.334f, 0.334f};
+  const StepResult r = env.step(a, c.reward_weights.initial);
+  EXPECT_NEAR(r.reward, 2.0f - 0.5f * 5 * 0.01f, 1e-6f);
+}
+
+TEST(Termination, PositionBoxAndTruncation) {
+  const MdpConfig c = noiseless();
+  Environment env(crazyflie_model(), c);
+  const float hover = static_cast<float>(crazyflie_model().action_for_rpm(hover_rpm(crazyflie_model())));
+  const float a[4] = {hover, hover, hover, hover};
+  env.reset(level_start(0.599f, 0, 0));
+  EXPECT_FALSE(env.step(a, c.reward_weights.target).terminated);
+  env.reset(level_start(0, -0.6001f, 0));
+  EXPECT_TRUE(env.step(a, c.reward_weights.target).terminated);
+  env.reset(level_start(0, 0, 0.61f));
+  EXPECT_TRUE(env.step(a, c.reward_weights.target).terminated);
+  env.reset(level_start());
+  StepResult r{};
+  for (int t = 0; t < 499; ++t) {
+    r = env.step(a, c.reward_weights.target);
+    ASSERT_FALSE(r.truncated || r.terminated) << t;
+  }
+  r = env.step(a, c.reward_weights.target);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_FALSE(r.terminated);
+}
+
+TEST(Termination, NonFiniteStateIsTerminal) {
+  QuadrotorState<float> s{};
+  s.set(s.orientation(), {1, 0, 0, 0});
+  const MdpConfig c;
+  EXPECT_FALSE(is_terminal(s, c));
+  s.linear_velocity()[1] = std::nanf("");
+  EXPECT_TRUE(is_terminal(s, c));
+}
+
+TEST(InitialState, DistributionMatchesReference) {
+  const MdpConfig c;
+  const QuadrotorModel m = crazyflie_model();
+  Rng rng(5);
+  const int n = 20000;
+  int guided = 0;
+  double max_angle = 0, force_var = 0, torque_var = 0;
+  float max_p = 0, max_v = 0, max_w = 0;
+  for (int i = 0; i < n; ++i) {
+    const EpisodeStart e = sample_episode_start(m, c, rng);
+    const auto& s = e.state;
+    const float* q = s.orientation();
+    ASSERT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0f, 1e-5f);
+    const bool at_origin = s.position()[0] == 0 && s.position()[1] == 0 && s.position()[2] == 0 && q[0] == 1;
+    guided += at_origin;
+    max_angle = std::max(max_angle, 2 * std::acos(std::min(1.0, std::abs(double(q[0])))));
+    for (int k = 0; k < 3; ++k) {
+      max_p = std::max(max_p, std::abs(s.position()[k]));
+      max_v = std::max(max_v, std::abs(s.linear_velocity()[k]));
+      max_w = std::max(max_w, std::abs(s.angular_velocity()[k]));
+      force_var += e.disturbance.force[k] * e.disturbance.force[k];
+      torque_var += e.disturbance.torque[k] * e.disturbance.torque[k];
+    }
+    for (int k = 0; k < 4; ++k) ASSERT_FLOAT_EQ(s.rpm()[k], 10851.0f);
+  }
+  EXPECT_NEAR(static_cast<double>(guided) / n, 0.1, 0.008);
+  EXPECT_LE(max_angle, M_PI / 2 + 1e-5);
+  EXPECT_GT(max_angle, M_PI / 2 * 0.97);  // the bound is reached, not undershot
+  EXPECT_LE(max_p, 0.2f);
+  EXPECT_GT(max_p, 0.199f);
+  EXPECT_LE(max_v, 1.0f);
+  EXPECT_GT(max_v, 0.999f);
+  EXPECT_LE(max_w, 1.0f);
+  const double weight = 0.027 * 9.81;
+  EXPECT_NEAR(std::sqrt(force_var / (3 * n)), weight / 20, weight / 20 * 0.03);
+  EXPECT_NEAR(std::sqrt(torque_var / (3 * n)), weight / 10000, weight / 10000 * 0.03);
+}
+
+TEST(InitialState, DisturbancesOffAndUniformOption) {
+  MdpConfig c;
+  c.disturbances = false;
+  Rng rng(1);
+  const auto off = sample_episode_start(crazyflie_model(), c, rng);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(off.disturbance.force[k], 0.0f);
+  c.disturbances = true;
+  c.disturbance_distribution = DisturbanceDistribution::uniform;
+  const float bound = 0.027f * 9.81f / 20;
+  for (int i = 0; i < 1000; ++i) {
+    const auto e = sample_episode_start(crazyflie_model(), c, rng);
+    for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(e.disturbance.force[k]), bound * 1.0001f);
+  }
+}
+
+TEST(Observation, LayoutOfActorAndCritic) {
+  const MdpConfig c = noiseless();
+  EXPECT_EQ(c.actor_observation_dim(), 146);
+  EXPECT_EQ(c.critic_observation_dim(), 28);
+  Environment env(crazyflie_model(), c);
+  EpisodeStart e = level_start(0.1f, 0.2f, 0.3f);
+  // 90 degrees about z: R = [[0,-1,0],[1,0,0],[0,0,1]].
+  e.state.set(e.state.orientation(), {std::sqrt(0.5f), 0, 0, std::sqrt(0.5f)});
+  e.state.set(e.state.linear_velocity(), {1, 2, 3});
+  e.state.set(e.state.angular_velocity(), {4, 5, 6});
+  e.state.set(e.state.rpm(), {0, 21702, 10851, 5425.5f});
+  e.disturbance.force = {0.01f, 0.02f, 0.03f};
+  e.disturbance.torque = {1e-5f, 2e-5f, 3e-5f};
+  env.reset(e);
+  std::vector<float> actor(146), critic(28);
+  Rng rng(0);
+  env.observe(actor.data(), critic.data(), rng);
+  const float expected[18] = {0.1f, 0.2f, 0.3f, 0, -1, 0, 1, 0, 0, 0, 0, 1, 1, 2, 3, 4, 5, 6};
+  for (int i = 0; i < 18; ++i) {
+    EXPECT_NEAR(actor[i], expected[i], 1e-6f) << i;
+    EXPECT_NEAR(critic[i], expected[i], 1e-6f) << i;
+  }
+  for (int i = 18; i < 146; ++i) EXPECT_EQ(actor[i], 0.0f);  // history: normalised initial rpm
+  const float tail[10] = {0.01f, 0.02f, 0.03f, 1e-5f, 2e-5f, 3e-5f, -1, 1, 0, -0.5f};
+  for (int i = 0; i < 10; ++i) EXPECT_NEAR(critic[18 + i], tail[i], 1e-6f) << i;
+}
+
+TEST(Observation, DimensionsFollowConfiguration) {
+  MdpConfig c;
+  c.action_history = 0;
+  EXPECT_EQ(c.actor_observation_dim(), 18);
+  c.rotor_delay = false;
+  EXPECT_EQ(c.critic_observation_dim(), 24);
+  c.asymmetric_critic = false;
+  EXPECT_EQ(c.critic_observation_dim(), 18);
+  c.action_history = 8;
+  EXPECT_EQ(c.actor_observation_dim(), 50);
+  EXPECT_EQ(c.critic_observation_dim(), 50);
+}
+
+TEST(Observation, NoiseHasReferenceStandardDeviation) {
+  const MdpConfig c;
+  Environment env(crazyflie_model(), c);
+  env.reset(level_start());
+  const int n = 40000;
+  std::vector<double> sum2(18, 0.0);
+  std::vector<float> actor(146), critic(28), clean(18);
+  write_state_observation(env.state(), clean.data(), 1);
+  Rng rng(11);
+  for (int t = 0; t < n; ++t) {
+    env.observe(actor.data(), critic.data(), rng);
+    for (int i = 0; i < 18; ++i) {
+      sum2[i] += (actor[i] - clean[i]) * (actor[i] - clean[i]);
+      ASSERT_EQ(critic[i], clean[i]);  // the critic's view is noise-free
+    }
+    for (int i = 18; i < 146; ++i) ASSERT_EQ(actor[i], 0.0f);  // no noise on the history
+  }
+  for (int i = 0; i < 18; ++i) {
+    const double expected = i < 3 ? 0.001 : i < 12 ? 0.001 : 0.002;
+    EXPECT_NEAR(std::sqrt(sum2[i] / n), expected, expected * 0.03) << i;
+  }
+}
+
+TEST(Observation, SymmetricCriticSeesActorObservation) {
+  MdpConfig c;
+  c.asymmetric_critic = false;
+  Environment env(crazyflie_model(), c);
+  Rng rng(2);
+  env.reset(rng);
+  std::vector<float> actor(146), critic(146);
+  env.observe(actor.data(), critic.data(), rng);
+  EXPECT_EQ(actor, critic);
+}
+
+TEST(ActionHistory, OldestFirstNewestLastClamped) {
+  MdpConfig c = noiseless();
+  c.action_history = 3;
+  Environment env(crazyflie_model(), c);
+  env.reset(level_start());
+  std::vector<float> obs(c.actor_observation_dim());
+  Rng rng(0);
+  for (int t = 1; t <= 5; ++t) {
+    const float v = 0.1f * t;
+    const float a[4] = {v, -v, v + 0.01f, t == 5 ? 3.0f : v};
+    env.step(a, c.reward_weights.target);
+  }
+  env.observe(obs.data(), nullptr, rng);
+  // History holds the actions of steps 3, 4, 5.
+  EXPECT_NEAR(obs[18 + 0], 0.3f, 1e-6f);
+  EXPECT_NEAR(obs[18 + 1], -0.3f, 1e-6f);
+  EXPECT_NEAR(obs[18 + 4], 0.4f, 1e-6f);
+  EXPECT_NEAR(obs[18 + 8], 0.5f, 1e-6f);
+  EXPECT_NEAR(obs[18 + 10], 0.51f, 1e-6f);
+  EXPECT_EQ(obs[18 + 11], 1.0f);  // clamped
+}
+
+TEST(Curriculum, MultipliesEveryIntervalAndCaps) {
+  const MdpConfig c;
+  Curriculum cur(c);
+  EXPECT_EQ(cur.weights(), c.reward_weights.initial);
+  EXPECT_FALSE(cur.due(0));
+  EXPECT_FALSE(cur.due(99999));
+  EXPECT_TRUE(cur.due(100000));
+  cur.advance();
+  EXPECT_FLOAT_EQ(cur.weights().position, 6.0f);
+  EXPECT_FLOAT_EQ(cur.weights().linear_velocity, 0.014f);
+  EXPECT_FLOAT_EQ(cur.weights().action, 0.014f);
+  for (int i = 0; i < 40; ++i) cur.advance();
+  EXPECT_EQ(cur.weights(), c.reward_weights.target);
+  MdpConfig off;
+  off.curriculum = false;
+  Curriculum none(off);
+  EXPECT_EQ(none.weights(), off.reward_weights.target);
+  EXPECT_FALSE(none.due(100000));
+}
+
+TEST(Determinism, SameSeedSameEpisodes) {
+  const MdpConfig c;
+  const auto run = [&](uint64_t seed) {
+    Environment env(crazyflie_model(), c);
+    Rng rng(seed);
+    env.reset(rng);
+    std::vector<float> obs(146), trace;
+    for (int t = 0; t < 300; ++t) {
+      env.observe(obs.data(), nullptr, rng);
+      const float a[4] = {obs[0], obs[5], 0.3f, obs[13]};
+      const StepResult r = env.step(a, c.reward_weights.target);
+      trace.push_back(r.reward);
+      trace.insert(trace.end(), obs.begin(), obs.begin() + 18);
+      if (r.terminated || r.truncated) env.reset(rng);
+    }
+    return trace;
+  };
+  EXPECT_EQ(run(9), run(9));
+  EXPECT_NE(run(9), run(10));
+}
+
+TEST(Batch, MatchesSingleEnvironment) {
+  // Same start, same actions: the vectorised batch and the single environment agree.
+  const MdpConfig c = noiseless();
+  const QuadrotorModel m = crazyflie_model();
+  const int n = 37;  // not a multiple of the pack width
+  BatchEnvironment batch(m, c, n, 1);
+  std::vector<Environment> singles(n, Environment(m, c));
+  Rng rng(3);
+  for (int i = 0; i < n; ++i) {
+    const EpisodeStart e = sample_episode_start(m, c, rng);
+    batch.reset(i, e);
+    singles[i].reset(e);
+  }
+  std::vector<float> actions(4 * batch.width()), obs(146);
+  for (int t = 0; t < 20; ++t) {
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 4; ++k) actions[k * batch.width() + i] = std::sin(0.3f * t + i + k) * 0.5f + 0.3f;
+    batch.step(actions.data(), c.reward_weights.target);
+    for (int i = 0; i < n; ++i) {
+      const float a[4] = {actions[i], actions[batch.width() + i], actions[2 * batch.width() + i],
+                          actions[3 * batch.width() + i]};
+      const StepResult r = singles[i].step(a, c.reward_weights.target);
+      ASSERT_NEAR(batch.reward()[i], r.reward, 1e-4f);
+      if (r.terminated || r.truncated) continue;  // the batch restarted this one
+      ASSERT_EQ(batch.terminated()[i], 0);
+      const auto s = batch.state(i);
+      for (int k = 0; k < QuadrotorState<float>::kSize; ++k)
+        ASSERT_NEAR(s[k], singles[i].state()[k], 1e-4f * (k >= 13 ? 1e4f : 1.0f)) << "env " << i << " value " << k;
+      singles[i].observe(obs.data(), nullptr, rng);
+      for (int k = 0; k < 146; ++k) ASSERT_NEAR(batch.observation()[k * batch.width() + i], obs[k], 1e-4f) << k;
+    }
+  }
+}
+
+TEST(Batch, SameSeedSameNumbers) {
+  const MdpConfig c;
+  const auto run = [&](uint64_t seed) {
+    BatchEnvironment batch(crazyflie_model(), c, 64, seed);
+    std::vector<float> actions(4 * batch.width(), 0.2f);
+    double sum = 0;
+    for (int t = 0; t < 200; ++t) {
+      batch.step(actions.data(), c.reward_weights.target);
+      for (int i = 0; i < 64; ++i) sum += batch.reward()[i] + batch.observation()[i];
+    }
+    return sum;
+  };
+  EXPECT_EQ(run(4), run(4));
+  EXPECT_NE(run(4), run(5));
+}
