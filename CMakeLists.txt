@@ -15,6 +15,11 @@ option(ROTORLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROTORLAB_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports its own AVX-512 intrinsics headers (`__Y = __Y`) as maybe-uninitialized
+  # whenever Eigen inlines them (GCC bug 105593); the warning says nothing about our code.
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 if(EMSCRIPTEN)
   add_compile_options(-msimd128)
 elseif(ROTORLAB_NATIVE)
@@ -24,6 +29,9 @@ endif()
 # sqrt and friends stay inside those loops. Full -ffast-math is avoided: NaN checks matter.
 add_compile_options(-fno-math-errno -fopenmp-simd)
 
+if(EMSCRIPTEN)
+  include(${CMAKE_SOURCE_DIR}/wasm/emscripten.cmake)  # host header-only packages, exceptions, threads option
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)

@@ -61,4 +61,12 @@ StepResult Environment::step(const float action[4], const RewardWeights& weights
   return {r, is_terminal(state_, config_), steps_ >= config_.episode_steps};
 }
 
+void Environment::for_each_state(const std::function<void(void*, size_t)>& visit) {
+  visit(&state_, sizeof state_);
+  visit(&disturbance_, sizeof disturbance_);
+  visit(&steps_, sizeof steps_);
+  visit(history_.data(), history_.size() * sizeof(float));
+  visit(&head_, sizeof head_);
+}
+
 }  // namespace rotorlab

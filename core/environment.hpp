@@ -1,6 +1,7 @@
 #pragma once
 // One Crazyflie environment: the paper's MDP around the simulator (reference §2).
 // The caller owns the Rng and passes it in, so the trainer controls every random draw.
+#include <functional>
 #include <vector>
 
 #include "core/initial_state.hpp"
@@ -45,6 +46,9 @@ class Environment {
   int steps() const { return steps_; }
   // The action history oldest first, action_history x 4 values.
   const float* action_history() const { return history_.data() + (head_ + 1) * 4; }
+
+  // The mutable episode state, for checkpoints (see Td3::for_each_state).
+  void for_each_state(const std::function<void(void*, size_t)>& visit);
 
  private:
   void push_history(const float action[4]);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <unistd.h>
 
 #include "core/quadrotor_model.hpp"
 
@@ -22,7 +23,10 @@ struct RunResult {
 };
 
 RunResult run(const std::string& args, const std::string& input) {
-  const std::string in_path = testing::TempDir() + "/simulate_in.jsonl";
+  // ctest runs test cases in parallel processes: each input file gets a unique name.
+  std::string in_path = testing::TempDir() + "/simulate_in_XXXXXX";
+  const int fd = mkstemp(in_path.data());
+  ::close(fd);
   std::ofstream(in_path) << input;
   const std::string cmd = std::string(ROTORLAB_BINARY_DIR) + "/rotorlab " + args + " < " + in_path + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -31,6 +35,7 @@ RunResult run(const std::string& args, const std::string& input) {
   size_t n;
   while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
   const int status = pclose(pipe);
+  std::remove(in_path.c_str());
   return {WEXITSTATUS(status), out};
 }
 
@@ -166,7 +171,7 @@ TEST(SimulateCommand, NamesLineAndFieldOfBadInput) {
 
 TEST(SimulateCommand, OtherAirframeFromModelFile) {
   auto m = rotorlab::crazyflie_model();
-  const std::string path = testing::TempDir() + "/heavy.json";
+  const std::string path = testing::TempDir() + "/heavy_" + std::to_string(::getpid()) + ".json";
   std::ofstream(path) << R"({"name":"heavy","mass":0.054,"inertia":[[3.85e-6,0,0],[0,3.85e-6,0],[0,0,5.9675e-6]],"gravity":[0,0,-9.81],"rotors":[{"position":[0.028,-0.028,0],"thrust_direction":[0,0,1],"torque_direction":[0,0,-1]},{"position":[-0.028,-0.028,0],"thrust_direction":[0,0,1],"torque_direction":[0,0,1]},{"position":[-0.028,0.028,0],"thrust_direction":[0,0,1],"torque_direction":[0,0,-1]},{"position":[0.028,0.028,0],"thrust_direction":[0,0,1],"torque_direction":[0,0,1]}],"thrust_curve":[0,0,3.16e-10],"torque_constant":0.005964552,"rpm_range":[0,21702],"motor_time_constant":0.15,"dt":0.01})";
   // At the Crazyflie's hover speed, twice the mass sinks.
   const double hover = rotorlab::hover_rpm(m);

@@ -11,6 +11,10 @@
 #include "core/batch_environment.hpp"
 #include "core/cli/commands.hpp"
 #include "core/environment.hpp"
+#include "core/rl/td3.hpp"
+
+#include <sys/resource.h>
+#include <cmath>
 
 namespace rotorlab::cli {
 namespace {
@@ -99,6 +103,59 @@ void bench_sim(int repeats, long steps, int width, bool as_json) {
   std::printf("  %-34s %8d %14.3e\n", ("batched, " + std::to_string(width) + " envs per thread").c_str(), cores, b);
 }
 
+double peak_rss_mb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // kilobytes on Linux
+}
+
+// One training run of the paper's configuration without evaluation, repeated.
+void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
+  std::vector<double> seconds;
+  std::vector<Td3Timing> timings;
+  for (int r = 0; r < repeats; ++r) {
+    Td3Config config;
+    config.total_steps = steps;
+    config.parallel_critics = !single_thread;
+    Td3 td3(crazyflie_model(), MdpConfig{}, config, static_cast<uint64_t>(r + 1));
+    const auto start = std::chrono::steady_clock::now();
+    td3.run(steps);
+    seconds.push_back(seconds_since(start));
+    timings.push_back(td3.timing());
+  }
+  const double s = median(seconds);
+  const size_t at = static_cast<size_t>(std::min_element(seconds.begin(), seconds.end(), [&](double a, double b) {
+                                          return std::abs(a - s) < std::abs(b - s);
+                                        }) - seconds.begin());
+  const Td3Timing& t = timings[at];
+  if (as_json) {
+    std::cout << nlohmann::json{{"seconds", s},
+                                {"steps", steps},
+                                {"steps_per_s", steps / s},
+                                {"peak_rss_mb", peak_rss_mb()},
+                                {"repeats", repeats},
+                                {"runs_seconds", seconds},
+                                {"breakdown_seconds",
+                                 {{"simulation", t.simulation},
+                                  {"action_inference", t.action_inference},
+                                  {"critic_updates", t.critic_updates},
+                                  {"actor_updates", t.actor_updates},
+                                  {"curriculum", t.bookkeeping}}}}
+                     .dump()
+              << "\n";
+    return;
+  }
+  std::printf("rotorlab bench train: %lld steps, paper configuration, no evaluation (median of %d)\n",
+              static_cast<long long>(steps), repeats);
+  std::printf("  wall clock        %8.2f s   (%.0f steps/s)\n", s, steps / s);
+  std::printf("  peak memory       %8.1f MB\n", peak_rss_mb());
+  std::printf("  simulation        %8.2f s\n", t.simulation);
+  std::printf("  action inference  %8.2f s\n", t.action_inference);
+  std::printf("  critic updates    %8.2f s\n", t.critic_updates);
+  std::printf("  actor updates     %8.2f s\n", t.actor_updates);
+  std::printf("  curriculum        %8.2f s\n", t.bookkeeping);
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -113,6 +170,16 @@ void add_bench_command(CLI::App& app) {
   sim->add_option("--width", width, "Environments per batch")->check(CLI::PositiveNumber);
   sim->add_flag("--json", as_json, "Print one JSON object");
   sim->callback([] { bench_sim(repeats, steps, width, as_json); });
+
+  auto* train = bench->add_subcommand("train", "One training run (paper configuration, no evaluation): time, memory, breakdown");
+  static int train_repeats = 3;
+  static int64_t train_steps = 300001;
+  static bool train_json = false, single_thread = false;
+  train->add_option("--repeats", train_repeats, "Runs; the median is reported")->check(CLI::PositiveNumber);
+  train->add_option("--steps", train_steps, "Environment steps per run")->check(CLI::PositiveNumber);
+  train->add_flag("--single-thread", single_thread, "Update the twin critics one after the other");
+  train->add_flag("--json", train_json, "Print one JSON object");
+  train->callback([] { bench_train(train_repeats, train_steps, single_thread, train_json); });
 }
 
 }  // namespace rotorlab::cli

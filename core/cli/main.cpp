@@ -7,6 +7,9 @@ int main(int argc, char** argv) {
   CLI::App app{"rotorlab: learning to fly a Crazyflie in seconds"};
   app.require_subcommand(1);
   rotorlab::cli::add_simulate_command(app);
+  rotorlab::cli::add_train_command(app);
+  rotorlab::cli::add_eval_command(app);
+  rotorlab::cli::add_export_command(app);
   rotorlab::cli::add_bench_command(app);
   try {
     app.parse(argc, argv);

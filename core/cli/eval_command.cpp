@@ -1,0 +1,68 @@
+// `rotorlab eval` and `rotorlab export`: use a trained run's checkpoint.
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.hpp"
+#include "core/cli/commands.hpp"
+#include "core/rl/checkpoint.hpp"
+#include "core/rl/evaluation.hpp"
+#include "core/rl/policy_export.hpp"
+
+namespace rotorlab::cli {
+namespace {
+
+// --checkpoint takes a run directory or the checkpoint file itself.
+std::unique_ptr<Td3> open_checkpoint(const std::string& where) {
+  const std::filesystem::path p(where);
+  return load_checkpoint(std::filesystem::is_directory(p) ? (p / "checkpoint").string() : where);
+}
+
+void run_eval(const std::string& checkpoint, int episodes, uint64_t seed, bool as_json) {
+  const auto td3 = open_checkpoint(checkpoint);
+  const EvaluationResult e = evaluate_policy(td3->actor(), td3->model(), td3->mdp(), episodes, seed);
+  const HoverResult h = hover_test(td3->actor(), td3->model(), td3->mdp(), episodes, seed + 1);
+  if (as_json) {
+    std::cout << nlohmann::json{{"step", td3->step()},
+                                {"episodes", episodes},
+                                {"episode_length_mean", e.length_mean},
+                                {"episode_length_std", e.length_std},
+                                {"return_mean", e.return_mean},
+                                {"return_std", e.return_std},
+                                {"hover_survival", h.survival},
+                                {"hover_position_error_m", h.position_error_m}}
+                     .dump()
+              << "\n";
+    return;
+  }
+  std::printf("policy after %lld steps, %d episodes\n", static_cast<long long>(td3->step()), episodes);
+  std::printf("  episode length  %.1f +- %.1f of %d\n", e.length_mean, e.length_std, td3->mdp().episode_steps);
+  std::printf("  return          %.1f +- %.1f\n", e.return_mean, e.return_std);
+  std::printf("  hover 20 s      %.1f %% survive, mean position error %.3f m (last 10 s)\n", 100 * h.survival,
+              h.position_error_m);
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("eval", "Evaluate a trained policy: episodes from the training distribution and a hover test");
+  static std::string checkpoint;
+  static int episodes = 256;
+  static uint64_t seed = 12345;
+  static bool as_json = false;
+  cmd->add_option("--checkpoint", checkpoint, "Run directory or checkpoint file")->required();
+  cmd->add_option("--episodes", episodes, "Episodes")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", seed, "Evaluation seed");
+  cmd->add_flag("--json", as_json, "Print one JSON object");
+  cmd->callback([] { run_eval(checkpoint, episodes, seed, as_json); });
+}
+
+void add_export_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("export", "Write the policy as a firmware-ready C header");
+  static std::string checkpoint, out;
+  cmd->add_option("--checkpoint", checkpoint, "Run directory or checkpoint file")->required();
+  cmd->add_option("--out", out, "Header file to write")->required();
+  cmd->callback([] { write_file_atomically(out, export_policy_header(*open_checkpoint(checkpoint))); });
+}
+
+}  // namespace rotorlab::cli

@@ -1,0 +1,179 @@
+// `rotorlab train`: one training run into a directory that holds everything about it:
+//   config.json   the full configuration (model, MDP, TD3, seed)
+//   metrics.csv   one row per evaluation
+//   checkpoint    the resumable state, written atomically (periodically, at the end,
+//                 and on Ctrl-C)
+//   policy.h      the current policy as a firmware-ready C header
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/cli/commands.hpp"
+#include "core/rl/checkpoint.hpp"
+#include "core/rl/evaluation.hpp"
+#include "core/rl/policy_export.hpp"
+
+namespace rotorlab::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool> interrupted{false};
+void on_interrupt(int) { interrupted = true; }
+
+struct TrainOptions {
+  uint64_t seed = 1;
+  int64_t steps = 300001;
+  std::string out, config, resume;
+  int64_t eval_interval = 10000;
+  int eval_episodes = 256;
+  int64_t checkpoint_interval = 100000;
+  bool single_thread = false;
+  bool steps_given = false, seed_given = false;
+};
+
+const char* kMetricsHeader =
+    "step,wall_seconds,eval_length_mean,eval_length_std,eval_return_mean,eval_return_std,"
+    "weight_position,weight_orientation,weight_linear_velocity,weight_angular_velocity,weight_action\n";
+
+// Drops rows written after the checkpoint a run resumes from (a crash between the two
+// writes), and returns the wall-clock seconds of the last row kept.
+double trim_metrics(const fs::path& path, int64_t step) {
+  std::ifstream in(path);
+  std::string line, kept;
+  double wall = 0;
+  std::getline(in, line);
+  kept = line + "\n";
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    int64_t s;
+    char comma;
+    double w;
+    if (!(row >> s >> comma >> w) || s > step) break;
+    kept += line + "\n";
+    wall = w;
+  }
+  write_file_atomically(path.string(), kept);
+  return wall;
+}
+
+void save_outputs(Td3& td3, const fs::path& dir) {
+  save_checkpoint(td3, (dir / "checkpoint").string());
+  save_policy_header(policy_header_info(td3), (dir / "policy.h").string());
+}
+
+std::string format_eta(double seconds) {
+  char buffer[32];
+  if (seconds >= 60) std::snprintf(buffer, sizeof buffer, "%dm%02ds", int(seconds) / 60, int(seconds) % 60);
+  else std::snprintf(buffer, sizeof buffer, "%.0fs", seconds);
+  return buffer;
+}
+
+void run_train(TrainOptions o) {
+  std::unique_ptr<Td3> td3;
+  fs::path dir;
+  double wall_offset = 0;
+  if (!o.resume.empty()) {
+    dir = o.resume;
+    if (!fs::exists(dir / "checkpoint")) throw CommandError("nothing to resume: " + (dir / "checkpoint").string() + " does not exist");
+    td3 = load_checkpoint((dir / "checkpoint").string());
+    if (o.steps_given || o.seed_given || !o.config.empty())
+      throw CommandError("--resume continues the run as configured; --steps, --seed and --config cannot change it");
+    wall_offset = trim_metrics(dir / "metrics.csv", td3->step());
+    std::fprintf(stderr, "resuming %s at step %lld of %lld\n", dir.c_str(), static_cast<long long>(td3->step()),
+                 static_cast<long long>(td3->config().total_steps));
+  } else {
+    if (o.out.empty()) throw CommandError("--out DIR is required (or --resume DIR)");
+    dir = o.out;
+    if (fs::exists(dir / "checkpoint"))
+      throw CommandError(dir.string() + " already holds a run; continue it with --resume " + dir.string() +
+                         " or choose another --out");
+    TrainingConfig config = o.config.empty() ? TrainingConfig{} : load_training_config_file(o.config);
+    if (o.seed_given || o.config.empty()) config.seed = o.seed;
+    if (o.steps_given || o.config.empty()) config.td3.total_steps = o.steps;
+    if (o.single_thread) config.td3.parallel_critics = false;
+    validate(config);
+    fs::create_directories(dir);
+    write_file_atomically((dir / "config.json").string(), training_config_to_json(config).dump(2) + "\n");
+    write_file_atomically((dir / "metrics.csv").string(), kMetricsHeader);
+    td3 = std::make_unique<Td3>(config.model, config.mdp, config.td3, config.seed);
+  }
+
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  const bool terminal = ::isatty(STDERR_FILENO);
+  const auto start = std::chrono::steady_clock::now();
+  const int64_t start_step = td3->step(), total = td3->config().total_steps;
+  std::string last_eval = "-";
+  std::ofstream metrics(dir / "metrics.csv", std::ios::app);
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+
+  while (!td3->finished()) {
+    // Small chunks keep Ctrl-C and the progress display responsive.
+    const int64_t next_eval = (td3->step() / o.eval_interval + 1) * o.eval_interval;
+    td3->run(std::min<int64_t>(2000, next_eval - td3->step()));
+    const int64_t step = td3->step();
+    if (step % o.eval_interval == 0 || td3->finished()) {
+      const EvaluationResult e = evaluate_policy(td3->actor(), td3->model(), td3->mdp(), o.eval_episodes,
+                                                 td3->seed() * 1000003u + static_cast<uint64_t>(step));
+      const RewardWeights& w = td3->curriculum().weights();
+      char row[512];
+      std::snprintf(row, sizeof row, "%lld,%.3f,%.2f,%.2f,%.3f,%.3f,%g,%g,%g,%g,%g\n", static_cast<long long>(step),
+                    wall_offset + elapsed(), e.length_mean, e.length_std, e.return_mean, e.return_std, w.position,
+                    w.orientation, w.linear_velocity, w.angular_velocity, w.action);
+      metrics << row << std::flush;
+      char summary[64];
+      std::snprintf(summary, sizeof summary, "length %.1f return %.1f", e.length_mean, e.return_mean);
+      last_eval = summary;
+      if (!terminal)
+        std::fprintf(stderr, "step %lld  %.1fs  eval %s\n", static_cast<long long>(step), wall_offset + elapsed(), summary);
+    }
+    if (step % o.checkpoint_interval == 0 || td3->finished()) save_outputs(*td3, dir);
+    if (terminal) {
+      const double rate = (step - start_step) / std::max(elapsed(), 1e-9);
+      const int width = 30, filled = static_cast<int>(width * step / total);
+      std::fprintf(stderr, "\r[%s%s] %lld/%lld steps  %.1fk steps/s  ETA %s  last eval: %s   ",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                   static_cast<long long>(step), static_cast<long long>(total), rate / 1000,
+                   format_eta((total - step) / std::max(rate, 1.0)).c_str(), last_eval.c_str());
+    }
+    if (interrupted) {
+      save_outputs(*td3, dir);
+      std::fprintf(stderr, "\ninterrupted at step %lld; checkpoint saved. Continue with: rotorlab train --resume %s\n",
+                   static_cast<long long>(step), dir.c_str());
+      std::exit(130);
+    }
+  }
+  if (terminal) std::fprintf(stderr, "\n");
+  std::fprintf(stderr, "trained %lld steps in %.1f s; wrote %s\n", static_cast<long long>(td3->step()),
+               wall_offset + elapsed(), dir.c_str());
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("train", "Train a policy with TD3 (the paper's configuration by default)");
+  static TrainOptions o;
+  cmd->add_option("--seed", o.seed, "Random seed")->each([](const std::string&) { o.seed_given = true; });
+  cmd->add_option("--steps", o.steps, "Environment steps (the paper: 300000)")
+      ->check(CLI::PositiveNumber)
+      ->each([](const std::string&) { o.steps_given = true; });
+  cmd->add_option("--out", o.out, "Run directory to create");
+  cmd->add_option("--config", o.config, "Training configuration JSON (model, mdp, td3, seed)");
+  cmd->add_option("--resume", o.resume, "Continue the run in this directory from its checkpoint");
+  cmd->add_option("--eval-interval", o.eval_interval, "Steps between evaluations")->check(CLI::PositiveNumber);
+  cmd->add_option("--eval-episodes", o.eval_episodes, "Episodes per evaluation")->check(CLI::PositiveNumber);
+  cmd->add_option("--checkpoint-interval", o.checkpoint_interval, "Steps between checkpoints")->check(CLI::PositiveNumber);
+  cmd->add_flag("--single-thread", o.single_thread, "Update the twin critics one after the other");
+  cmd->callback([] { run_train(o); });
+}
+
+}  // namespace rotorlab::cli

@@ -1,0 +1,77 @@
+// A fully connected layer y = f(W x + b) on batches stored features x batch, column-major
+// (one sample per column), and its gradient pieces. Mlp chains these; the layer itself
+// owns no buffers, so the caller decides where activations and deltas live.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "core/nn/activation.hpp"
+#include "core/nn/gemm.hpp"
+
+namespace rotorlab::nn {
+
+// Weight decay applies to weights only, so enumerations say which one a tensor is.
+enum class ParameterKind { weight, bias };
+
+template <typename Scalar = float>
+struct DenseLayer {
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Index = Eigen::Index;
+
+  Matrix weight;  // outputs x inputs
+  Vector bias;    // outputs
+  Activation activation = Activation::identity;
+
+  DenseLayer() = default;
+  DenseLayer(Index inputs, Index outputs, Activation f)
+      : weight(Matrix::Zero(outputs, inputs)), bias(Vector::Zero(outputs)), activation(f) {}
+
+  Index input_size() const { return weight.cols(); }
+  Index output_size() const { return weight.rows(); }
+
+  // Weights, then biases, each ~ U(-1/sqrt(fan_in), 1/sqrt(fan_in)); u() is uniform in
+  // [0, 1). Weights are drawn in storage (column-major) order.
+  template <class Uniform01>
+  void init(Uniform01& u) {
+    const Scalar bound = Scalar(1) / std::sqrt(Scalar(input_size()));
+    const auto draw = [&] { return (Scalar(2) * Scalar(u()) - Scalar(1)) * bound; };
+    for (Index i = 0; i < weight.size(); ++i) weight.data()[i] = draw();
+    for (Index i = 0; i < bias.size(); ++i) bias[i] = draw();
+  }
+
+  // pre = W input + b and out = f(pre), both outputs x batch. Identity layers write out
+  // directly and leave pre alone (it may be empty).
+  void forward(const Eigen::Ref<const Matrix>& input, Eigen::Ref<Matrix> pre,
+               Eigen::Ref<Matrix> out) const {
+    if (activation == Activation::identity) {
+      gemm_nn<Scalar>(out, weight, input, bias.data());
+      return;
+    }
+    gemm_nn<Scalar>(pre, weight, input, bias.data());
+    activate<Scalar>(activation, pre, out);
+  }
+
+  // From delta = dL/d(pre) (outputs x batch) and the layer's input: weight_grad = delta
+  // input^T and bias_grad = row sums of delta, overwritten (not accumulated).
+  void parameter_gradient(const Eigen::Ref<const Matrix>& input,
+                          const Eigen::Ref<const Matrix>& delta, Eigen::Ref<Matrix> weight_grad,
+                          Eigen::Ref<Vector> bias_grad) const {
+    gemm_nt<Scalar>(weight_grad, delta, input);
+    bias_grad.noalias() = delta.rowwise().sum();
+  }
+
+  // d_input = (dL/d input rows first .. first + d_input.rows()) = W[:, those]^T delta.
+  // weight_t is scratch of at least d_input.rows() x outputs: the kernel wants the
+  // transposed weight with contiguous columns, and copying it is cheap next to the product.
+  void input_gradient(const Eigen::Ref<const Matrix>& delta, Eigen::Ref<Matrix> weight_t,
+                      Eigen::Ref<Matrix> d_input, Index first_input = 0) const {
+    const Index rows = d_input.rows();
+    auto wt = weight_t.topLeftCorner(rows, output_size());
+    wt = weight.middleCols(first_input, rows).transpose();
+    gemm_nn<Scalar>(d_input, wt, delta);
+  }
+};
+
+}  // namespace rotorlab::nn

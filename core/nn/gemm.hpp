@@ -1,0 +1,290 @@
+// Matrix products for the small dense layers (64 wide, batch 256), all column-major:
+//   gemm_nn: C = A B (+ bias broadcast over columns)   forward, and dX = W^T dZ on a W^T copy
+//   gemm_nt: C = A B^T                                 weight gradient dW = dZ X^T
+//
+// Why not Eigen's product: at these sizes Eigen spends much of its time packing operands
+// and reaches about 60% of this machine's FMA peak; it also heap-allocates its packing
+// buffers once they exceed EIGEN_STACK_ALLOCATION_LIMIT (the 64x146x256 actor layer does).
+// Here A's columns are already the "packed" layout a register-blocked kernel wants, so
+// the kernel reads A and B in place: a tile of kTileVectors SIMD vectors of rows by
+// kTileCols columns of C stays in registers while k runs over the depth, each step
+// loading one column segment of A and broadcasting kTileCols scalars of B. No packing,
+// no blocking over k (the operands here fit in L1/L2), no allocation.
+//
+// Rows come in whole vectors; the few rows left over (the 4-row actor and 1-row critic
+// output layers) would leave most lanes of a broadcast empty, so they take other routes:
+// for A B each element becomes a dot product along the depth, and A B^T is computed
+// transposed (B's columns are long). Eigen's product is not used at all.
+// The kernel relies on the compiler contracting a * b + c into FMA (GCC does in its
+// default GNU mode, clang within an expression).
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstring>
+#include <type_traits>
+
+namespace rotorlab::nn {
+
+namespace gemm_detail {
+
+using Eigen::Index;
+
+#if defined(__AVX512F__)
+inline constexpr int kSimdBytes = 64;
+inline constexpr int kTileCols = 6;  // 4 x 6 accumulators + 4 loads of 32 registers
+#elif defined(__AVX__)
+inline constexpr int kSimdBytes = 32;
+inline constexpr int kTileCols = 2;  // 16 registers
+#else
+inline constexpr int kSimdBytes = 16;
+inline constexpr int kTileCols = 2;
+#endif
+inline constexpr int kTileVectors = 4;
+
+// GCC/Clang vector extension: plain arithmetic operators, lowered to the target's SIMD.
+template <typename Scalar, int Bytes>
+struct SimdType {
+  typedef Scalar type __attribute__((vector_size(Bytes)));
+};
+
+template <class V, typename Scalar>
+inline V load(const Scalar* p) {
+  V v;
+  std::memcpy(&v, p, sizeof(V));
+  return v;
+}
+
+template <class V, typename Scalar>
+inline void store(Scalar* p, const V& v) {
+  std::memcpy(p, &v, sizeof(V));
+}
+
+// Where B's element (k, j) lives: B is KxN column-major for nn, NxK for nt (B^T used).
+template <bool TransposedB>
+inline Index b_offset(Index k, Index j, Index ldb) {
+  return TransposedB ? j + k * ldb : k + j * ldb;
+}
+
+// One register tile: C[0 : MR*lanes, 0 : NR] = bias + sum_k A[:, k] B[k, 0 : NR].
+template <class V, int MR, int NR, bool TransposedB, typename Scalar>
+inline void tile(Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
+                 const Scalar* bias, Scalar* c, Index ldc) {
+  constexpr int kLanes = sizeof(V) / sizeof(Scalar);
+  V acc[MR][NR];
+  for (int r = 0; r < MR; ++r) {
+    const V init = bias ? load<V>(bias + r * kLanes) : V{};
+    for (int col = 0; col < NR; ++col) acc[r][col] = init;
+  }
+  for (Index k = 0; k < depth; ++k) {
+    V column[MR];
+    for (int r = 0; r < MR; ++r) column[r] = load<V>(a + k * lda + r * kLanes);
+    for (int col = 0; col < NR; ++col) {
+      const Scalar s = b[b_offset<TransposedB>(k, col, ldb)];
+      for (int r = 0; r < MR; ++r) acc[r][col] += column[r] * s;
+    }
+  }
+  for (int col = 0; col < NR; ++col)
+    for (int r = 0; r < MR; ++r) store(c + col * ldc + r * kLanes, acc[r][col]);
+}
+
+// The last n < kTileCols columns: pick the tile width at compile time.
+template <class V, int MR, int NR, bool TransposedB, typename Scalar>
+inline void tail_tile(Index n, Index depth, const Scalar* a, Index lda, const Scalar* b,
+                      Index ldb, const Scalar* bias, Scalar* c, Index ldc) {
+  if constexpr (NR > 0) {
+    if (n == NR)
+      tile<V, MR, NR, TransposedB>(depth, a, lda, b, ldb, bias, c, ldc);
+    else
+      tail_tile<V, MR, NR - 1, TransposedB>(n, depth, a, lda, b, ldb, bias, c, ldc);
+  }
+}
+
+// All columns of C for one block of MR vectors of rows.
+template <class V, int MR, bool TransposedB, typename Scalar>
+void row_block(Index cols, Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
+               const Scalar* bias, Scalar* c, Index ldc) {
+  Index j = 0;
+  for (; j + kTileCols <= cols; j += kTileCols)
+    tile<V, MR, kTileCols, TransposedB>(depth, a, lda, b + b_offset<TransposedB>(0, j, ldb), ldb,
+                                        bias, c + j * ldc, ldc);
+  tail_tile<V, MR, kTileCols - 1, TransposedB>(cols - j, depth, a, lda,
+                                               b + b_offset<TransposedB>(0, j, ldb), ldb, bias,
+                                               c + j * ldc, ldc);
+}
+
+// Rows [0, rows) in blocks of up to kTileVectors vectors of type V; returns the number of
+// rows covered (a multiple of the vector length).
+template <class V, bool TransposedB, typename Scalar>
+Index vector_rows(Index rows, Index cols, Index depth, const Scalar* a, Index lda,
+                  const Scalar* b, Index ldb, const Scalar* bias, Scalar* c, Index ldc) {
+  constexpr Index kLanes = sizeof(V) / sizeof(Scalar);
+  Index row = 0;
+  const auto block = [&](auto vectors) {
+    constexpr int kVectors = decltype(vectors)::value;
+    row_block<V, kVectors, TransposedB>(cols, depth, a + row, lda, b, ldb,
+                                        bias ? bias + row : nullptr, c + row, ldc);
+    row += kVectors * kLanes;
+  };
+  while (row + kTileVectors * kLanes <= rows) block(std::integral_constant<int, kTileVectors>{});
+  switch ((rows - row) / kLanes) {
+    case 3: block(std::integral_constant<int, 3>{}); break;
+    case 2: block(std::integral_constant<int, 2>{}); break;
+    case 1: block(std::integral_constant<int, 1>{}); break;
+    default: break;
+  }
+  return row;
+}
+
+template <typename Scalar>
+using Wide = typename SimdType<Scalar, kSimdBytes>::type;
+template <typename Scalar>
+inline constexpr Index kLanes = sizeof(Wide<Scalar>) / sizeof(Scalar);
+
+// Sum of a vector's lanes, halving the width each step.
+template <typename Scalar, int Bytes>
+inline Scalar horizontal_sum(const typename SimdType<Scalar, Bytes>::type& v) {
+  if constexpr (Bytes > 16) {
+    typename SimdType<Scalar, Bytes / 2>::type low, high;
+    std::memcpy(&low, &v, Bytes / 2);
+    std::memcpy(&high, reinterpret_cast<const char*>(&v) + Bytes / 2, Bytes / 2);
+    return horizontal_sum<Scalar, Bytes / 2>(low + high);
+  } else {
+    Scalar sum = 0;
+    for (int i = 0; i < Bytes / int(sizeof(Scalar)); ++i) sum += v[i];
+    return sum;
+  }
+}
+
+// Stack scratch for the few-row paths below: they work on chunks of this many depth
+// (nn) or column (nt) entries.
+inline constexpr Index kChunk = 256;
+
+// C[0 : MR, 0 : NC] (+)= A B over one depth chunk, each element a dot product of a row of
+// A (transposed into at, MR x kChunk) and a column of B, vectorised along the depth.
+// first: start from the bias (or 0) instead of adding to C.
+template <int MR, int NC, typename Scalar>
+inline void dot_tile(Index depth, const Scalar (&at)[MR][kChunk], const Scalar* b, Index ldb,
+                     const Scalar* bias, bool first, Scalar* c, Index ldc) {
+  using V = Wide<Scalar>;
+  constexpr Index kL = kLanes<Scalar>;
+  V acc[MR][NC] = {};
+  Index k = 0;
+  for (; k + kL <= depth; k += kL) {
+    V row[MR];
+    for (int r = 0; r < MR; ++r) row[r] = load<V>(&at[r][k]);
+    for (int col = 0; col < NC; ++col) {
+      const V column = load<V>(b + col * ldb + k);
+      for (int r = 0; r < MR; ++r) acc[r][col] += row[r] * column;
+    }
+  }
+  for (int col = 0; col < NC; ++col)
+    for (int r = 0; r < MR; ++r) {
+      Scalar sum = horizontal_sum<Scalar, sizeof(V)>(acc[r][col]);
+      for (Index kk = k; kk < depth; ++kk) sum += at[r][kk] * b[col * ldb + kk];
+      Scalar& out = c[col * ldc + r];
+      out = (first ? (bias ? bias[r] : Scalar(0)) : out) + sum;
+    }
+}
+
+template <int MR, int NC, typename Scalar>
+inline void dot_tail(Index n, Index depth, const Scalar (&at)[MR][kChunk], const Scalar* b,
+                     Index ldb, const Scalar* bias, bool first, Scalar* c, Index ldc) {
+  if constexpr (NC > 0) {
+    if (n == NC)
+      dot_tile<MR, NC>(depth, at, b, ldb, bias, first, c, ldc);
+    else
+      dot_tail<MR, NC - 1>(n, depth, at, b, ldb, bias, first, c, ldc);
+  }
+}
+
+// C = A B (+ bias) for MR rows, fewer than one vector: e.g. the 4-row actor and 1-row
+// critic output layers, where broadcasting B would leave most vector lanes empty.
+template <int MR, typename Scalar>
+void dot_rows(Index cols, Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
+              const Scalar* bias, Scalar* c, Index ldc) {
+  constexpr int kCols = 4;
+  Scalar at[MR][kChunk];
+  for (Index k0 = 0; k0 == 0 || k0 < depth; k0 += kChunk) {
+    const Index kc = std::min(kChunk, depth - k0);
+    for (Index k = 0; k < kc; ++k)
+      for (int r = 0; r < MR; ++r) at[r][k] = a[r + (k0 + k) * lda];
+    Index j = 0;
+    for (; j + kCols <= cols; j += kCols)
+      dot_tile<MR, kCols>(kc, at, b + j * ldb + k0, ldb, bias, k0 == 0, c + j * ldc, ldc);
+    dot_tail<MR, kCols - 1>(cols - j, kc, at, b + j * ldb + k0, ldb, bias, k0 == 0,
+                            c + j * ldc, ldc);
+  }
+}
+
+template <typename Scalar>
+void few_rows_nn(Index rows, Index cols, Index depth, const Scalar* a, Index lda,
+                 const Scalar* b, Index ldb, const Scalar* bias, Scalar* c, Index ldc) {
+  for (Index row = 0; row < rows; row += 4) {
+    const Scalar* row_bias = bias ? bias + row : nullptr;
+    switch (std::min<Index>(4, rows - row)) {
+      case 4: dot_rows<4>(cols, depth, a + row, lda, b, ldb, row_bias, c + row, ldc); break;
+      case 3: dot_rows<3>(cols, depth, a + row, lda, b, ldb, row_bias, c + row, ldc); break;
+      case 2: dot_rows<2>(cols, depth, a + row, lda, b, ldb, row_bias, c + row, ldc); break;
+      default: dot_rows<1>(cols, depth, a + row, lda, b, ldb, row_bias, c + row, ldc); break;
+    }
+  }
+}
+
+// C = A B^T for fewer rows than one vector (the output layers' weight gradients):
+// computed transposed, C^T = B A^T, whose rows are B's long columns, through a scratch
+// of kChunk columns at a time; the last few columns of each chunk are plain dot products.
+template <typename Scalar>
+void few_rows_nt(Index rows, Index cols, Index depth, const Scalar* a, Index lda,
+                 const Scalar* b, Index ldb, Scalar* c, Index ldc) {
+  Scalar ct[kChunk * (kLanes<Scalar> - 1)];  // chunk columns x rows, column-major
+  for (Index j0 = 0; j0 < cols; j0 += kChunk) {
+    const Index n = std::min(kChunk, cols - j0);
+    const Index done =
+        vector_rows<Wide<Scalar>, true, Scalar>(n, rows, depth, b + j0, ldb, a, lda, nullptr, ct, n);
+    for (Index j = done; j < n; ++j)
+      for (Index i = 0; i < rows; ++i) {
+        Scalar sum = 0;
+        for (Index k = 0; k < depth; ++k) sum += a[i + k * lda] * b[j0 + j + k * ldb];
+        ct[j + i * n] = sum;
+      }
+    for (Index j = 0; j < n; ++j)
+      for (Index i = 0; i < rows; ++i) c[i + (j0 + j) * ldc] = ct[j + i * n];
+  }
+}
+
+}  // namespace gemm_detail
+
+template <typename Scalar>
+using GemmMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
+// C = A B, plus bias[i] added to every element of row i when bias is not null.
+// A: M x K, B: K x N, C: M x N; C must not overlap A or B.
+template <typename Scalar>
+void gemm_nn(Eigen::Ref<GemmMatrix<Scalar>> c, const Eigen::Ref<const GemmMatrix<Scalar>>& a,
+             const Eigen::Ref<const GemmMatrix<Scalar>>& b, const Scalar* bias = nullptr) {
+  using namespace gemm_detail;
+  eigen_assert(a.rows() == c.rows() && b.rows() == a.cols() && b.cols() == c.cols());
+  const Index done = vector_rows<Wide<Scalar>, false, Scalar>(c.rows(), c.cols(), a.cols(), a.data(),
+                                                      a.outerStride(), b.data(), b.outerStride(),
+                                                      bias, c.data(), c.outerStride());
+  if (done < c.rows())
+    few_rows_nn(c.rows() - done, c.cols(), a.cols(), a.data() + done, a.outerStride(), b.data(),
+                b.outerStride(), bias ? bias + done : nullptr, c.data() + done, c.outerStride());
+}
+
+// C = A B^T. A: M x K, B: N x K, C: M x N; C must not overlap A or B.
+template <typename Scalar>
+void gemm_nt(Eigen::Ref<GemmMatrix<Scalar>> c, const Eigen::Ref<const GemmMatrix<Scalar>>& a,
+             const Eigen::Ref<const GemmMatrix<Scalar>>& b) {
+  using namespace gemm_detail;
+  eigen_assert(a.rows() == c.rows() && b.cols() == a.cols() && b.rows() == c.cols());
+  const Index done = vector_rows<Wide<Scalar>, true, Scalar>(c.rows(), c.cols(), a.cols(), a.data(),
+                                                     a.outerStride(), b.data(), b.outerStride(),
+                                                     nullptr, c.data(), c.outerStride());
+  if (done < c.rows())
+    few_rows_nt(c.rows() - done, c.cols(), a.cols(), a.data() + done, a.outerStride(), b.data(),
+                b.outerStride(), c.data() + done, c.outerStride());
+}
+
+}  // namespace rotorlab::nn

@@ -1,0 +1,375 @@
+#include "core/policy_header.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace rotorlab {
+namespace {
+
+// The pair must agree with the header's forward pass; the trainer's own pass (Eigen, other
+// summation order, maybe another tanh kernel) differs by ~1e-6, a wrong layer order or
+// activation by far more.
+constexpr float kTestPairTolerance = 1e-4f;
+
+[[noreturn]] void fail(const std::string& what) {
+  throw std::invalid_argument("write_policy_header: " + what);
+}
+
+std::string layer_name(std::size_t l) { return "layers[" + std::to_string(l) + "]"; }
+
+void check_finite(const std::vector<float>& values, const std::string& field) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i])) {
+      std::ostringstream s;
+      s << field << "[" << i << "] is not finite (" << values[i] << ")";
+      fail(s.str());
+    }
+  }
+}
+
+void validate_preset(const std::string& preset) {
+  if (preset.empty()) fail("model_preset is empty");
+  if (preset.size() > 64) fail("model_preset is longer than 64 characters");
+  // It lands inside a comment and a string literal: keep it to characters that can break
+  // neither ("*/", quotes, backslashes and newlines would).
+  for (char c : preset) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) fail("model_preset \"" + preset + "\" may only contain letters, digits, '_', '-' and '.'");
+  }
+}
+
+float activate(PolicyActivation activation, float x) {
+  if (activation == PolicyActivation::tanh) return std::tanh(x);
+  // Same operations, same order as the header's rotorlab_policy_activation.
+  if (x > 3.0f) {
+    x = 3.0f;
+  } else if (x < -3.0f) {
+    x = -3.0f;
+  }
+  return x * (27.0f + x * x) / (27.0f + 9.0f * x * x);
+}
+
+void validate(const PolicyHeaderInfo& info) {
+  if (info.action_dim <= 0) fail("action_dim must be positive (got " + std::to_string(info.action_dim) + ")");
+  if (info.action_history < 0) fail("action_history must not be negative (got " + std::to_string(info.action_history) + ")");
+  if (info.control_hz <= 0) fail("control_hz must be positive (got " + std::to_string(info.control_hz) + ")");
+  if (info.steps < 0) fail("steps must not be negative (got " + std::to_string(info.steps) + ")");
+  // The header documents the actor layout 18 + N_H * action_dim; a different size means the
+  // comment block (and the firmware's observation builder) would lie.
+  const long expected_obs = 18L + static_cast<long>(info.action_dim) * info.action_history;
+  if (info.observation_dim != expected_obs) {
+    fail("observation_dim (" + std::to_string(info.observation_dim) + ") must be 18 + action_dim * action_history = " +
+         std::to_string(expected_obs));
+  }
+  validate_preset(info.model_preset);
+  if (info.activation != PolicyActivation::fast_tanh && info.activation != PolicyActivation::tanh) {
+    fail("activation is not a known PolicyActivation");
+  }
+  if (info.layers.empty()) fail("layers is empty");
+  for (std::size_t l = 0; l < info.layers.size(); ++l) {
+    const PolicyHeaderLayer& layer = info.layers[l];
+    const std::string name = layer_name(l);
+    if (layer.inputs <= 0) fail(name + ".inputs must be positive (got " + std::to_string(layer.inputs) + ")");
+    if (layer.outputs <= 0) fail(name + ".outputs must be positive (got " + std::to_string(layer.outputs) + ")");
+    if (l == 0 && layer.inputs != info.observation_dim) {
+      fail(name + ".inputs (" + std::to_string(layer.inputs) + ") must equal observation_dim (" +
+           std::to_string(info.observation_dim) + ")");
+    }
+    if (l > 0 && layer.inputs != info.layers[l - 1].outputs) {
+      fail(name + ".inputs (" + std::to_string(layer.inputs) + ") must equal " + layer_name(l - 1) + ".outputs (" +
+           std::to_string(info.layers[l - 1].outputs) + ")");
+    }
+    const std::size_t weights = static_cast<std::size_t>(layer.inputs) * static_cast<std::size_t>(layer.outputs);
+    if (layer.weight.size() != weights) {
+      fail(name + ".weight has " + std::to_string(layer.weight.size()) + " values, expected outputs * inputs = " +
+           std::to_string(weights));
+    }
+    if (layer.bias.size() != static_cast<std::size_t>(layer.outputs)) {
+      fail(name + ".bias has " + std::to_string(layer.bias.size()) + " values, expected outputs = " +
+           std::to_string(layer.outputs));
+    }
+    check_finite(layer.weight, name + ".weight");
+    check_finite(layer.bias, name + ".bias");
+  }
+  if (info.layers.back().outputs != info.action_dim) {
+    fail(layer_name(info.layers.size() - 1) + ".outputs (" + std::to_string(info.layers.back().outputs) +
+         ") must equal action_dim (" + std::to_string(info.action_dim) + ")");
+  }
+  if (info.test_observation.size() != static_cast<std::size_t>(info.observation_dim)) {
+    fail("test_observation has " + std::to_string(info.test_observation.size()) + " values, expected observation_dim = " +
+         std::to_string(info.observation_dim));
+  }
+  if (info.test_action.size() != static_cast<std::size_t>(info.action_dim)) {
+    fail("test_action has " + std::to_string(info.test_action.size()) + " values, expected action_dim = " +
+         std::to_string(info.action_dim));
+  }
+  check_finite(info.test_observation, "test_observation");
+  check_finite(info.test_action, "test_action");
+  const std::vector<float> action = policy_header_forward(info, info.test_observation.data(), info.test_observation.size());
+  for (std::size_t i = 0; i < action.size(); ++i) {
+    if (std::fabs(action[i] - info.test_action[i]) > kTestPairTolerance) {
+      std::ostringstream s;
+      s.precision(9);
+      s << "test_action[" << i << "] (" << info.test_action[i] << ") differs from the network's output for "
+        << "test_observation (" << action[i] << "): wrong layer order, activation or test pair";
+      fail(s.str());
+    }
+  }
+}
+
+// Shortest text that reads back as the same float: %.9g digits always round-trip a float.
+// std::to_chars is used because it ignores the C locale (a ',' decimal point would break C).
+std::string c_float(float value) {
+  char buffer[48];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 9);
+  if (result.ec != std::errc()) throw std::runtime_error("write_policy_header: cannot format a float");
+  std::string text(buffer, result.ptr);
+  // "1" or "-0" would read as integers; a float literal needs a '.' or an exponent.
+  if (text.find_first_of(".e") == std::string::npos) text += ".0";
+  return text + "f";
+}
+
+void write_array(std::ostream& out, const std::string& name, const std::string& size_expr,
+                 const std::vector<float>& values, int row_length, const char* row_label) {
+  out << "static const float " << name << "[" << size_expr << "] ROTORLAB_POLICY_MAYBE_UNUSED = {\n";
+  constexpr int kPerLine = 8;
+  for (std::size_t start = 0; start < values.size(); start += static_cast<std::size_t>(row_length)) {
+    if (row_label != nullptr) out << "  /* " << row_label << " " << start / static_cast<std::size_t>(row_length) << " */\n";
+    const std::size_t end = std::min(values.size(), start + static_cast<std::size_t>(row_length));
+    for (std::size_t i = start; i < end; i += kPerLine) {
+      out << " ";
+      for (std::size_t j = i; j < std::min(end, i + kPerLine); ++j) out << " " << c_float(values[j]) << ",";
+      out << "\n";
+    }
+  }
+  out << "};\n\n";
+}
+
+const char* activation_name(PolicyActivation activation) {
+  return activation == PolicyActivation::tanh ? "tanh" : "fast_tanh";
+}
+
+void write_comment_block(std::ostream& out, const PolicyHeaderInfo& info, long parameters) {
+  const int nh = info.action_history;
+  const int ad = info.action_dim;
+  out << "/*\n"
+         " * rotorlab policy header, written by rotorlab::write_policy_header. Do not edit by hand.\n"
+         " * Self-contained C99 (also valid C++): no dynamic memory, no other file needed";
+  out << (info.activation == PolicyActivation::tanh ? " (math.h for tanhf).\n" : ".\n");
+  out << " *\n"
+         " * Training run: seed "
+      << info.seed << ", " << info.steps << " steps, model preset \"" << info.model_preset << "\".\n";
+  out << " * Network: ";
+  out << info.layers.front().inputs;
+  for (const PolicyHeaderLayer& layer : info.layers) out << " -> " << layer.outputs;
+  out << " (" << parameters << " float parameters), dense layers y = act(W x + b),\n"
+      << " * activation " << activation_name(info.activation) << " after every layer, hidden and output";
+  if (info.activation == PolicyActivation::fast_tanh) {
+    out << ":\n * fast tanh = x clamped to [-3, 3], then x * (27 + x*x) / (27 + 9*x*x).\n";
+  } else {
+    out << " (tanhf).\n";
+  }
+  out << " * Weights are row-major [out][in]: element (o, i) of layer k at rotorlab_policy_layerK_weight[o * in + i].\n"
+         " *\n"
+         " * Observation, ROTORLAB_POLICY_OBS_DIM = "
+      << info.observation_dim
+      << " floats, in this order (world frame z up; body frame x forward, y left, z up):\n"
+         " *   [0..2]    p  position error = position - target, m, world frame\n"
+         " *   [3..11]   R  rotation matrix R(q) body to world, row-major (R00 R01 R02 R10 ... R22),\n"
+         " *                q = (w, x, y, z) Hamilton, as the state estimator reports it\n"
+         " *   [12..14]  v  linear velocity (minus target velocity), m/s, world frame\n"
+         " *   [15..17]  w  angular velocity, rad/s, body frame (the gyro, converted from deg/s)\n";
+  if (nh > 0) {
+    out << " *   [18.." << info.observation_dim - 1 << "] H  action history, " << nh << " x " << ad
+        << ", oldest first, newest last, each in [-1, 1], one entry per\n"
+           " *                1/"
+        << info.control_hz << " s step; the newest entry is the previous step's action (no noise on it)\n";
+  } else {
+    out << " *   (no action history: N_H = 0)\n";
+  }
+  out << " * Training covered |p_i| <= 0.6 m; deploy with p clipped to +-0.5 m and v to +-2 m/s.\n"
+         " *\n"
+         " * Action, ROTORLAB_POLICY_ACTION_DIM = "
+      << ad << " floats in [-1, 1], one per rotor, at " << info.control_hz
+      << " Hz:\n"
+         " *   rotor speed setpoint [RPM] = (a + 1) / 2 * 21702   (Crazyflie 2.x model, range [0, 21702] RPM)\n"
+         " *   on the Crazyflie: motor PWM ratio = (a + 1) / 2 * 65535   (RPM assumed linear in PWM)\n"
+         " *\n"
+         " * Rotor order (body frame, m), thrust along +z, yaw torque direction:\n"
+         " *   a[0]  r0 (+0.028, -0.028)  front-right  yaw -z   Crazyflie M1\n"
+         " *   a[1]  r1 (-0.028, -0.028)  back-right   yaw +z   Crazyflie M2\n"
+         " *   a[2]  r2 (-0.028, +0.028)  back-left    yaw -z   Crazyflie M3\n"
+         " *   a[3]  r3 (+0.028, +0.028)  front-left   yaw +z   Crazyflie M4\n"
+         " *\n"
+         " * Use: float action[ROTORLAB_POLICY_ACTION_DIM]; rotorlab_policy_eval(obs, action);\n"
+         " * rotorlab_policy_self_test(1e-5f) checks rotorlab_policy_test_obs against\n"
+         " * rotorlab_policy_test_action (the trainer's own output) on the target.\n"
+         " */\n\n";
+}
+
+}  // namespace
+
+std::vector<float> policy_header_forward(const PolicyHeaderInfo& info, const float* observation,
+                                         std::size_t observation_size) {
+  if (info.layers.empty()) throw std::invalid_argument("policy_header_forward: no layers");
+  if (observation_size != static_cast<std::size_t>(info.layers.front().inputs)) {
+    throw std::invalid_argument("policy_header_forward: observation has " + std::to_string(observation_size) +
+                                " values, the first layer takes " + std::to_string(info.layers.front().inputs));
+  }
+  std::vector<float> input(observation, observation + observation_size);
+  std::vector<float> output;
+  for (const PolicyHeaderLayer& layer : info.layers) {
+    output.assign(static_cast<std::size_t>(layer.outputs), 0.0f);
+    for (int o = 0; o < layer.outputs; ++o) {
+      const float* row = layer.weight.data() + static_cast<std::size_t>(o) * static_cast<std::size_t>(layer.inputs);
+      float acc = layer.bias[static_cast<std::size_t>(o)];
+      for (int i = 0; i < layer.inputs; ++i) acc += row[i] * input[static_cast<std::size_t>(i)];
+      output[static_cast<std::size_t>(o)] = activate(info.activation, acc);
+    }
+    input.swap(output);
+  }
+  return input;
+}
+
+std::string write_policy_header(const PolicyHeaderInfo& info) {
+  validate(info);
+
+  long parameters = 0;
+  int max_hidden = 0;
+  for (std::size_t l = 0; l < info.layers.size(); ++l) {
+    parameters += static_cast<long>(info.layers[l].inputs) * info.layers[l].outputs + info.layers[l].outputs;
+    if (l + 1 < info.layers.size()) max_hidden = std::max(max_hidden, info.layers[l].outputs);
+  }
+  const std::size_t n_layers = info.layers.size();
+
+  std::ostringstream out;
+  write_comment_block(out, info, parameters);
+  out << "#ifndef ROTORLAB_POLICY_H\n#define ROTORLAB_POLICY_H\n\n";
+  if (info.activation == PolicyActivation::tanh) out << "#include <math.h>\n\n";
+
+  out << "#define ROTORLAB_POLICY_OBS_DIM " << info.observation_dim << "\n"
+      << "#define ROTORLAB_POLICY_ACTION_DIM " << info.action_dim << "\n"
+      << "#define ROTORLAB_POLICY_ACTION_HISTORY " << info.action_history << "\n"
+      << "#define ROTORLAB_POLICY_CONTROL_HZ " << info.control_hz << "\n"
+      << "#define ROTORLAB_POLICY_NUM_LAYERS " << n_layers << "\n";
+  for (std::size_t l = 0; l < n_layers; ++l) {
+    out << "#define ROTORLAB_POLICY_LAYER" << l << "_INPUTS " << info.layers[l].inputs << "\n"
+        << "#define ROTORLAB_POLICY_LAYER" << l << "_OUTPUTS " << info.layers[l].outputs << "\n";
+  }
+  out << "#define ROTORLAB_POLICY_MAX_HIDDEN " << max_hidden << " /* widest hidden layer: eval's stack buffers */\n"
+      << "#define ROTORLAB_POLICY_NUM_PARAMETERS " << parameters << "\n"
+      << "#define ROTORLAB_POLICY_FAST_TANH " << (info.activation == PolicyActivation::fast_tanh ? 1 : 0) << "\n"
+      << "#define ROTORLAB_POLICY_SEED " << info.seed << "ULL\n"
+      << "#define ROTORLAB_POLICY_STEPS " << info.steps << "LL\n"
+      << "#define ROTORLAB_POLICY_MODEL_PRESET \"" << info.model_preset << "\"\n\n";
+
+  // C warns about unused static const arrays (-Wunused-const-variable is part of -Wall for C),
+  // and a file that only needs the test pair, or only eval, must still build with -Werror.
+  out << "#if defined(__GNUC__) || defined(__clang__)\n"
+         "#define ROTORLAB_POLICY_MAYBE_UNUSED __attribute__((unused))\n"
+         "#else\n"
+         "#define ROTORLAB_POLICY_MAYBE_UNUSED\n"
+         "#endif\n\n";
+  // A microcontroller task stack can be smaller than eval's two hidden-layer buffers.
+  out << "/* Storage class of eval's hidden-layer buffers (2 x ROTORLAB_POLICY_MAX_HIDDEN floats): on the\n"
+         " * stack by default (reentrant). Define it as static before including this header to move\n"
+         " * them to .bss on a small task stack; eval is then not reentrant. */\n"
+         "#ifndef ROTORLAB_POLICY_BUFFER_STORAGE\n"
+         "#define ROTORLAB_POLICY_BUFFER_STORAGE\n"
+         "#endif\n\n";
+
+  for (std::size_t l = 0; l < n_layers; ++l) {
+    const PolicyHeaderLayer& layer = info.layers[l];
+    const std::string prefix = "rotorlab_policy_layer" + std::to_string(l);
+    const std::string in = "ROTORLAB_POLICY_LAYER" + std::to_string(l) + "_INPUTS";
+    const std::string outs = "ROTORLAB_POLICY_LAYER" + std::to_string(l) + "_OUTPUTS";
+    out << "/* layer " << l << ": " << layer.inputs << " -> " << layer.outputs << " */\n";
+    write_array(out, prefix + "_weight", outs + " * " + in, layer.weight, layer.inputs, "output");
+    write_array(out, prefix + "_bias", outs, layer.bias, layer.outputs, nullptr);
+  }
+  out << "/* test pair: a real observation and the trainer's action for it */\n";
+  write_array(out, "rotorlab_policy_test_obs", "ROTORLAB_POLICY_OBS_DIM", info.test_observation, info.observation_dim,
+              nullptr);
+  write_array(out, "rotorlab_policy_test_action", "ROTORLAB_POLICY_ACTION_DIM", info.test_action, info.action_dim,
+              nullptr);
+
+  out << "static inline float rotorlab_policy_activation(float x)\n{\n";
+  if (info.activation == PolicyActivation::tanh) {
+    out << "  return tanhf(x);\n";
+  } else {
+    out << "  /* fast tanh, exactly as in training; NaN passes through so callers can detect it */\n"
+           "  if (x > 3.0f) {\n    x = 3.0f;\n  } else if (x < -3.0f) {\n    x = -3.0f;\n  }\n"
+           "  return x * (27.0f + x * x) / (27.0f + 9.0f * x * x);\n";
+  }
+  out << "}\n\n";
+
+  out << "/* out[o] = act(bias[o] + sum_i weight[o * inputs + i] * in[i]) */\n"
+         "static inline void rotorlab_policy_dense(const float *weight, const float *bias, int inputs, int outputs,\n"
+         "                                         const float *in, float *out)\n{\n"
+         "  int o;\n"
+         "  int i;\n"
+         "  for (o = 0; o < outputs; ++o) {\n"
+         "    const float *row = weight + o * inputs;\n"
+         "    float acc = bias[o];\n"
+         "    for (i = 0; i < inputs; ++i) {\n"
+         "      acc += row[i] * in[i];\n"
+         "    }\n"
+         "    out[o] = rotorlab_policy_activation(acc);\n"
+         "  }\n"
+         "}\n\n";
+
+  out << "/* obs: ROTORLAB_POLICY_OBS_DIM floats (layout above); action: ROTORLAB_POLICY_ACTION_DIM floats in [-1, 1] */\n"
+         "static inline void rotorlab_policy_eval(const float *obs, float *action)\n{\n";
+  // Two ping-pong buffers on the stack, only as many as the depth needs.
+  if (n_layers >= 2) out << "  ROTORLAB_POLICY_BUFFER_STORAGE float buffer_a[ROTORLAB_POLICY_MAX_HIDDEN];\n";
+  if (n_layers >= 3) out << "  ROTORLAB_POLICY_BUFFER_STORAGE float buffer_b[ROTORLAB_POLICY_MAX_HIDDEN];\n";
+  for (std::size_t l = 0; l < n_layers; ++l) {
+    const std::string src = l == 0 ? "obs" : ((l - 1) % 2 == 0 ? "buffer_a" : "buffer_b");
+    const std::string dst = l + 1 == n_layers ? "action" : (l % 2 == 0 ? "buffer_a" : "buffer_b");
+    out << "  rotorlab_policy_dense(rotorlab_policy_layer" << l << "_weight, rotorlab_policy_layer" << l
+        << "_bias, ROTORLAB_POLICY_LAYER" << l << "_INPUTS,\n"
+        << "                        ROTORLAB_POLICY_LAYER" << l << "_OUTPUTS, " << src << ", " << dst << ");\n";
+  }
+  out << "}\n\n";
+
+  out << "/* 1 when rotorlab_policy_eval reproduces the test pair to within tolerance (NaN fails) */\n"
+         "static inline int rotorlab_policy_self_test(float tolerance)\n{\n"
+         "  float action[ROTORLAB_POLICY_ACTION_DIM];\n"
+         "  int i;\n"
+         "  rotorlab_policy_eval(rotorlab_policy_test_obs, action);\n"
+         "  for (i = 0; i < ROTORLAB_POLICY_ACTION_DIM; ++i) {\n"
+         "    const float difference = action[i] - rotorlab_policy_test_action[i];\n"
+         "    if (!(difference <= tolerance && difference >= -tolerance)) {\n"
+         "      return 0;\n"
+         "    }\n"
+         "  }\n"
+         "  return 1;\n"
+         "}\n\n"
+         "#endif /* ROTORLAB_POLICY_H */\n";
+  return out.str();
+}
+
+void save_policy_header(const PolicyHeaderInfo& info, const std::string& path) {
+  const std::string text = write_policy_header(info);
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file) throw std::runtime_error("save_policy_header: cannot open " + temporary);
+    file << text;
+    file.flush();
+    if (!file) throw std::runtime_error("save_policy_header: cannot write " + temporary);
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error("save_policy_header: cannot rename " + temporary + " to " + path);
+  }
+}
+
+}  // namespace rotorlab

@@ -1,0 +1,38 @@
+#include "core/rl/policy_export.hpp"
+
+#include <cmath>
+
+namespace rotorlab {
+
+PolicyHeaderInfo policy_header_info(const Td3& td3) {
+  PolicyHeaderInfo info;
+  const MdpConfig& mdp = td3.mdp();
+  info.observation_dim = mdp.actor_observation_dim();
+  info.action_dim = MdpConfig::action_dim();
+  info.action_history = mdp.action_history;
+  info.control_hz = static_cast<int>(std::lround(1.0 / td3.model().dt));
+  info.seed = td3.seed();
+  info.steps = td3.step();
+  info.model_preset = td3.model().name;
+  info.activation = td3.config().activation == nn::Activation::tanh ? PolicyActivation::tanh : PolicyActivation::fast_tanh;
+  const nn::Mlp<float>& actor = td3.actor();
+  for (int l = 0; l < actor.layer_count(); ++l) {
+    const auto& layer = actor.layer(l);
+    PolicyHeaderLayer out;
+    out.inputs = static_cast<int>(layer.input_size());
+    out.outputs = static_cast<int>(layer.output_size());
+    out.weight.resize(static_cast<size_t>(out.inputs) * out.outputs);
+    Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out.weight.data(), out.outputs,
+                                                                                      out.inputs) = layer.weight;
+    out.bias.assign(layer.bias.data(), layer.bias.data() + out.outputs);
+    info.layers.push_back(std::move(out));
+  }
+  info.test_observation = td3.observation();
+  info.test_action.resize(4);
+  td3.act(info.test_observation.data(), 1, info.test_action.data());
+  return info;
+}
+
+std::string export_policy_header(const Td3& td3) { return write_policy_header(policy_header_info(td3)); }
+
+}  // namespace rotorlab

@@ -1,0 +1,15 @@
+#pragma once
+// The trained actor as a firmware-ready C header (the contract of policy_header.hpp):
+// weights, the evaluation function, and a test pair from the trainer's current
+// observation and its own forward pass.
+#include <string>
+
+#include "core/policy_header.hpp"
+#include "core/rl/td3.hpp"
+
+namespace rotorlab {
+
+PolicyHeaderInfo policy_header_info(const Td3& td3);
+std::string export_policy_header(const Td3& td3);
+
+}  // namespace rotorlab

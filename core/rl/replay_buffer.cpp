@@ -1,0 +1,104 @@
+#include "core/rl/replay_buffer.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "core/observation.hpp"
+#include "core/reward.hpp"
+
+namespace rotorlab {
+
+ReplayBuffer::ReplayBuffer(const MdpConfig& config, int64_t capacity, int privileged_dim)
+    : config_(config), capacity_(capacity), privileged_dim_(privileged_dim) {
+  if (capacity < 2) throw std::invalid_argument("replay buffer capacity must be at least 2");
+  if (privileged_dim < kStateObservationDim)
+    throw std::invalid_argument("replay buffer needs the 18 noise-free state values");
+  const auto n = static_cast<size_t>(capacity);
+  actor_state_.assign(n * kStateObservationDim, 0.0f);
+  privileged_.assign(n * static_cast<size_t>(privileged_dim), 0.0f);
+  actions_.assign(n * 4, 0.0f);
+  rewards_.assign(n, 0.0f);
+  episode_steps_.assign(n, 0);
+  kinds_.assign(n, static_cast<uint8_t>(RecordKind::terminated));
+}
+
+void ReplayBuffer::append(const float* actor_state, const float* privileged, int episode_step, RecordKind kind) {
+  const size_t i = static_cast<size_t>(head_);
+  if (size_ == capacity_ && kinds_[i] == static_cast<uint8_t>(RecordKind::transition)) --transitions_;
+  std::memcpy(&actor_state_[i * kStateObservationDim], actor_state, kStateObservationDim * sizeof(float));
+  std::memcpy(&privileged_[i * privileged_dim_], privileged, static_cast<size_t>(privileged_dim_) * sizeof(float));
+  episode_steps_[i] = episode_step;
+  kinds_[i] = static_cast<uint8_t>(kind);
+  head_ = next(head_);
+  size_ = std::min(size_ + 1, capacity_);
+}
+
+void ReplayBuffer::add_transition(const float* actor_state, const float* privileged, const float action[4],
+                                  float reward, int episode_step) {
+  const size_t i = static_cast<size_t>(head_);
+  append(actor_state, privileged, episode_step, RecordKind::transition);
+  std::memcpy(&actions_[i * 4], action, 4 * sizeof(float));
+  rewards_[i] = reward;
+  ++transitions_;
+}
+
+void ReplayBuffer::add_final(const float* actor_state, const float* privileged, RecordKind kind,
+                             int episode_step) {
+  const size_t i = static_cast<size_t>(head_);
+  append(actor_state, privileged, episode_step, kind);
+  std::memset(&actions_[i * 4], 0, 4 * sizeof(float));
+  rewards_[i] = 0;
+}
+
+// A transition is usable when its next state has been written and the records its
+// action history reads have not been overwritten since (only after the ring wraps).
+bool ReplayBuffer::complete(int64_t i) const {
+  if (kinds_[i] != static_cast<uint8_t>(RecordKind::transition)) return false;
+  const int64_t n = next(i);
+  if (n == head_) return false;  // the next state is not stored yet
+  if (size_ < capacity_) return true;
+  // Records oldest .. head-1 are valid; the history of i reaches back min(step, N_H).
+  const int64_t reach = std::min<int64_t>(episode_steps_[i], config_.action_history);
+  const int64_t age = (i - head_ + capacity_) % capacity_;  // 0 = oldest
+  return age >= reach;
+}
+
+int64_t ReplayBuffer::sample(Rng& rng) const {
+  if (transitions_ == 0) throw std::logic_error("sampling an empty replay buffer");
+  for (;;) {
+    const auto i = static_cast<int64_t>(rng.uniform() * static_cast<float>(size_));
+    const int64_t index = std::min(i, size_ - 1);
+    if (complete(index)) return index;
+  }
+}
+
+void ReplayBuffer::actor_observation(int64_t i, float* out) const {
+  std::memcpy(out, &actor_state_[static_cast<size_t>(i) * kStateObservationDim], kStateObservationDim * sizeof(float));
+  const int n = config_.action_history;
+  if (n == 0) return;
+  float* history = out + kStateObservationDim;
+  // Slots before the episode's first action hold the normalised initial rotor speed, 0.
+  const int known = std::min(episode_steps_[i], n);
+  std::fill(history, history + 4 * (n - known), 0.0f);
+  int64_t first = i - known;
+  if (first < 0) first += capacity_;
+  if (first + known <= capacity_) {
+    std::memcpy(history + 4 * (n - known), &actions_[static_cast<size_t>(first) * 4],
+                static_cast<size_t>(known) * 4 * sizeof(float));
+  } else {  // the window wraps around the ring's end
+    const int64_t tail = capacity_ - first;
+    std::memcpy(history + 4 * (n - known), &actions_[static_cast<size_t>(first) * 4],
+                static_cast<size_t>(tail) * 4 * sizeof(float));
+    std::memcpy(history + 4 * (n - known + tail), actions_.data(),
+                static_cast<size_t>(known - tail) * 4 * sizeof(float));
+  }
+}
+
+void ReplayBuffer::recalculate_rewards(const RewardWeights& weights) {
+  for (int64_t i = 0; i < size_; ++i)
+    if (kinds_[i] == static_cast<uint8_t>(RecordKind::transition))
+      rewards_[i] = reward_from_observation(weights, config_, privileged(i), action(i));
+}
+
+}  // namespace rotorlab

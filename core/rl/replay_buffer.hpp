@@ -1,0 +1,91 @@
+#pragma once
+// Replay buffer that stores states, not transitions, and rebuilds the rest.
+//
+// Each record is one visited state of an episode: the actor's 18 noisy state values,
+// the privileged (noise-free) critic values, and the action taken there with its reward.
+// A transition is a record followed by the next record of the same episode; an episode's
+// final state is a record without action, marked terminated or truncated. The action
+// history of the actor observation is rebuilt from the actions of the preceding records,
+// so a 146-wide observation costs 18 stored floats and nothing is stored twice: about
+// 210 bytes per step, a tenth of storing (s, s') observations.
+//
+// Records live in a ring of fixed capacity, allocated once; sampling is uniform with
+// replacement over stored transitions. Reward recalculation rewrites every stored reward
+// from the stored privileged state and action (reference §2, curriculum).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/mdp_config.hpp"
+#include "core/random.hpp"
+
+namespace rotorlab {
+
+enum class RecordKind : uint8_t { transition = 0, terminated = 1, truncated = 2 };
+
+class ReplayBuffer {
+ public:
+  // `capacity` records; `privileged_dim` values per record for the critic (at least the
+  // 18 noise-free state values the reward is computed from).
+  ReplayBuffer(const MdpConfig& config, int64_t capacity, int privileged_dim);
+
+  // Appends the state at `episode_step` of the current episode with the action taken there
+  // and its reward.
+  void add_transition(const float* actor_state, const float* privileged, const float action[4], float reward,
+                      int episode_step);
+  // Appends an episode's last state (no action follows).
+  void add_final(const float* actor_state, const float* privileged, RecordKind kind, int episode_step);
+
+  int64_t capacity() const { return capacity_; }
+  int64_t size() const { return size_; }            // records held
+  int64_t transitions() const { return transitions_; }  // of which followed by a next state
+  int64_t head() const { return head_; }
+
+  // A record index drawn uniformly among the transitions whose rebuilt observations are
+  // complete (their history and next state have not been overwritten).
+  int64_t sample(Rng& rng) const;
+
+  // Actor observation of record i (dim = config.actor_observation_dim()), rebuilt.
+  void actor_observation(int64_t i, float* out) const;
+  const float* privileged(int64_t i) const { return &privileged_[static_cast<size_t>(i) * privileged_dim_]; }
+  const float* action(int64_t i) const { return &actions_[static_cast<size_t>(i) * 4]; }
+  float reward(int64_t i) const { return rewards_[i]; }
+  RecordKind kind(int64_t i) const { return static_cast<RecordKind>(kinds_[i]); }
+  int64_t next(int64_t i) const { return i + 1 == capacity_ ? 0 : i + 1; }
+
+  // Rewrites every stored reward with new weights.
+  void recalculate_rewards(const RewardWeights& weights);
+
+  // Raw storage for checkpoints.
+  template <class F>
+  void for_each_array(F&& f) {
+    f(actor_state_.data(), actor_state_.size() * sizeof(float));
+    f(privileged_.data(), privileged_.size() * sizeof(float));
+    f(actions_.data(), actions_.size() * sizeof(float));
+    f(rewards_.data(), rewards_.size() * sizeof(float));
+    f(episode_steps_.data(), episode_steps_.size() * sizeof(int32_t));
+    f(kinds_.data(), kinds_.size());
+    f(&head_, sizeof head_);
+    f(&size_, sizeof size_);
+    f(&transitions_, sizeof transitions_);
+  }
+
+ private:
+  void append(const float* actor_state, const float* privileged, int episode_step, RecordKind kind);
+  bool complete(int64_t i) const;
+
+  MdpConfig config_;
+  int64_t capacity_;
+  int privileged_dim_;
+  std::vector<float> actor_state_;  // [capacity][18]
+  std::vector<float> privileged_;   // [capacity][privileged_dim]
+  std::vector<float> actions_;      // [capacity][4]
+  std::vector<float> rewards_;
+  std::vector<int32_t> episode_steps_;
+  std::vector<uint8_t> kinds_;
+  int64_t head_ = 0;  // next record written
+  int64_t size_ = 0;
+  int64_t transitions_ = 0;
+};
+
+}  // namespace rotorlab

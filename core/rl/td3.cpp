@@ -1,0 +1,282 @@
+#include "core/rl/td3.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "core/observation.hpp"
+
+namespace rotorlab {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Privileged critic values stored per record: the 18 noise-free state values and the
+// asymmetric tail (disturbance, rotor speeds), whatever the critic's configuration, so
+// rewards can be recomputed from the true state.
+int privileged_dim(const MdpConfig& c) {
+  MdpConfig asymmetric = c;
+  asymmetric.asymmetric_critic = true;
+  return asymmetric.critic_observation_dim();
+}
+
+nn::Mlp<float> make_network(int inputs, int hidden, int outputs, nn::Activation activation,
+                            nn::Activation output, Rng& rng) {
+  nn::Mlp<float> net({inputs, hidden, hidden, outputs}, activation, output);
+  auto uniform = [&rng] { return rng.uniform(); };
+  net.init(uniform);
+  return net;
+}
+
+}  // namespace
+
+// One critic's update: its own batch, its own random stream and buffers, so the two
+// critics can update at the same time on two threads and still be deterministic.
+struct Td3::CriticWorker {
+  Td3* td3;
+  int index;
+  Rng rng;
+  nn::MlpWorkspace<float> actor_target_ws, target_ws, critic_ws;
+  Eigen::MatrixXf input, next_actor, next_input, d_q;
+  Eigen::VectorXf reward, bootstrap, target, q_min;
+  nn::MlpGradient<float> gradient;
+  std::vector<float> scratch;
+
+  CriticWorker(Td3* t, int i, uint64_t seed)
+      : td3(t), index(i), rng(seed, 10 + static_cast<uint64_t>(i)) {
+    const int b = t->config_.batch_size;
+    const int actor_dim = t->mdp_.actor_observation_dim();
+    actor_target_ws = nn::MlpWorkspace<float>(t->actor_target_, b);
+    target_ws = nn::MlpWorkspace<float>(t->critic_targets_[0], b);
+    critic_ws = nn::MlpWorkspace<float>(t->critics_[i], b);
+    input.resize(t->critic_input_dim_, b);
+    next_actor.resize(actor_dim, b);
+    next_input.resize(t->critic_input_dim_, b);
+    d_q.resize(1, b);
+    reward.resize(b);
+    bootstrap.resize(b);
+    target.resize(b);
+    q_min.resize(b);
+    gradient = nn::MlpGradient<float>(t->critics_[i]);
+    scratch.resize(static_cast<size_t>(actor_dim));
+  }
+
+  // The critic's view of record j: privileged values, or the actor's observation.
+  void critic_observation(int64_t j, float* out) {
+    const ReplayBuffer& buffer = td3->buffer_;
+    const int dim = td3->mdp_.critic_observation_dim();
+    if (td3->mdp_.asymmetric_critic)
+      std::memcpy(out, buffer.privileged(j), static_cast<size_t>(dim) * sizeof(float));
+    else
+      buffer.actor_observation(j, out);
+  }
+
+  static void run(void* self) { static_cast<CriticWorker*>(self)->update(); }
+
+  void update() {
+    const Td3Config& c = td3->config_;
+    const ReplayBuffer& buffer = td3->buffer_;
+    const int b = c.batch_size;
+    const int obs_dim = td3->mdp_.critic_observation_dim();
+    // Batch: (s, a) for the critic, s' for the target policy and target critics.
+    for (int k = 0; k < b; ++k) {
+      const int64_t j = buffer.sample(rng);
+      const int64_t next = buffer.next(j);
+      critic_observation(j, input.col(k).data());
+      std::memcpy(input.col(k).data() + obs_dim, buffer.action(j), 4 * sizeof(float));
+      buffer.actor_observation(next, next_actor.col(k).data());
+      critic_observation(next, next_input.col(k).data());
+      reward[k] = buffer.reward(j);
+      bootstrap[k] = buffer.kind(next) == RecordKind::terminated ? 0.0f : c.gamma;
+    }
+    // Target policy smoothing: a' = clamp(pi'(s') + clip(noise), -1, 1).
+    const auto next_action = td3->actor_target_.forward(next_actor, actor_target_ws);
+    for (int k = 0; k < b; ++k)
+      for (int i = 0; i < 4; ++i) {
+        const float noise = std::clamp(c.target_noise * rng.normal(), -c.target_noise_clip, c.target_noise_clip);
+        next_input(obs_dim + i, k) = std::clamp(next_action(i, k) + noise, -1.0f, 1.0f);
+      }
+    // y = r + gamma (1 - terminated) min(Q1', Q2')(s', a')
+    q_min = td3->critic_targets_[0].forward(next_input, target_ws).row(0).transpose();
+    q_min = q_min.cwiseMin(td3->critic_targets_[1].forward(next_input, target_ws).row(0).transpose());
+    target = reward + bootstrap.cwiseProduct(q_min);
+    // Mean squared error: dL/dQ = 2 (Q - y) / B.
+    nn::Mlp<float>& critic = td3->critics_[index];
+    const auto q = critic.forward(input, critic_ws);
+    d_q.row(0) = (q.row(0) - target.transpose()) * (2.0f / static_cast<float>(b));
+    critic.backward(input, critic_ws, d_q, gradient);
+    td3->critic_optimizers_[index].step(critic, gradient);
+  }
+};
+
+Td3::Td3(const QuadrotorModel& model, const MdpConfig& mdp, const Td3Config& config, uint64_t seed)
+    : mdp_(mdp),
+      config_(config),
+      seed_(seed),
+      critic_input_dim_(mdp.critic_observation_dim() + MdpConfig::action_dim()),
+      env_(model, mdp),
+      curriculum_(mdp),
+      // Room for every transition plus one final state per episode (episodes of at least
+      // four steps on average); beyond that the ring overwrites the oldest records.
+      buffer_(mdp, config.total_steps + config.total_steps / 4 + 2, privileged_dim(mdp)),
+      env_rng_(seed, 0),
+      exploration_rng_(seed, 1),
+      actor_batch_rng_(seed, 2),
+      worker_(config.parallel_critics),
+      exploration_sigma_(config.exploration_noise) {
+  Rng init_rng(seed, 3);
+  const int h = config.hidden_units;
+  actor_ = make_network(mdp.actor_observation_dim(), h, 4, config.activation, config.activation, init_rng);
+  for (int i = 0; i < 2; ++i)
+    critics_[i] = make_network(critic_input_dim_, h, 1, config.activation, nn::Activation::identity, init_rng);
+  actor_target_ = actor_;
+  critic_targets_[0] = critics_[0];
+  critic_targets_[1] = critics_[1];
+  actor_optimizer_ = nn::Adam<float>(actor_, config.actor_optimizer);
+  for (int i = 0; i < 2; ++i) critic_optimizers_[i] = nn::Adam<float>(critics_[i], config.critic_optimizer);
+  for (int i = 0; i < 2; ++i) critic_workers_[i] = std::make_unique<CriticWorker>(this, i, seed);
+
+  const int b = config.batch_size;
+  act_workspace_ = nn::MlpWorkspace<float>(actor_, std::max(b, 256));
+  actor_workspace_ = nn::MlpWorkspace<float>(actor_, b);
+  actor_critic_workspace_ = nn::MlpWorkspace<float>(critics_[0], b);
+  actor_batch_.resize(mdp.actor_observation_dim(), b);
+  actor_critic_batch_.resize(critic_input_dim_, b);
+  d_q_ = Eigen::MatrixXf::Constant(1, b, -1.0f / static_cast<float>(b));  // actor loss -mean Q1
+  d_action_.resize(4, b);
+  actor_gradient_ = nn::MlpGradient<float>(actor_);
+  observation_.resize(static_cast<size_t>(mdp.actor_observation_dim()));
+  privileged_.resize(static_cast<size_t>(privileged_dim(mdp)));
+}
+
+Td3::~Td3() = default;
+
+void Td3::observe() {
+  // The actor's noisy observation, and the privileged values of the same instant.
+  env_.observe(observation_.data(), nullptr, env_rng_);
+  write_state_observation(env_.state(), privileged_.data(), 1);
+  write_privileged_tail(env_.state(), env_.disturbance(), mdp_, static_cast<float>(env_.model().rpm_min),
+                        static_cast<float>(env_.model().rpm_max), privileged_.data() + kStateObservationDim, 1);
+}
+
+void Td3::reset_episode() {
+  env_.reset(env_rng_);
+  observe();
+  episode_over_ = false;
+}
+
+void Td3::act(const float* observations, int n, float* actions) const {
+  const Eigen::Map<const Eigen::MatrixXf> input(observations, mdp_.actor_observation_dim(), n);
+  Eigen::Map<Eigen::MatrixXf>(actions, 4, n) = actor_.forward(input, act_workspace_);
+}
+
+int64_t Td3::run(int64_t n) {
+  const int64_t end = std::min(step_ + n, config_.total_steps);
+  const int64_t start = step_;
+  while (step_ < end) {
+    auto t0 = Clock::now();
+    if (episode_over_) reset_episode();
+    const int episode_step = env_.steps();
+
+    // Explore: a = clamp(pi(s) + N(0, sigma), -1, 1).
+    float action[4];
+    act(observation_.data(), 1, action);
+    for (float& a : action) a = std::clamp(a + exploration_sigma_ * exploration_rng_.normal(), -1.0f, 1.0f);
+    auto t1 = Clock::now();
+    timing_.action_inference += std::chrono::duration<double>(t1 - t0).count();
+
+    const StepResult r = env_.step(action, curriculum_.weights());
+    buffer_.add_transition(observation_.data(), privileged_.data(), action, r.reward, episode_step);
+    observe();
+    if (r.terminated || r.truncated) {
+      buffer_.add_final(observation_.data(), privileged_.data(),
+                        r.terminated ? RecordKind::terminated : RecordKind::truncated, env_.steps());
+      episode_over_ = true;
+    }
+    ++step_;
+    timing_.simulation += since(t1);
+
+    // Curriculum at 100k, 200k, ...: harsher weights, and the stored rewards follow.
+    if (curriculum_.due(step_)) {
+      auto t = Clock::now();
+      curriculum_.advance();
+      if (mdp_.reward_recalculation) buffer_.recalculate_rewards(curriculum_.weights());
+      timing_.bookkeeping += since(t);
+    }
+    if (mdp_.exploration_noise_decay && step_ >= config_.exploration_decay_start &&
+        (step_ - config_.exploration_decay_start) % config_.exploration_decay_interval == 0)
+      exploration_sigma_ *= config_.exploration_decay;
+
+    if (step_ >= config_.critic_warmup && step_ % config_.critic_interval == 0) update_critics();
+    if (step_ >= config_.actor_warmup && step_ % config_.actor_interval == 0) update_actor();
+  }
+  return step_ - start;
+}
+
+void Td3::update_critics() {
+  auto t = Clock::now();
+  worker_.start(&CriticWorker::run, critic_workers_[1].get());
+  critic_workers_[0]->update();
+  worker_.wait();
+  for (int i = 0; i < 2; ++i) nn::polyak_update(critic_targets_[i], critics_[i], config_.polyak);
+  timing_.critic_updates += since(t);
+}
+
+void Td3::update_actor() {
+  auto t = Clock::now();
+  const int b = config_.batch_size;
+  const int obs_dim = mdp_.critic_observation_dim();
+  for (int k = 0; k < b; ++k) {
+    const int64_t j = buffer_.sample(actor_batch_rng_);
+    buffer_.actor_observation(j, actor_batch_.col(k).data());
+    if (mdp_.asymmetric_critic)
+      std::memcpy(actor_critic_batch_.col(k).data(), buffer_.privileged(j), static_cast<size_t>(obs_dim) * sizeof(float));
+    else
+      std::memcpy(actor_critic_batch_.col(k).data(), actor_batch_.col(k).data(), static_cast<size_t>(obs_dim) * sizeof(float));
+  }
+  // Loss -mean Q1(s_priv, pi(s)): back through the critic to its action inputs, then
+  // through the actor.
+  actor_critic_batch_.bottomRows(4) = actor_.forward(actor_batch_, actor_workspace_);
+  critics_[0].forward(actor_critic_batch_, actor_critic_workspace_);
+  critics_[0].backward_input(actor_critic_workspace_, d_q_, d_action_, obs_dim);
+  actor_.backward(actor_batch_, actor_workspace_, d_action_, actor_gradient_);
+  actor_optimizer_.step(actor_, actor_gradient_);
+  nn::polyak_update(actor_target_, actor_, config_.polyak);
+  timing_.actor_updates += since(t);
+}
+
+void Td3::for_each_state(const std::function<void(void*, size_t)>& visit) {
+  const auto tensors = [&](auto& net) {
+    net.for_each_parameter([&](auto values, nn::ParameterKind) { visit(values.data(), values.size() * sizeof(float)); });
+  };
+  const auto optimizer = [&](nn::Adam<float>& adam) {
+    adam.state().for_each_tensor([&](auto values, nn::ParameterKind) { visit(values.data(), values.size() * sizeof(float)); });
+    visit(&adam.state().step, sizeof adam.state().step);
+  };
+  tensors(actor_);
+  tensors(actor_target_);
+  for (int i = 0; i < 2; ++i) {
+    tensors(critics_[i]);
+    tensors(critic_targets_[i]);
+    optimizer(critic_optimizers_[i]);
+    visit(&critic_workers_[i]->rng, sizeof(Rng));
+  }
+  optimizer(actor_optimizer_);
+  visit(&env_rng_, sizeof(Rng));
+  visit(&exploration_rng_, sizeof(Rng));
+  visit(&actor_batch_rng_, sizeof(Rng));
+  env_.for_each_state(visit);
+  visit(observation_.data(), observation_.size() * sizeof(float));
+  visit(privileged_.data(), privileged_.size() * sizeof(float));
+  visit(&episode_over_, sizeof episode_over_);
+  visit(&step_, sizeof step_);
+  visit(&exploration_sigma_, sizeof exploration_sigma_);
+  RewardWeights weights = curriculum_.weights();
+  visit(&weights, sizeof weights);
+  curriculum_.set_weights(weights);
+  buffer_.for_each_array(visit);
+}
+
+}  // namespace rotorlab

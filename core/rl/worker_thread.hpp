@@ -1,0 +1,35 @@
+#pragma once
+// One persistent helper thread for fork-join work inside the training loop: start(f)
+// hands it a task, wait() joins. Starting a thread per update would cost more than the
+// update. With `enabled` false (single-threaded builds, or one core) tasks run inline.
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+namespace rotorlab {
+
+class WorkerThread {
+ public:
+  explicit WorkerThread(bool enabled);
+  ~WorkerThread();
+  WorkerThread(const WorkerThread&) = delete;
+  WorkerThread& operator=(const WorkerThread&) = delete;
+
+  bool enabled() const { return enabled_; }
+  // Runs task(context) on the helper thread (or right here when disabled).
+  void start(void (*task)(void*), void* context);
+  void wait();
+
+ private:
+  void loop();
+
+  bool enabled_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  void (*task_)(void*) = nullptr;
+  void* context_ = nullptr;
+  bool busy_ = false, quit_ = false;
+  std::thread thread_;
+};
+
+}  // namespace rotorlab

@@ -1,0 +1,242 @@
+#include "core/training_config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include "core/quadrotor_model_json.hpp"
+
+namespace rotorlab {
+namespace {
+
+using nlohmann::json;
+
+// One list of (name, member) per struct serves writing and reading.
+template <class V>
+void visit(RewardWeights& w, V&& v) {
+  v("position", w.position);
+  v("orientation", w.orientation);
+  v("linear_velocity", w.linear_velocity);
+  v("angular_velocity", w.angular_velocity);
+  v("action", w.action);
+}
+
+template <class V>
+void visit(CurriculumConfig& c, V&& v) {
+  v("initial", c.initial);
+  v("target", c.target);
+  v("factor", c.factor);
+  v("interval", c.interval);
+}
+
+template <class V>
+void visit(MdpConfig& c, V&& v) {
+  v("observation_noise", c.observation_noise);
+  v("disturbances", c.disturbances);
+  v("asymmetric_critic", c.asymmetric_critic);
+  v("action_history", c.action_history);
+  v("curriculum", c.curriculum);
+  v("rotor_delay", c.rotor_delay);
+  v("reward_recalculation", c.reward_recalculation);
+  v("exploration_noise_decay", c.exploration_noise_decay);
+  v("guidance", c.guidance);
+  v("initial_position", c.initial_position);
+  v("initial_max_angle", c.initial_max_angle);
+  v("initial_linear_velocity", c.initial_linear_velocity);
+  v("initial_angular_velocity", c.initial_angular_velocity);
+  v("noise_position", c.noise_position);
+  v("noise_orientation", c.noise_orientation);
+  v("noise_linear_velocity", c.noise_linear_velocity);
+  v("noise_angular_velocity", c.noise_angular_velocity);
+  v("disturbance_distribution", c.disturbance_distribution);
+  v("disturbance_force", c.disturbance_force);
+  v("disturbance_torque", c.disturbance_torque);
+  v("position_limit", c.position_limit);
+  v("linear_velocity_limit", c.linear_velocity_limit);
+  v("angular_velocity_limit", c.angular_velocity_limit);
+  v("episode_steps", c.episode_steps);
+  v("reward_scale", c.reward_scale);
+  v("reward_constant", c.reward_constant);
+  v("action_baseline", c.action_baseline);
+  v("reward_weights", c.reward_weights);
+}
+
+template <class V>
+void visit(nn::AdamConfig& c, V&& v) {
+  v("learning_rate", c.learning_rate);
+  v("beta1", c.beta1);
+  v("beta2", c.beta2);
+  v("epsilon", c.epsilon);
+  v("weight_decay", c.weight_decay);
+}
+
+template <class V>
+void visit(Td3Config& c, V&& v) {
+  v("hidden_units", c.hidden_units);
+  v("activation", c.activation);
+  v("actor_optimizer", c.actor_optimizer);
+  v("critic_optimizer", c.critic_optimizer);
+  v("batch_size", c.batch_size);
+  v("gamma", c.gamma);
+  v("polyak", c.polyak);
+  v("critic_interval", c.critic_interval);
+  v("actor_interval", c.actor_interval);
+  v("target_noise", c.target_noise);
+  v("target_noise_clip", c.target_noise_clip);
+  v("exploration_noise", c.exploration_noise);
+  v("exploration_decay", c.exploration_decay);
+  v("exploration_decay_start", c.exploration_decay_start);
+  v("exploration_decay_interval", c.exploration_decay_interval);
+  v("critic_warmup", c.critic_warmup);
+  v("actor_warmup", c.actor_warmup);
+  v("total_steps", c.total_steps);
+  v("parallel_critics", c.parallel_critics);
+}
+
+// The structs that have a field list above (and become nested JSON objects).
+template <class T>
+struct is_struct
+    : std::bool_constant<std::is_same_v<T, RewardWeights> || std::is_same_v<T, CurriculumConfig> ||
+                         std::is_same_v<T, MdpConfig> || std::is_same_v<T, nn::AdamConfig> ||
+                         std::is_same_v<T, Td3Config>> {};
+
+const char* name_of(DisturbanceDistribution d) { return d == DisturbanceDistribution::normal ? "normal" : "uniform"; }
+const char* name_of(nn::Activation a) {
+  return a == nn::Activation::fast_tanh ? "fast_tanh" : a == nn::Activation::tanh ? "tanh" : "identity";
+}
+
+struct Writer {
+  json& out;
+  template <class T>
+  void operator()(const char* name, T& value) {
+    if constexpr (is_struct<T>::value) {
+      json nested = json::object();
+      visit(value, Writer{nested});
+      out[name] = nested;
+    } else if constexpr (std::is_enum_v<T>) {
+      out[name] = name_of(value);
+    } else {
+      out[name] = value;
+    }
+  }
+};
+
+[[noreturn]] void fail(const std::string& field, const std::string& what) {
+  throw ConfigError("config field \"" + field + "\": " + what);
+}
+
+struct Reader {
+  const json& in;
+  std::string where;
+
+  static void check_known(const json& in, const std::string& where, const std::set<std::string>& known) {
+    if (!in.is_object()) fail(where, "must be an object, got " + in.dump());
+    for (const auto& [key, value] : in.items())
+      if (!known.count(key)) fail(where.empty() ? key : where + "." + key, "unknown field");
+  }
+
+  template <class S>
+  static void read(const json& in, const std::string& where, S& s) {
+    std::set<std::string> known;
+    visit(s, [&](const char* name, auto&) { known.insert(name); });
+    check_known(in, where, known);
+    visit(s, Reader{in, where});
+  }
+
+  template <class T>
+  void operator()(const char* name, T& value) {
+    if (!in.contains(name)) return;
+    const json& v = in.at(name);
+    const std::string field = where.empty() ? name : where + "." + name;
+    if constexpr (is_struct<T>::value) {
+      read(v, field, value);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (!v.is_boolean()) fail(field, "must be true or false, got " + v.dump());
+      value = v.get<bool>();
+    } else if constexpr (std::is_same_v<T, DisturbanceDistribution>) {
+      if (v == "normal") value = DisturbanceDistribution::normal;
+      else if (v == "uniform") value = DisturbanceDistribution::uniform;
+      else fail(field, "must be \"normal\" or \"uniform\", got " + v.dump());
+    } else if constexpr (std::is_same_v<T, nn::Activation>) {
+      if (v == "fast_tanh") value = nn::Activation::fast_tanh;
+      else if (v == "tanh") value = nn::Activation::tanh;
+      else fail(field, "must be \"fast_tanh\" or \"tanh\", got " + v.dump());
+    } else if constexpr (std::is_integral_v<T>) {
+      if (!v.is_number_integer()) fail(field, "must be an integer, got " + v.dump());
+      value = v.get<T>();
+    } else {
+      if (!v.is_number()) fail(field, "must be a number, got " + v.dump());
+      const double x = v.get<double>();
+      if (!std::isfinite(x)) fail(field, "must be finite, got " + v.dump());
+      value = static_cast<T>(x);
+    }
+  }
+};
+
+}  // namespace
+
+json training_config_to_json(const TrainingConfig& config) {
+  TrainingConfig c = config;
+  json mdp = json::object(), td3 = json::object();
+  visit(c.mdp, Writer{mdp});
+  visit(c.td3, Writer{td3});
+  return {{"seed", c.seed}, {"model", model_to_json(c.model)}, {"mdp", mdp}, {"td3", td3}};
+}
+
+TrainingConfig training_config_from_json(const json& j) {
+  TrainingConfig c;
+  Reader::check_known(j, "", {"seed", "model", "mdp", "td3"});
+  if (j.contains("seed")) {
+    if (!j["seed"].is_number_unsigned()) fail("seed", "must be a non-negative integer, got " + j["seed"].dump());
+    c.seed = j["seed"].get<uint64_t>();
+  }
+  if (j.contains("model")) {
+    try {
+      c.model = model_from_json(j["model"]);
+    } catch (const ModelError& e) {
+      throw ConfigError(e.what());
+    }
+  }
+  if (j.contains("mdp")) Reader::read(j["mdp"], "mdp", c.mdp);
+  if (j.contains("td3")) Reader::read(j["td3"], "td3", c.td3);
+  validate(c);
+  return c;
+}
+
+void validate(const TrainingConfig& c) {
+  const auto positive = [](const char* field, double x) {
+    if (!(x > 0)) fail(field, "must be positive, got " + std::to_string(x));
+  };
+  const auto unit_interval = [](const char* field, double x) {
+    if (!(x >= 0 && x <= 1)) fail(field, "must be in [0, 1], got " + std::to_string(x));
+  };
+  if (c.mdp.action_history < 0 || c.mdp.action_history > 1000)
+    fail("mdp.action_history", "must be in [0, 1000], got " + std::to_string(c.mdp.action_history));
+  positive("mdp.episode_steps", c.mdp.episode_steps);
+  positive("mdp.position_limit", c.mdp.position_limit);
+  positive("mdp.reward_weights.interval", static_cast<double>(c.mdp.reward_weights.interval));
+  unit_interval("mdp.guidance", c.mdp.guidance);
+  positive("td3.hidden_units", c.td3.hidden_units);
+  positive("td3.batch_size", c.td3.batch_size);
+  positive("td3.critic_interval", c.td3.critic_interval);
+  positive("td3.actor_interval", c.td3.actor_interval);
+  positive("td3.total_steps", static_cast<double>(c.td3.total_steps));
+  positive("td3.exploration_decay_interval", static_cast<double>(c.td3.exploration_decay_interval));
+  positive("td3.actor_optimizer.learning_rate", c.td3.actor_optimizer.learning_rate);
+  positive("td3.critic_optimizer.learning_rate", c.td3.critic_optimizer.learning_rate);
+  unit_interval("td3.gamma", c.td3.gamma);
+  unit_interval("td3.polyak", c.td3.polyak);
+  if (c.td3.critic_warmup < 0 || c.td3.actor_warmup < 0) fail("td3.critic_warmup", "warm-ups must not be negative");
+}
+
+TrainingConfig load_training_config_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot open config file " + path);
+  try {
+    return training_config_from_json(json::parse(in));
+  } catch (const json::exception& e) {
+    throw ConfigError("config file " + path + " is not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace rotorlab

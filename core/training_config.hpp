@@ -1,0 +1,38 @@
+#pragma once
+// Everything that defines a training run, as plain data: the airframe, the MDP (with the
+// ablation switches), the TD3 hyperparameters and the seed. Loaded from JSON for
+// `rotorlab train --config` and the browser's settings; stored in every checkpoint.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "core/mdp_config.hpp"
+#include "core/quadrotor_model.hpp"
+#include "core/rl/td3.hpp"
+
+namespace rotorlab {
+
+struct TrainingConfig {
+  QuadrotorModel model = crazyflie_model();
+  MdpConfig mdp;
+  Td3Config td3;
+  uint64_t seed = 1;
+};
+
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Every field is written. Reading starts from the defaults and overrides what the JSON
+// names: {"seed": 3, "mdp": {"action_history": 0}, "td3": {"total_steps": 100000}};
+// "model" must be a complete model (see quadrotor_model_json.hpp). Unknown fields, wrong
+// types and invalid values throw ConfigError naming the field.
+nlohmann::json training_config_to_json(const TrainingConfig& config);
+TrainingConfig training_config_from_json(const nlohmann::json& json);
+TrainingConfig load_training_config_file(const std::string& path);
+
+// Throws ConfigError if the values cannot make a run (e.g. a zero batch size).
+void validate(const TrainingConfig& config);
+
+}  // namespace rotorlab

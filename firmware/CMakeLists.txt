@@ -1,0 +1,181 @@
+# firmware/: the Crazyflie out-of-tree controller. The firmware itself is built by the
+# crazyflie-firmware tree (Makefile, Kbuild, app-config here; see README.md). This file builds
+# what can be checked without it:
+#   rotorlab_firmware_portable     the portable controller (C99), linked into rotorlab_tests
+#   rotorlab_firmware_test_policy  + the policy binding over a generated test header
+#   rotorlab_firmware_glue_check   the firmware glue against declarations of the firmware API
+#   the Cortex-M4F cross-compile and the QEMU run (tests firmware_qemu_matches_host,
+#   firmware_arm_size), when arm-none-eabi-gcc and qemu-system-arm are installed
+#   (Debian: gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm).
+
+set(ROTORLAB_FIRMWARE_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set(ROTORLAB_FIRMWARE_PORTABLE_SOURCES
+  ${ROTORLAB_FIRMWARE_SRC}/rotorlab_controller.c
+  ${ROTORLAB_FIRMWARE_SRC}/rotorlab_figure_eight.c
+  ${ROTORLAB_FIRMWARE_SRC}/rotorlab_history.c
+  ${ROTORLAB_FIRMWARE_SRC}/rotorlab_motor_map.c
+  ${ROTORLAB_FIRMWARE_SRC}/rotorlab_observation.c)
+file(GLOB ROTORLAB_FIRMWARE_HEADERS CONFIGURE_DEPENDS ${ROTORLAB_FIRMWARE_SRC}/*.h)
+# The firmware builds with -Wdouble-promotion; the rest keeps the code clean for stricter users.
+set(ROTORLAB_FIRMWARE_C_WARNINGS -Wall -Wextra -Werror -Wdouble-promotion -Wshadow -pedantic)
+
+add_library(rotorlab_firmware_portable STATIC ${ROTORLAB_FIRMWARE_PORTABLE_SOURCES})
+set_target_properties(rotorlab_firmware_portable PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(rotorlab_firmware_portable PUBLIC ${ROTORLAB_FIRMWARE_SRC})
+target_compile_options(rotorlab_firmware_portable PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
+target_link_libraries(rotorlab_firmware_portable PUBLIC m)
+
+# --- test policy and recorded data --------------------------------------------------------
+# The header writer is compiled in directly rather than through rotorlab_core, so the firmware
+# checks build even while the rest of the core is being worked on.
+set(ROTORLAB_FIRMWARE_REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_executable(rotorlab_firmware_make_test_data tools/make_test_data.cpp ${ROTORLAB_FIRMWARE_REPO_ROOT}/core/policy_header.cpp)
+target_include_directories(rotorlab_firmware_make_test_data PRIVATE ${ROTORLAB_FIRMWARE_REPO_ROOT})
+target_link_libraries(rotorlab_firmware_make_test_data PRIVATE rotorlab_firmware_portable)
+
+set(ROTORLAB_FIRMWARE_TEST_POLICY "" CACHE FILEPATH
+  "Policy header (e.g. DIR/policy.h from rotorlab train) for the firmware cross-check; empty: a random network")
+set(ROTORLAB_FIRMWARE_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_policy)
+set(ROTORLAB_FIRMWARE_TEST_HEADER ${ROTORLAB_FIRMWARE_TEST_DIR}/rotorlab_policy.h)
+set(ROTORLAB_FIRMWARE_TEST_DATA ${ROTORLAB_FIRMWARE_TEST_DIR}/rotorlab_test_data.h)
+set(rotorlab_policy_arguments)
+if(ROTORLAB_FIRMWARE_TEST_POLICY)
+  set(rotorlab_policy_arguments --policy ${ROTORLAB_FIRMWARE_TEST_POLICY})
+endif()
+add_custom_command(
+  OUTPUT ${ROTORLAB_FIRMWARE_TEST_HEADER} ${ROTORLAB_FIRMWARE_TEST_DATA}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ROTORLAB_FIRMWARE_TEST_DIR}
+  COMMAND rotorlab_firmware_make_test_data --header ${ROTORLAB_FIRMWARE_TEST_HEADER}
+          --data ${ROTORLAB_FIRMWARE_TEST_DATA} ${rotorlab_policy_arguments}
+  DEPENDS rotorlab_firmware_make_test_data ${ROTORLAB_FIRMWARE_TEST_POLICY}
+  COMMENT "Writing the firmware test policy header and recorded data"
+  VERBATIM)
+
+add_library(rotorlab_firmware_test_policy STATIC ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c
+  ${ROTORLAB_FIRMWARE_TEST_HEADER})
+set_target_properties(rotorlab_firmware_test_policy PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(rotorlab_firmware_test_policy PUBLIC ${ROTORLAB_FIRMWARE_TEST_DIR})
+target_compile_options(rotorlab_firmware_test_policy PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
+target_link_libraries(rotorlab_firmware_test_policy PUBLIC rotorlab_firmware_portable)
+
+# The host tests (tests/firmware_*_test.cpp) run the portable code and the compiled policy.
+if(TARGET rotorlab_tests)
+  target_link_libraries(rotorlab_tests PRIVATE rotorlab_firmware_test_policy)
+endif()
+
+# --- the firmware glue, compiled against declarations of the firmware API it uses ----------
+# Not the firmware's headers (there is no checkout here) but a statement of the API facts the
+# glue relies on; param.h/log.h there check each variable's exact type against its declared
+# PARAM_/LOG_ type, the mistake the real macros cannot catch at compile time.
+add_library(rotorlab_firmware_glue_check OBJECT ${ROTORLAB_FIRMWARE_SRC}/controller_rotorlab.c
+  ${ROTORLAB_FIRMWARE_TEST_HEADER})
+set_target_properties(rotorlab_firmware_glue_check PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS ON)
+target_include_directories(rotorlab_firmware_glue_check PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/test/firmware_api ${ROTORLAB_FIRMWARE_SRC} ${ROTORLAB_FIRMWARE_TEST_DIR})
+target_compile_options(rotorlab_firmware_glue_check PRIVATE -Wall -Wextra -Werror -Wdouble-promotion -Wshadow)
+
+# --- host build of the cross-check program -------------------------------------------------
+add_executable(rotorlab_firmware_scenario_host qemu/scenario.c qemu/platform_host.c ${ROTORLAB_FIRMWARE_TEST_DATA})
+set_target_properties(rotorlab_firmware_scenario_host PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(rotorlab_firmware_scenario_host PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/qemu)
+target_compile_options(rotorlab_firmware_scenario_host PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
+target_link_libraries(rotorlab_firmware_scenario_host PRIVATE rotorlab_firmware_test_policy)
+
+add_executable(rotorlab_firmware_compare tools/compare_outputs.cpp)
+
+# --- Cortex-M4F cross-compile and QEMU ----------------------------------------------------
+find_program(ROTORLAB_ARM_GCC arm-none-eabi-gcc)
+find_program(ROTORLAB_ARM_SIZE arm-none-eabi-size)
+find_program(ROTORLAB_QEMU_ARM qemu-system-arm)
+
+set(ROTORLAB_ARM_DIR ${CMAKE_CURRENT_BINARY_DIR}/arm)
+set(ROTORLAB_ARM_CPU -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)
+set(ROTORLAB_ARM_COMMON_FLAGS ${ROTORLAB_ARM_CPU} ${ROTORLAB_FIRMWARE_C_WARNINGS}
+  -ffunction-sections -fdata-sections -fno-math-errno -fstack-usage)
+set(ROTORLAB_ARM_INCLUDES -I${ROTORLAB_FIRMWARE_SRC} -I${ROTORLAB_FIRMWARE_TEST_DIR} -I${CMAKE_CURRENT_SOURCE_DIR}/qemu)
+set(ROTORLAB_ARM_CONTROLLER_SOURCES ${ROTORLAB_FIRMWARE_PORTABLE_SOURCES} ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c)
+set(ROTORLAB_ARM_PROGRAM_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/qemu/scenario.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/qemu/platform_qemu.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/qemu/semihosting.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/qemu/startup_stm32f405.c)
+file(GLOB ROTORLAB_QEMU_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/qemu/*.h)
+
+# One cross-compiled cross-check program per flag set: compiles every source with
+# arm-none-eabi-gcc, links rotorlab_scenario_<variant>.elf, and sets
+# rotorlab_arm_<variant>_controller_objects (controller + policy only, for the size report).
+function(rotorlab_arm_program variant)
+  set(directory ${ROTORLAB_ARM_DIR}/${variant})
+  set(controller_objects)
+  set(program_objects)
+  foreach(source IN LISTS ROTORLAB_ARM_CONTROLLER_SOURCES ROTORLAB_ARM_PROGRAM_SOURCES)
+    get_filename_component(name ${source} NAME_WE)
+    set(object ${directory}/${name}.o)
+    add_custom_command(
+      OUTPUT ${object}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${directory}
+      COMMAND ${ROTORLAB_ARM_GCC} ${ARGN} ${ROTORLAB_ARM_COMMON_FLAGS} ${ROTORLAB_ARM_INCLUDES} -c ${source} -o ${object}
+      DEPENDS ${source} ${ROTORLAB_FIRMWARE_HEADERS} ${ROTORLAB_QEMU_HEADERS}
+              ${ROTORLAB_FIRMWARE_TEST_HEADER} ${ROTORLAB_FIRMWARE_TEST_DATA}
+      COMMENT "arm-none-eabi-gcc ${name}.c (Cortex-M4F, ${variant})"
+      VERBATIM)
+    if(source IN_LIST ROTORLAB_ARM_CONTROLLER_SOURCES)
+      list(APPEND controller_objects ${object})
+    else()
+      list(APPEND program_objects ${object})
+    endif()
+  endforeach()
+  set(elf ${ROTORLAB_ARM_DIR}/rotorlab_scenario_${variant}.elf)
+  add_custom_command(
+    OUTPUT ${elf}
+    COMMAND ${ROTORLAB_ARM_GCC} ${ROTORLAB_ARM_CPU} -nostartfiles --specs=nosys.specs
+            -T ${CMAKE_CURRENT_SOURCE_DIR}/qemu/stm32f405.ld -Wl,--gc-sections
+            -Wl,-Map=${directory}/rotorlab_scenario.map
+            ${program_objects} ${controller_objects} -lm -o ${elf}
+    DEPENDS ${program_objects} ${controller_objects} ${CMAKE_CURRENT_SOURCE_DIR}/qemu/stm32f405.ld
+    COMMENT "Linking the Cortex-M4F cross-check program (${variant})"
+    VERBATIM)
+  add_custom_target(rotorlab_firmware_arm_${variant} ALL DEPENDS ${elf})
+  set(rotorlab_arm_${variant}_controller_objects ${controller_objects} PARENT_SCOPE)
+endfunction()
+
+if(ROTORLAB_ARM_GCC AND ROTORLAB_ARM_SIZE)
+  # The flags the cross-check is specified with ...
+  rotorlab_arm_program(o2 -std=c99 -O2)
+  # ... and with the code generation flags the Crazyflie firmware's build uses (GNU C lets GCC
+  # fuse multiply-adds), the policy's buffers in .bss as the Makefile asks.
+  rotorlab_arm_program(firmware -std=gnu11 -Os -fno-strict-aliasing -fno-strict-overflow -fconserve-stack
+                       -Wmissing-braces -DROTORLAB_POLICY_BUFFER_STORAGE=static)
+  set(ROTORLAB_ARM_ELFS ${ROTORLAB_ARM_DIR}/rotorlab_scenario_o2.elf ${ROTORLAB_ARM_DIR}/rotorlab_scenario_firmware.elf)
+endif()
+
+if(ROTORLAB_BUILD_TESTS)
+  # '|' instead of ';' so the lists survive as one command-line argument each.
+  string(REPLACE ";" "|" rotorlab_elfs_argument "${ROTORLAB_ARM_ELFS}")
+  if(ROTORLAB_ARM_GCC AND ROTORLAB_ARM_SIZE AND ROTORLAB_QEMU_ARM)
+    add_test(NAME firmware_qemu_matches_host
+      COMMAND ${CMAKE_COMMAND}
+              -DHOST=$<TARGET_FILE:rotorlab_firmware_scenario_host>
+              -DCOMPARE=$<TARGET_FILE:rotorlab_firmware_compare>
+              -DQEMU=${ROTORLAB_QEMU_ARM} -DELF=${rotorlab_elfs_argument} -DOUT=${ROTORLAB_ARM_DIR}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_qemu_test.cmake)
+    set_tests_properties(firmware_qemu_matches_host PROPERTIES TIMEOUT 300)
+  else()
+    add_test(NAME firmware_qemu_matches_host
+      COMMAND sh -c "echo 'SKIPPED: firmware_qemu_matches_host needs arm-none-eabi-gcc, arm-none-eabi-size and qemu-system-arm (Debian: apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm), then re-run cmake'; exit 77")
+    set_tests_properties(firmware_qemu_matches_host PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
+  if(ROTORLAB_ARM_GCC AND ROTORLAB_ARM_SIZE)
+    string(REPLACE ";" "|" rotorlab_o2_objects "${rotorlab_arm_o2_controller_objects}")
+    string(REPLACE ";" "|" rotorlab_firmware_objects "${rotorlab_arm_firmware_controller_objects}")
+    add_test(NAME firmware_arm_size
+      COMMAND ${CMAKE_COMMAND} -DSIZE=${ROTORLAB_ARM_SIZE} -DDIR=${ROTORLAB_ARM_DIR}
+              -DO2_OBJECTS=${rotorlab_o2_objects} -DFIRMWARE_OBJECTS=${rotorlab_firmware_objects}
+              -DELF=${rotorlab_elfs_argument}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/report_arm_size.cmake)
+  else()
+    add_test(NAME firmware_arm_size
+      COMMAND sh -c "echo 'SKIPPED: firmware_arm_size needs arm-none-eabi-gcc and arm-none-eabi-size (Debian: gcc-arm-none-eabi)'; exit 77")
+    set_tests_properties(firmware_arm_size PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
+endif()

@@ -1,0 +1,3 @@
+/* Declarations for the glue compile check only (see README.md). */
+#pragma once
+void appMain(void);

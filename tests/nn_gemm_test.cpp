@@ -1,0 +1,91 @@
+// The hand-written products against Eigen's, over shapes that reach every code path:
+// full register tiles, row remainders of wide vectors, 16-byte vectors and Eigen's
+// fallback, column remainders, strided operands, and both scalar types.
+#include "core/nn/gemm.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace rotorlab::nn {
+namespace {
+
+template <typename Scalar>
+GemmMatrix<Scalar> random_matrix(Eigen::Index rows, Eigen::Index cols, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  GemmMatrix<Scalar> m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = Scalar(u(rng));
+  return m;
+}
+
+template <typename Scalar>
+double relative_error(const GemmMatrix<Scalar>& got, const GemmMatrix<Scalar>& want) {
+  return (got - want).norm() / std::max<double>(want.norm(), 1e-30);
+}
+
+constexpr int kRows[] = {1, 3, 4, 5, 8, 16, 20, 33, 48, 64, 68, 100, 146};
+constexpr int kCols[] = {1, 2, 5, 6, 7, 13, 256};
+constexpr int kDepths[] = {1, 4, 64, 146};
+
+template <typename Scalar>
+void check_nn(double tolerance) {
+  std::mt19937 rng(1);
+  for (int m : kRows)
+    for (int n : kCols)
+      for (int k : kDepths) {
+        const auto a = random_matrix<Scalar>(m, k, rng);
+        const auto b = random_matrix<Scalar>(k, n, rng);
+        const auto bias = random_matrix<Scalar>(m, 1, rng);
+        GemmMatrix<Scalar> c(m, n), with_bias(m, n);
+        gemm_nn<Scalar>(c, a, b);
+        gemm_nn<Scalar>(with_bias, a, b, bias.data());
+        const GemmMatrix<Scalar> want = a * b;
+        const GemmMatrix<Scalar> want_bias = want + bias.replicate(1, n);
+        EXPECT_LT(relative_error(c, want), tolerance) << m << "x" << k << "x" << n;
+        EXPECT_LT(relative_error(with_bias, want_bias), tolerance) << m << "x" << k << "x" << n;
+      }
+}
+
+template <typename Scalar>
+void check_nt(double tolerance) {
+  std::mt19937 rng(2);
+  for (int m : kRows)
+    for (int n : kCols)
+      for (int k : kDepths) {
+        const auto a = random_matrix<Scalar>(m, k, rng);
+        const auto b = random_matrix<Scalar>(n, k, rng);
+        GemmMatrix<Scalar> c(m, n);
+        gemm_nt<Scalar>(c, a, b);
+        const GemmMatrix<Scalar> want = a * b.transpose();
+        EXPECT_LT(relative_error(c, want), tolerance) << m << "x" << k << "x" << n;
+      }
+}
+
+TEST(NnGemm, NnMatchesEigenFloat) { check_nn<float>(5e-6); }
+TEST(NnGemm, NnMatchesEigenDouble) { check_nn<double>(1e-14); }
+TEST(NnGemm, NtMatchesEigenFloat) { check_nt<float>(5e-6); }
+TEST(NnGemm, NtMatchesEigenDouble) { check_nt<double>(1e-14); }
+
+TEST(NnGemm, StridedBlocksReadAndWriteOnlyTheirElements) {
+  std::mt19937 rng(3);
+  const auto big_a = random_matrix<float>(80, 90, rng);
+  const auto big_b = random_matrix<float>(70, 60, rng);
+  GemmMatrix<float> big_c = GemmMatrix<float>::Constant(100, 40, 7.0f);
+  const GemmMatrix<float> before = big_c;
+  auto a = big_a.block(3, 5, 68, 33);  // 68 rows: wide, narrow and Eigen row paths
+  auto b = big_b.block(2, 1, 33, 17);
+  gemm_nn<float>(big_c.block(10, 4, 68, 17), a, b);
+  const GemmMatrix<float> want = a * b;
+  EXPECT_LT(relative_error<float>(big_c.block(10, 4, 68, 17), want), 5e-6);
+  GemmMatrix<float> outside = big_c - before;
+  outside.block(10, 4, 68, 17).setZero();
+  EXPECT_EQ(outside.cwiseAbs().maxCoeff(), 0.0f);
+
+  auto bt = big_b.block(4, 2, 17, 33);
+  gemm_nt<float>(big_c.block(10, 4, 68, 17), a, bt);
+  const GemmMatrix<float> want_t = a * bt.transpose();
+  EXPECT_LT(relative_error<float>(big_c.block(10, 4, 68, 17), want_t), 5e-6);
+}
+
+}  // namespace
+}  // namespace rotorlab::nn

@@ -1,0 +1,135 @@
+// The compact replay buffer: rebuilt observations equal what the environment produced,
+// reward recalculation equals recomputing from scratch, sampling covers the buffer.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "core/environment.hpp"
+#include "core/observation.hpp"
+#include "core/reward.hpp"
+#include "core/rl/replay_buffer.hpp"
+
+using namespace rotorlab;
+
+namespace {
+
+struct Recorded {
+  std::vector<std::vector<float>> observations;  // actor observation of each record
+  std::vector<std::vector<float>> states;        // noise-free 18 values of each record
+};
+
+// Runs episodes with random actions into the buffer the way Td3 does, recording the
+// environment's own observations alongside.
+Recorded fill(ReplayBuffer& buffer, const MdpConfig& c, int steps, const RewardWeights& w, uint64_t seed) {
+  Environment env(crazyflie_model(), c);
+  Rng rng(seed), actions(seed + 1);
+  Recorded rec;
+  std::vector<float> obs(c.actor_observation_dim()), privileged(28);
+  bool over = true;
+  for (int t = 0; t < steps; ++t) {
+    if (over) {
+      env.reset(rng);
+      over = false;
+    }
+    env.observe(obs.data(), privileged.data(), rng);  // privileged: the noise-free critic view
+    rec.observations.push_back(obs);
+    rec.states.emplace_back(privileged.begin(), privileged.begin() + 18);
+    const int episode_step = env.steps();
+    float a[4];
+    for (float& x : a) x = actions.uniform(-1.0f, 1.0f);
+    const StepResult r = env.step(a, w);
+    buffer.add_transition(obs.data(), privileged.data(), a, r.reward, episode_step);
+    if (r.terminated || r.truncated) {
+      env.observe(obs.data(), privileged.data(), rng);
+      rec.observations.push_back(obs);
+      rec.states.emplace_back(privileged.begin(), privileged.begin() + 18);
+      buffer.add_final(obs.data(), privileged.data(), r.terminated ? RecordKind::terminated : RecordKind::truncated,
+                       env.steps());
+      over = true;
+    }
+  }
+  return rec;
+}
+
+}  // namespace
+
+TEST(ReplayBuffer, RebuiltObservationsEqualTheEnvironments) {
+  MdpConfig c;
+  c.action_history = 32;
+  ReplayBuffer buffer(c, 5000, 28);
+  const Recorded rec = fill(buffer, c, 3000, c.reward_weights.initial, 1);
+  ASSERT_EQ(static_cast<size_t>(buffer.size()), rec.observations.size());
+  EXPECT_EQ(buffer.transitions(), 3000);
+  std::vector<float> rebuilt(c.actor_observation_dim());
+  for (int64_t i = 0; i < buffer.size(); ++i) {
+    buffer.actor_observation(i, rebuilt.data());
+    ASSERT_EQ(rebuilt, rec.observations[i]) << "record " << i;
+  }
+}
+
+TEST(ReplayBuffer, RebuildsAcrossTheRingsEnd) {
+  MdpConfig c;
+  c.action_history = 5;
+  ReplayBuffer buffer(c, 301, 28);  // wraps several times
+  const Recorded rec = fill(buffer, c, 1000, c.reward_weights.initial, 2);
+  std::vector<float> rebuilt(c.actor_observation_dim());
+  Rng rng(0);
+  const size_t total = rec.observations.size();
+  for (int k = 0; k < 2000; ++k) {
+    const int64_t i = buffer.sample(rng);
+    ASSERT_EQ(buffer.kind(i), RecordKind::transition);
+    // Record i holds the (total - age)-th recorded state, counting back from the head.
+    const int64_t age = (buffer.head() - i + buffer.capacity()) % buffer.capacity();
+    buffer.actor_observation(i, rebuilt.data());
+    ASSERT_EQ(rebuilt, rec.observations[total - static_cast<size_t>(age)]) << "record " << i;
+  }
+}
+
+TEST(ReplayBuffer, RewardRecalculationEqualsRecomputingFromScratch) {
+  const MdpConfig c;
+  ReplayBuffer buffer(c, 4000, 28);
+  const Recorded rec = fill(buffer, c, 2000, c.reward_weights.initial, 3);
+  const RewardWeights w = c.reward_weights.target;
+  buffer.recalculate_rewards(w);
+  int checked = 0;
+  for (int64_t i = 0; i < buffer.size(); ++i) {
+    if (buffer.kind(i) != RecordKind::transition) continue;
+    const float* s = rec.states[i].data();
+    const float expected = reward_from_observation(w, c, s, buffer.action(i));
+    ASSERT_NEAR(buffer.reward(i), expected, 1e-6f);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2000);
+}
+
+TEST(ReplayBuffer, RecalculatedRewardsEqualTheEnvironmentsWithNewWeights) {
+  // Replaying the same episodes with the new weights from the start gives the same rewards.
+  MdpConfig c;
+  c.observation_noise = false;  // the replay must not depend on the noise stream
+  ReplayBuffer a(c, 3000, 28), b(c, 3000, 28);
+  fill(a, c, 1500, c.reward_weights.initial, 4);
+  fill(b, c, 1500, c.reward_weights.target, 4);
+  a.recalculate_rewards(c.reward_weights.target);
+  for (int64_t i = 0; i < a.size(); ++i)
+    if (a.kind(i) == RecordKind::transition) ASSERT_NEAR(a.reward(i), b.reward(i), 1e-5f) << i;
+}
+
+TEST(ReplayBuffer, SamplesUniformlyAmongTransitions) {
+  const MdpConfig c;
+  ReplayBuffer buffer(c, 2000, 28);
+  fill(buffer, c, 1000, c.reward_weights.initial, 5);
+  std::vector<int> hits(buffer.size(), 0);
+  Rng rng(9);
+  const int n = 200000;
+  for (int k = 0; k < n; ++k) ++hits[buffer.sample(rng)];
+  double expected = static_cast<double>(n) / 1000;
+  int low = 0;
+  for (int64_t i = 0; i < buffer.size(); ++i) {
+    if (buffer.kind(i) != RecordKind::transition) {
+      ASSERT_EQ(hits[i], 0);
+      continue;
+    }
+    low += hits[i] < expected * 0.6;
+  }
+  EXPECT_LT(low, 5);  // binomial(200, 1/1000): below 0.6 x mean only rarely
+}

@@ -1,0 +1,191 @@
+// TD3 as a whole: determinism, checkpoints that resume bit for bit, clear errors on bad
+// checkpoint files, the exported header, and a short run that must learn.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "core/reward.hpp"
+#include "core/rl/checkpoint.hpp"
+#include "core/rl/evaluation.hpp"
+#include "core/rl/policy_export.hpp"
+#include "core/rl/td3.hpp"
+
+using namespace rotorlab;
+
+namespace {
+
+// A small, fast configuration: the whole algorithm, shorter schedules.
+Td3Config small_config() {
+  Td3Config c;
+  c.total_steps = 6000;
+  c.critic_warmup = 1000;
+  c.actor_warmup = 2000;
+  c.batch_size = 64;
+  return c;
+}
+
+std::vector<float> parameters(const nn::Mlp<float>& net) {
+  std::vector<float> out;
+  net.for_each_parameter([&](auto values, nn::ParameterKind) { out.insert(out.end(), values.data(), values.data() + values.size()); });
+  return out;
+}
+
+std::string error_loading(const std::string& bytes) {
+  try {
+    checkpoint_from_bytes(bytes);
+  } catch (const CheckpointError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Td3, SameSeedSameRunParallelOrNot) {
+  Td3Config c = small_config();
+  Td3 a(crazyflie_model(), MdpConfig{}, c, 7), b(crazyflie_model(), MdpConfig{}, c, 7);
+  c.parallel_critics = false;
+  Td3 serial(crazyflie_model(), MdpConfig{}, c, 7);
+  a.run(6000);
+  b.run(6000);
+  serial.run(6000);
+  EXPECT_EQ(parameters(a.actor()), parameters(b.actor()));
+  EXPECT_EQ(parameters(a.actor()), parameters(serial.actor()));
+  Td3 other(crazyflie_model(), MdpConfig{}, small_config(), 8);
+  other.run(6000);
+  EXPECT_NE(parameters(a.actor()), parameters(other.actor()));
+}
+
+TEST(Td3, CurriculumAdvancesAndRewardsAreRecalculated) {
+  Td3Config c = small_config();
+  MdpConfig mdp;
+  mdp.reward_weights.interval = 2000;
+  Td3 td3(crazyflie_model(), mdp, c, 1);
+  td3.run(1999);
+  EXPECT_EQ(td3.curriculum().weights(), mdp.reward_weights.initial);
+  td3.run(1);
+  EXPECT_FLOAT_EQ(td3.curriculum().weights().position, 6.0f);
+  // Every stored reward now uses the new weights.
+  const ReplayBuffer& buffer = td3.replay_buffer();
+  for (int64_t i = 0; i < buffer.size(); ++i) {
+    if (buffer.kind(i) != RecordKind::transition) continue;
+    ASSERT_FLOAT_EQ(buffer.reward(i), reward_from_observation(td3.curriculum().weights(), mdp, buffer.privileged(i),
+                                                              buffer.action(i)));
+  }
+}
+
+TEST(Checkpoint, ResumesBitForBit) {
+  const Td3Config c = small_config();
+  Td3 straight(crazyflie_model(), MdpConfig{}, c, 3);
+  straight.run(6000);
+
+  Td3 first(crazyflie_model(), MdpConfig{}, c, 3);
+  first.run(3500);  // mid-episode, buffer half full, critics training, actor not long
+  const std::string path = testing::TempDir() + "/checkpoint_" + std::to_string(::getpid());
+  save_checkpoint(first, path);
+  auto resumed = load_checkpoint(path);
+  EXPECT_EQ(resumed->step(), 3500);
+  resumed->run(2500);
+  EXPECT_EQ(parameters(resumed->actor()), parameters(straight.actor()));
+  const auto e1 = evaluate_policy(straight.actor(), straight.model(), straight.mdp(), 32, 5);
+  const auto e2 = evaluate_policy(resumed->actor(), resumed->model(), resumed->mdp(), 32, 5);
+  EXPECT_EQ(e1.length_mean, e2.length_mean);
+  EXPECT_EQ(e1.return_mean, e2.return_mean);
+  std::remove(path.c_str());
+}
+
+TEST(Checkpoint, KeepsConfiguration) {
+  Td3Config c = small_config();
+  c.total_steps = 3000;
+  MdpConfig mdp;
+  mdp.action_history = 8;
+  mdp.rotor_delay = false;
+  Td3 td3(crazyflie_model(), mdp, c, 11);
+  td3.run(1200);
+  const auto loaded = checkpoint_from_bytes(checkpoint_bytes(td3));
+  EXPECT_EQ(loaded->mdp().action_history, 8);
+  EXPECT_FALSE(loaded->mdp().rotor_delay);
+  EXPECT_EQ(loaded->seed(), 11u);
+  EXPECT_EQ(loaded->config().total_steps, 3000);
+  EXPECT_EQ(parameters(loaded->actor()), parameters(td3.actor()));
+}
+
+TEST(Checkpoint, RejectsTruncatedCorruptedAndForeignFiles) {
+  Td3Config c = small_config();
+  c.total_steps = 2000;
+  Td3 td3(crazyflie_model(), MdpConfig{}, c, 1);
+  td3.run(500);
+  const std::string bytes = checkpoint_bytes(td3);
+  EXPECT_NE(error_loading(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
+  EXPECT_NE(error_loading(bytes.substr(0, 30)).find("truncated"), std::string::npos);
+  std::string corrupted = bytes;
+  corrupted[bytes.size() / 2] ^= 0x40;
+  EXPECT_NE(error_loading(corrupted).find("corrupted"), std::string::npos);
+  EXPECT_NE(error_loading("hello world").find("not a rotorlab checkpoint"), std::string::npos);
+  std::string future = bytes;
+  future[20] = 9;  // version field
+  EXPECT_NE(error_loading(future).find("version 9 is not supported"), std::string::npos) << error_loading(future);
+  EXPECT_NE(error_loading(bytes + "x").find("unexpected bytes"), std::string::npos);
+  try {
+    load_checkpoint("/nonexistent/checkpoint");
+    FAIL();
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open checkpoint"), std::string::npos);
+  }
+}
+
+TEST(PolicyExport, HeaderCompilesAsC99AndReproducesTheTrainer) {
+  Td3Config c = small_config();
+  Td3 td3(crazyflie_model(), MdpConfig{}, c, 2);
+  td3.run(3000);
+  const std::string dir = testing::TempDir() + "/export_" + std::to_string(::getpid());
+  std::system(("mkdir -p " + dir).c_str());
+  std::ofstream(dir + "/rotorlab_policy.h") << export_policy_header(td3);
+  // A C99 program that reads observations and prints the header's actions.
+  std::ofstream(dir + "/main.c") << R"(#include <stdio.h>
+#include "rotorlab_policy.h"
+int main(void) {
+  float obs[ROTORLAB_POLICY_OBS_DIM], action[ROTORLAB_POLICY_ACTION_DIM];
+  for (;;) {
+    for (int i = 0; i < ROTORLAB_POLICY_OBS_DIM; ++i)
+      if (scanf("%f", &obs[i]) != 1) return 0;
+    rotorlab_policy_eval(obs, action);
+    for (int i = 0; i < ROTORLAB_POLICY_ACTION_DIM; ++i) printf("%.9g\n", action[i]);
+  }
+}
+)";
+  ASSERT_EQ(std::system(("cc -std=c99 -Wall -Wextra -Werror -O2 -o " + dir + "/policy " + dir + "/main.c -lm").c_str()), 0);
+  Rng rng(4);
+  const int n = 50, dim = td3.mdp().actor_observation_dim();
+  std::vector<float> obs(static_cast<size_t>(n) * dim), expected(4 * n);
+  for (float& x : obs) x = rng.uniform(-1.5f, 1.5f);
+  td3.act(obs.data(), n, expected.data());
+  {
+    std::ofstream in(dir + "/obs.txt");
+    in.precision(9);
+    for (float x : obs) in << x << "\n";
+  }
+  FILE* pipe = popen((dir + "/policy < " + dir + "/obs.txt").c_str(), "r");
+  for (int k = 0; k < 4 * n; ++k) {
+    float a;
+    ASSERT_EQ(fscanf(pipe, "%f", &a), 1);
+    ASSERT_NEAR(a, expected[k], 1e-5f) << k;
+  }
+  pclose(pipe);
+}
+
+TEST(Td3, ShortRunLearnsToStayUpLonger) {
+  // 150k steps of the paper's configuration: the episode length must clearly improve
+  // on the untrained policy (about 40 steps: it falls out of the box). Deterministic
+  // for a given build; a broken gradient, target or buffer makes this fail.
+  Td3Config c;
+  c.total_steps = 150000;
+  const MdpConfig mdp;
+  Td3 td3(crazyflie_model(), mdp, c, 1);
+  const double before = evaluate_policy(td3.actor(), td3.model(), mdp, 128, 3).length_mean;
+  td3.run(150000);
+  const double after = evaluate_policy(td3.actor(), td3.model(), mdp, 128, 3).length_mean;
+  std::printf("episode length: %.1f untrained, %.1f after 150k steps\n", before, after);
+  EXPECT_GT(after, 2 * before);
+}
