@@ -111,6 +111,44 @@ struct Td3::CriticWorker {
   }
 };
 
+// Half of the actor's batch: the loss -mean Q1(s_priv, pi(s)) is a sum over samples, so
+// two halves give two partial gradients that add up to the batch's.
+struct Td3::ActorHalf {
+  Td3* td3;
+  int first, count;  // columns of the batch
+  nn::MlpWorkspace<float> actor_ws, critic_ws;
+  Eigen::MatrixXf observation, critic_input, d_q, d_action;
+  nn::MlpGradient<float> gradient;
+
+  ActorHalf(Td3* t, int first_column, int columns) : td3(t), first(first_column), count(columns) {
+    actor_ws = nn::MlpWorkspace<float>(t->actor_, columns);
+    critic_ws = nn::MlpWorkspace<float>(t->critics_[0], columns);
+    observation.resize(t->mdp_.actor_observation_dim(), columns);
+    critic_input.resize(t->critic_input_dim_, columns);
+    d_q = Eigen::MatrixXf::Constant(1, columns, -1.0f / static_cast<float>(t->config_.batch_size));
+    d_action.resize(4, columns);
+    gradient = nn::MlpGradient<float>(t->actor_);
+  }
+
+  static void run(void* self) { static_cast<ActorHalf*>(self)->compute(); }
+
+  void compute() {
+    const ReplayBuffer& buffer = td3->buffer_;
+    const int obs_dim = td3->mdp_.critic_observation_dim();
+    for (int k = 0; k < count; ++k) {
+      const int64_t j = td3->actor_indices_[first + k];
+      buffer.actor_observation(j, observation.col(k).data());
+      const float* critic_view = td3->mdp_.asymmetric_critic ? buffer.privileged(j) : observation.col(k).data();
+      std::memcpy(critic_input.col(k).data(), critic_view, static_cast<size_t>(obs_dim) * sizeof(float));
+    }
+    // Back through the critic to its action inputs, then through the actor.
+    critic_input.bottomRows(4) = td3->actor_.forward(observation, actor_ws);
+    td3->critics_[0].forward(critic_input, critic_ws);
+    td3->critics_[0].backward_input(critic_ws, d_q, d_action, obs_dim);
+    td3->actor_.backward(observation, actor_ws, d_action, gradient);
+  }
+};
+
 Td3::Td3(const QuadrotorModel& model, const MdpConfig& mdp, const Td3Config& config, uint64_t seed)
     : mdp_(mdp),
       config_(config),
@@ -140,13 +178,9 @@ Td3::Td3(const QuadrotorModel& model, const MdpConfig& mdp, const Td3Config& con
 
   const int b = config.batch_size;
   act_workspace_ = nn::MlpWorkspace<float>(actor_, std::max(b, 256));
-  actor_workspace_ = nn::MlpWorkspace<float>(actor_, b);
-  actor_critic_workspace_ = nn::MlpWorkspace<float>(critics_[0], b);
-  actor_batch_.resize(mdp.actor_observation_dim(), b);
-  actor_critic_batch_.resize(critic_input_dim_, b);
-  d_q_ = Eigen::MatrixXf::Constant(1, b, -1.0f / static_cast<float>(b));  // actor loss -mean Q1
-  d_action_.resize(4, b);
-  actor_gradient_ = nn::MlpGradient<float>(actor_);
+  actor_halves_[0] = std::make_unique<ActorHalf>(this, 0, b / 2);
+  actor_halves_[1] = std::make_unique<ActorHalf>(this, b / 2, b - b / 2);
+  actor_indices_.resize(static_cast<size_t>(b));
   observation_.resize(static_cast<size_t>(mdp.actor_observation_dim()));
   privileged_.resize(static_cast<size_t>(privileged_dim(mdp)));
 }
@@ -226,23 +260,16 @@ void Td3::update_critics() {
 
 void Td3::update_actor() {
   auto t = Clock::now();
-  const int b = config_.batch_size;
-  const int obs_dim = mdp_.critic_observation_dim();
-  for (int k = 0; k < b; ++k) {
-    const int64_t j = buffer_.sample(actor_batch_rng_);
-    buffer_.actor_observation(j, actor_batch_.col(k).data());
-    if (mdp_.asymmetric_critic)
-      std::memcpy(actor_critic_batch_.col(k).data(), buffer_.privileged(j), static_cast<size_t>(obs_dim) * sizeof(float));
-    else
-      std::memcpy(actor_critic_batch_.col(k).data(), actor_batch_.col(k).data(), static_cast<size_t>(obs_dim) * sizeof(float));
+  for (int64_t& j : actor_indices_) j = buffer_.sample(actor_batch_rng_);
+  worker_.start(&ActorHalf::run, actor_halves_[1].get());
+  actor_halves_[0]->compute();
+  worker_.wait();
+  nn::MlpGradient<float>& gradient = actor_halves_[0]->gradient;
+  for (size_t l = 0; l < gradient.layers.size(); ++l) {
+    gradient.layers[l].weight += actor_halves_[1]->gradient.layers[l].weight;
+    gradient.layers[l].bias += actor_halves_[1]->gradient.layers[l].bias;
   }
-  // Loss -mean Q1(s_priv, pi(s)): back through the critic to its action inputs, then
-  // through the actor.
-  actor_critic_batch_.bottomRows(4) = actor_.forward(actor_batch_, actor_workspace_);
-  critics_[0].forward(actor_critic_batch_, actor_critic_workspace_);
-  critics_[0].backward_input(actor_critic_workspace_, d_q_, d_action_, obs_dim);
-  actor_.backward(actor_batch_, actor_workspace_, d_action_, actor_gradient_);
-  actor_optimizer_.step(actor_, actor_gradient_);
+  actor_optimizer_.step(actor_, gradient);
   nn::polyak_update(actor_target_, actor_, config_.polyak);
   timing_.actor_updates += since(t);
 }

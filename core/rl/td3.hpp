@@ -86,6 +86,7 @@ class Td3 {
 
  private:
   struct CriticWorker;
+  struct ActorHalf;
   void reset_episode();
   void update_critics();
   void update_actor();
@@ -111,10 +112,9 @@ class Td3 {
   mutable nn::MlpWorkspace<float> act_workspace_;
   std::vector<float> observation_, privileged_;
   bool episode_over_ = true;
-  // Actor update.
-  nn::MlpWorkspace<float> actor_workspace_, actor_critic_workspace_;
-  Eigen::MatrixXf actor_batch_, actor_critic_batch_, d_q_, d_action_;
-  nn::MlpGradient<float> actor_gradient_;
+  // Actor update: the batch in two halves, one per thread, gradients summed.
+  std::unique_ptr<ActorHalf> actor_halves_[2];
+  std::vector<int64_t> actor_indices_;
 
   int64_t step_ = 0;
   float exploration_sigma_;
