@@ -21,6 +21,7 @@ BatchEnvironment::BatchEnvironment(const QuadrotorModel& model, const MdpConfig&
       disturbance_(6 * static_cast<size_t>(width_), 0.0f),
       observation_(static_cast<size_t>(config.actor_observation_dim()) * width_, 0.0f),
       noise_(static_cast<size_t>(kStateObservationDim) * width_, 0.0f),
+      worst_(3 * static_cast<size_t>(width_), 0.0f),
       reward_(width_, 0.0f),
       terminated_(width_, 0),
       truncated_(width_, 0),
@@ -85,23 +86,33 @@ void BatchEnvironment::step(const float* actions, const RewardWeights& weights) 
   const int w = width_;
   float* state = state_.data();
   const float* disturbance = disturbance_.data();
-  // Dynamics and reward, 16 environments at a time.
+  float* obs = observation_.data();
+  float* worst = worst_.data();
+  // Dynamics, reward and the state rows of the observation, 16 environments at a time.
   for (int i = 0; i < w; i += Pack::kWidth) {
     QuadrotorState<Pack> s = load_state(state, w, i);
     const Disturbance<Pack> d = load_disturbance(disturbance, w, i);
     Pack a[4];
     for (int k = 0; k < 4; ++k) a[k] = clamp_to(Pack::load(actions + k * w + i), Pack(-1), Pack(1));
     rotorlab::reward(weights, config_, s.position(), s.orientation()[0] * s.orientation()[0], s.linear_velocity(),
-           s.angular_velocity(), a)
+                     s.angular_velocity(), a)
         .store(&reward_[i]);
     rk4_step(constants_, s, a, d);
     store_state(state, w, i, s);
+    write_state_observation(s, obs + i, w);
+    // Largest |p|, |v|, |w| component for the termination test below; max() drops NaNs,
+    // the added 0 * sum brings back a NaN or infinity in any component.
+    const auto largest = [](const Pack* x) {
+      return max(max(abs(x[0]), abs(x[1])), abs(x[2])) + Pack(0) * (x[0] + x[1] + x[2]);
+    };
+    largest(s.position()).store(worst + i);
+    largest(s.linear_velocity()).store(worst + w + i);
+    largest(s.angular_velocity()).store(worst + 2 * w + i);
   }
-  // Termination (same test as the single environment) and truncation.
+  // Termination (as is_terminal: NaN counts as out of bounds) and truncation.
   for (int i = 0; i < w; ++i) {
-    QuadrotorState<float> s;
-    for (int k = 0; k < 13; ++k) s[k] = state[k * w + i];
-    terminated_[i] = is_terminal(s, config_);
+    terminated_[i] = !(worst[i] <= config_.position_limit) || !(worst[w + i] <= config_.linear_velocity_limit) ||
+                     !(worst[2 * w + i] <= config_.angular_velocity_limit);
     steps_[i] += 1;
     truncated_[i] = steps_[i] >= config_.episode_steps;
   }
@@ -114,15 +125,14 @@ void BatchEnvironment::step(const float* actions, const RewardWeights& weights) 
     for (int k = 0; k < 4; ++k)
       for (int i = 0; i < w; ++i) newest[k * w + i] = clamp_to(actions[k * w + i], -1.0f, 1.0f);
   }
-  observe_state_rows();
+  add_observation_noise();
   for (int i = 0; i < size_; ++i)
     if (terminated_[i] || truncated_[i]) restart(i);
 }
 
-void BatchEnvironment::observe_state_rows() {
+void BatchEnvironment::add_observation_noise() {
   const int w = width_;
   float* obs = observation_.data();
-  for (int i = 0; i < w; i += Pack::kWidth) write_state_observation(load_state(state_.data(), w, i), obs + i, w);
   if (!config_.observation_noise) return;
   float* noise = noise_.data();
   rng_.fill_normal(noise, static_cast<int>(noise_.size()));

@@ -39,7 +39,7 @@ class BatchEnvironment {
   QuadrotorState<float> state(int env) const;
 
  private:
-  void observe_state_rows();
+  void add_observation_noise();
   void restart(int env);
 
   QuadrotorModel model_;
@@ -51,6 +51,7 @@ class BatchEnvironment {
   std::vector<float> disturbance_;  // [6][width]
   std::vector<float> observation_;  // [actor dim][width]
   std::vector<float> noise_;        // [18][width], scratch
+  std::vector<float> worst_;        // [3][width], scratch: largest |p|, |v|, |w| component
   std::vector<float> reward_;
   std::vector<uint8_t> terminated_, truncated_;
   std::vector<int32_t> steps_;

@@ -12,7 +12,9 @@ Environment::Environment(const QuadrotorModel& model, const MdpConfig& config)
     : model_(model),
       config_(config),
       constants_(model, config.rotor_delay),
-      history_(static_cast<size_t>(2 * std::max(config.action_history, 1) * 4), 0.0f) {}
+      history_(static_cast<size_t>(2 * std::max(config.action_history, 1) * 4), 0.0f) {
+  for (int i = 0; i < kStateObservationDim; ++i) noise_std_[i] = observation_noise_std(config, i);
+}
 
 void Environment::reset(Rng& rng) { reset(sample_episode_start(model_, config_, rng)); }
 
@@ -35,8 +37,11 @@ void Environment::push_history(const float action[4]) {
 
 void Environment::observe(float* actor, float* critic, Rng& rng) const {
   write_state_observation(state_, actor, 1);
-  if (config_.observation_noise)
-    for (int i = 0; i < kStateObservationDim; ++i) actor[i] += observation_noise_std(config_, i) * rng.normal();
+  if (config_.observation_noise) {
+    float noise[kStateObservationDim];
+    rng.fill_normal(noise, kStateObservationDim);
+    for (int i = 0; i < kStateObservationDim; ++i) actor[i] += noise_std_[i] * noise[i];
+  }
   const int n = config_.action_history;
   if (n > 0) std::memcpy(actor + kStateObservationDim, action_history(), static_cast<size_t>(n) * 4 * sizeof(float));
   if (!critic) return;

@@ -59,6 +59,7 @@ class Environment {
   QuadrotorState<float> state_{};
   Disturbance<float> disturbance_{};
   int steps_ = 0;
+  float noise_std_[18];
   // Ring buffer written twice (slots k and k + N_H) so the last N_H actions are always
   // one contiguous window: observing copies once and nothing is shifted.
   std::vector<float> history_;

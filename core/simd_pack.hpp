@@ -44,6 +44,7 @@ struct Pack {
     for (int i = 0; i < kWidth; ++i) r.v[i] = std::sqrt(a.v[i]);
     return r;
   }
+  friend Pack abs(Pack a) { return max(a, -a); }
   friend Pack min(Pack a, Pack b) { return wrap(a.v < b.v ? a.v : b.v); }
   friend Pack max(Pack a, Pack b) { return wrap(a.v > b.v ? a.v : b.v); }
 };

@@ -334,3 +334,17 @@ TEST(Batch, SameSeedSameNumbers) {
   EXPECT_EQ(run(4), run(4));
   EXPECT_NE(run(4), run(5));
 }
+
+TEST(Batch, NonFiniteStateTerminates) {
+  MdpConfig c = noiseless();
+  BatchEnvironment batch(crazyflie_model(), c, 16, 1);
+  EpisodeStart e = level_start();
+  e.state.linear_velocity()[2] = std::numeric_limits<float>::infinity();
+  batch.reset(3, e);
+  e = level_start();
+  e.state.angular_velocity()[0] = std::nanf("");
+  batch.reset(5, e);
+  std::vector<float> actions(4 * batch.width(), 0.334f);
+  batch.step(actions.data(), c.reward_weights.target);
+  for (int i = 0; i < 16; ++i) EXPECT_EQ(batch.terminated()[i], i == 3 || i == 5) << i;
+}

@@ -110,8 +110,10 @@ TEST(ReplayBuffer, RecalculatedRewardsEqualTheEnvironmentsWithNewWeights) {
   fill(a, c, 1500, c.reward_weights.initial, 4);
   fill(b, c, 1500, c.reward_weights.target, 4);
   a.recalculate_rewards(c.reward_weights.target);
-  for (int64_t i = 0; i < a.size(); ++i)
-    if (a.kind(i) == RecordKind::transition) ASSERT_NEAR(a.reward(i), b.reward(i), 1e-5f) << i;
+  for (int64_t i = 0; i < a.size(); ++i) {
+    if (a.kind(i) != RecordKind::transition) continue;
+    ASSERT_NEAR(a.reward(i), b.reward(i), 1e-5f) << i;
+  }
 }
 
 TEST(ReplayBuffer, SamplesUniformlyAmongTransitions) {
