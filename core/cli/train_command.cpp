@@ -1,5 +1,6 @@
 // `rotorlab train`: one training run into a directory that holds everything about it:
 //   config.json   the full configuration (model, MDP, TD3, seed)
+//   run.json      how the command evaluates and checkpoints, kept for --resume
 //   metrics.csv   one row per evaluation
 //   checkpoint    the resumable state, written atomically (periodically, at the end,
 //                 and on Ctrl-C)
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -65,6 +67,29 @@ double trim_metrics(const fs::path& path, int64_t step) {
   return wall;
 }
 
+// The evaluation and checkpoint schedule, so a resumed run writes the same metrics.
+void save_schedule(const TrainOptions& o, const fs::path& dir) {
+  const nlohmann::json j = {{"eval_interval", o.eval_interval},
+                            {"eval_episodes", o.eval_episodes},
+                            {"checkpoint_interval", o.checkpoint_interval}};
+  write_file_atomically((dir / "run.json").string(), j.dump(2) + "\n");
+}
+
+void load_schedule(TrainOptions& o, const fs::path& dir) {
+  std::ifstream in(dir / "run.json");
+  if (!in) throw CommandError("cannot resume: " + (dir / "run.json").string() + " is missing");
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    o.eval_interval = j.at("eval_interval").get<int64_t>();
+    o.eval_episodes = j.at("eval_episodes").get<int>();
+    o.checkpoint_interval = j.at("checkpoint_interval").get<int64_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw CommandError("cannot resume: " + (dir / "run.json").string() + " is damaged: " + e.what());
+  }
+  if (o.eval_interval <= 0 || o.eval_episodes <= 0 || o.checkpoint_interval <= 0)
+    throw CommandError("cannot resume: " + (dir / "run.json").string() + " has non-positive intervals");
+}
+
 void save_outputs(Td3& td3, const fs::path& dir) {
   save_checkpoint(td3, (dir / "checkpoint").string());
   save_policy_header(policy_header_info(td3), (dir / "policy.h").string());
@@ -85,8 +110,9 @@ void run_train(TrainOptions o) {
     dir = o.resume;
     if (!fs::exists(dir / "checkpoint")) throw CommandError("nothing to resume: " + (dir / "checkpoint").string() + " does not exist");
     td3 = load_checkpoint((dir / "checkpoint").string());
-    if (o.steps_given || o.seed_given || !o.config.empty())
-      throw CommandError("--resume continues the run as configured; --steps, --seed and --config cannot change it");
+    load_schedule(o, dir);
+    if (o.steps_given || o.seed_given || !o.config.empty() || !o.out.empty())
+      throw CommandError("--resume continues the run as configured; --steps, --seed, --config and --out cannot change it");
     wall_offset = trim_metrics(dir / "metrics.csv", td3->step());
     std::fprintf(stderr, "resuming %s at step %lld of %lld\n", dir.c_str(), static_cast<long long>(td3->step()),
                  static_cast<long long>(td3->config().total_steps));
@@ -104,6 +130,7 @@ void run_train(TrainOptions o) {
     fs::create_directories(dir);
     write_file_atomically((dir / "config.json").string(), training_config_to_json(config).dump(2) + "\n");
     write_file_atomically((dir / "metrics.csv").string(), kMetricsHeader);
+    save_schedule(o, dir);
     td3 = std::make_unique<Td3>(config.model, config.mdp, config.td3, config.seed);
   }
 

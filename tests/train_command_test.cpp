@@ -1,0 +1,145 @@
+// `rotorlab train` end to end: same seed gives the same metrics, Ctrl-C leaves a
+// checkpoint that resumes to the same result, existing runs are not overwritten, bad
+// configurations are rejected by name.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kRotorlab = std::string(ROTORLAB_BINARY_DIR) + "/rotorlab";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+// A short schedule so the run is quick but trains (critic and actor updates happen).
+fs::path small_config(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path path = dir / "small.json";
+  std::ofstream(path) << R"({"td3": {"critic_warmup": 1000, "actor_warmup": 2000, "batch_size": 64}})";
+  return path;
+}
+
+int run(const std::string& args, std::string* output = nullptr) {
+  const std::string cmd = kRotorlab + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  if (output) *output = out;
+  return WEXITSTATUS(pclose(pipe));
+}
+
+// metrics.csv without the wall-clock column.
+std::string metrics_without_wall_clock(const fs::path& dir) {
+  std::ifstream in(dir / "metrics.csv");
+  std::string line, out;
+  while (std::getline(in, line)) {
+    const size_t a = line.find(','), b = line.find(',', a + 1);
+    out += line.substr(0, a) + line.substr(b) + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(TrainCommand, SameSeedSameMetrics) {
+  const fs::path base = fresh_dir("same_seed");
+  const fs::path config = small_config(base);
+  const std::string common = " --seed 4 --steps 6000 --eval-interval 2000 --eval-episodes 32 --config " + config.string();
+  std::string out;
+  ASSERT_EQ(run("train --out " + (base / "a").string() + common, &out), 0) << out;
+  ASSERT_EQ(run("train --out " + (base / "b").string() + common), 0);
+  const std::string a = metrics_without_wall_clock(base / "a");
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 4) << a;  // header + 3 evaluations
+  EXPECT_EQ(a, metrics_without_wall_clock(base / "b"));
+  EXPECT_TRUE(fs::exists(base / "a" / "checkpoint"));
+  EXPECT_TRUE(fs::exists(base / "a" / "policy.h"));
+  // An existing run is never overwritten.
+  EXPECT_NE(run("train --out " + (base / "a").string() + common, &out), 0);
+  EXPECT_NE(out.find("already holds a run"), std::string::npos) << out;
+  fs::remove_all(base);
+}
+
+TEST(TrainCommand, InterruptedRunResumesToTheSameResult) {
+  const fs::path base = fresh_dir("interrupt");
+  const fs::path config = small_config(base);
+  const std::string common = " --seed 2 --steps 40000 --eval-interval 5000 --eval-episodes 16 --config " + config.string();
+  ASSERT_EQ(run("train --out " + (base / "straight").string() + common), 0);
+
+  const fs::path dir = base / "interrupted";
+  const pid_t child = fork();
+  if (child == 0) {
+    const std::string out = dir.string(), cfg = config.string();
+    execl(kRotorlab.c_str(), "rotorlab", "train", "--out", out.c_str(), "--seed", "2", "--steps", "40000",
+          "--eval-interval", "5000", "--eval-episodes", "16", "--config", cfg.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Interrupt once the first evaluation is written, well before the end.
+  for (int i = 0; i < 600; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::ifstream metrics(dir / "metrics.csv");
+    std::string text((std::istreambuf_iterator<char>(metrics)), std::istreambuf_iterator<char>());
+    if (std::count(text.begin(), text.end(), '\n') >= 2) break;
+  }
+  kill(child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 130) << "expected the interrupted exit code";
+  std::string out;
+  ASSERT_EQ(run("train --resume " + dir.string(), &out), 0) << out;
+  EXPECT_NE(out.find("resuming"), std::string::npos);
+  EXPECT_EQ(metrics_without_wall_clock(dir), metrics_without_wall_clock(base / "straight"));
+  fs::remove_all(base);
+}
+
+TEST(TrainCommand, RejectsBadConfigurationByName) {
+  const fs::path base = fresh_dir("bad_config");
+  fs::create_directories(base);
+  std::ofstream(base / "bad.json") << R"({"mdp": {"action_histroy": 0}})";
+  std::string out;
+  EXPECT_NE(run("train --out " + (base / "run").string() + " --config " + (base / "bad.json").string(), &out), 0);
+  EXPECT_NE(out.find("config field \"mdp.action_histroy\": unknown field"), std::string::npos) << out;
+  std::ofstream(base / "bad2.json") << R"({"td3": {"batch_size": 0}})";
+  EXPECT_NE(run("train --out " + (base / "run").string() + " --config " + (base / "bad2.json").string(), &out), 0);
+  EXPECT_NE(out.find("td3.batch_size"), std::string::npos) << out;
+  std::ofstream(base / "bad3.json") << R"({"mdp": {"curriculum": "yes"}})";
+  EXPECT_NE(run("train --out " + (base / "run").string() + " --config " + (base / "bad3.json").string(), &out), 0);
+  EXPECT_NE(out.find("\"mdp.curriculum\": must be true or false"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(base / "run" / "checkpoint"));
+  fs::remove_all(base);
+}
+
+TEST(EvalCommand, PrintsJsonKeysAndRejectsBadCheckpoint) {
+  const fs::path base = fresh_dir("eval");
+  const fs::path config = small_config(base);
+  ASSERT_EQ(run("train --out " + (base / "run").string() + " --steps 3000 --eval-interval 3000 --eval-episodes 8 --config " +
+                config.string()),
+            0);
+  std::string out;
+  ASSERT_EQ(run("eval --checkpoint " + (base / "run").string() + " --episodes 16 --json", &out), 0) << out;
+  for (const char* key : {"episode_length_mean", "episode_length_std", "return_mean", "hover_survival",
+                          "hover_position_error_m"})
+    EXPECT_NE(out.find(key), std::string::npos) << key;
+  std::ofstream(base / "garbage") << "not a checkpoint";
+  EXPECT_NE(run("eval --checkpoint " + (base / "garbage").string(), &out), 0);
+  EXPECT_NE(out.find("not a rotorlab checkpoint"), std::string::npos) << out;
+  ASSERT_EQ(run("export --checkpoint " + (base / "run").string() + " --out " + (base / "p.h").string()), 0);
+  EXPECT_TRUE(fs::exists(base / "p.h"));
+  fs::remove_all(base);
+}
