@@ -179,3 +179,62 @@ if(ROTORLAB_BUILD_TESTS)
     set_tests_properties(firmware_arm_size PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endif()
+
+# --- software in the loop: the controller flies a freshly trained policy -------------------
+# tests firmware_sil_*: test/sil/firmware_sil_test.cpp drives the portable controller with
+# the core simulator (hover, figure eight, and observation equality with the Environment).
+# The policy comes from `rotorlab train --seed 1 --steps 300000` into build/firmware/sil/run;
+# that run and the test program are built by the fixture test firmware_sil_build, not by the
+# default build target, so editing the core does not retrain on every build, only on the
+# next ctest (the run is redone whenever the rotorlab binary changed).
+set(ROTORLAB_FIRMWARE_SIL_RUN "" CACHE PATH
+  "Run directory of rotorlab train (policy.h, config.json) for the software-in-the-loop tests; empty: train one (seed 1, 300k steps)")
+if(ROTORLAB_BUILD_TESTS AND TARGET rotorlab AND TARGET rotorlab_core)
+  find_package(GTest REQUIRED)
+  set(ROTORLAB_SIL_DIR ${CMAKE_CURRENT_BINARY_DIR}/sil)
+  if(ROTORLAB_FIRMWARE_SIL_RUN)
+    set(ROTORLAB_SIL_RUN ${ROTORLAB_FIRMWARE_SIL_RUN})
+  else()
+    set(ROTORLAB_SIL_RUN ${ROTORLAB_SIL_DIR}/run)
+    # rotorlab train refuses a directory that already holds a run: start afresh each time.
+    add_custom_command(
+      OUTPUT ${ROTORLAB_SIL_RUN}/policy.h
+      COMMAND ${CMAKE_COMMAND} -E rm -rf ${ROTORLAB_SIL_RUN}
+      COMMAND rotorlab train --seed 1 --steps 300000 --out ${ROTORLAB_SIL_RUN}
+              --eval-interval 100000 --eval-episodes 64
+      DEPENDS rotorlab
+      COMMENT "Training the software-in-the-loop policy (rotorlab train --seed 1 --steps 300000)"
+      VERBATIM)
+  endif()
+  set(ROTORLAB_SIL_HEADER ${ROTORLAB_SIL_DIR}/include/rotorlab_policy.h)
+  add_custom_command(
+    OUTPUT ${ROTORLAB_SIL_HEADER}
+    COMMAND ${CMAKE_COMMAND} -E copy ${ROTORLAB_SIL_RUN}/policy.h ${ROTORLAB_SIL_HEADER}
+    DEPENDS ${ROTORLAB_SIL_RUN}/policy.h
+    COMMENT "Taking the trained policy header for the software-in-the-loop tests"
+    VERBATIM)
+
+  add_library(rotorlab_firmware_sil_policy STATIC EXCLUDE_FROM_ALL
+    ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c ${ROTORLAB_SIL_HEADER})
+  set_target_properties(rotorlab_firmware_sil_policy PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_include_directories(rotorlab_firmware_sil_policy PUBLIC ${ROTORLAB_SIL_DIR}/include)
+  target_compile_options(rotorlab_firmware_sil_policy PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
+  target_link_libraries(rotorlab_firmware_sil_policy PUBLIC rotorlab_firmware_portable)
+
+  add_executable(rotorlab_firmware_sil EXCLUDE_FROM_ALL test/sil/firmware_sil_test.cpp)
+  target_link_libraries(rotorlab_firmware_sil PRIVATE rotorlab_firmware_sil_policy rotorlab_core
+    GTest::gtest GTest::gtest_main)
+  target_compile_definitions(rotorlab_firmware_sil PRIVATE ROTORLAB_SIL_RUN_DIR="${ROTORLAB_SIL_RUN}")
+
+  add_test(NAME firmware_sil_build
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target rotorlab_firmware_sil --config $<CONFIG> --parallel 2)
+  # PROCESSORS: training updates the twin critics on two threads; ctest -j counts them.
+  set_tests_properties(firmware_sil_build PROPERTIES FIXTURES_SETUP firmware_sil TIMEOUT 1200 PROCESSORS 2)
+  # Started through `cmake -E env` because the program only exists once firmware_sil_build ran
+  # (ctest would otherwise warn, when listing, that it cannot find it).
+  foreach(rotorlab_sil_case policy_header_self_test matches_environment hover figure_eight)
+    add_test(NAME firmware_sil_${rotorlab_sil_case}
+      COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:rotorlab_firmware_sil> --gtest_filter=firmware_sil.${rotorlab_sil_case})
+    set_tests_properties(firmware_sil_${rotorlab_sil_case} PROPERTIES FIXTURES_REQUIRED firmware_sil TIMEOUT 120)
+  endforeach()
+endif()
