@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <utility>
 
 namespace rotorlab::nn {
@@ -116,6 +117,42 @@ TEST(NnAdam, FloatFollowsDoubleOnAPaperSizedNetwork) {
   }
 }
 
+// End to end: forward, backward and Adam together fit y = sin(2x) on [-1.5, 1.5]. A sign
+// error anywhere leaves the loss where it starts (about 0.4).
+TEST(NnAdam, TrainsANetworkToFitACurve) {
+  using Matrix = Mlp<float>::Matrix;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  auto u = [&] { return u01(rng); };
+  Mlp<float> net({1, 32, 32, 1}, Activation::fast_tanh, Activation::identity);
+  net.init(u);
+  Adam<float> adam(net, AdamConfig{});
+  const Index batch = 128;
+  Mlp<float>::Workspace ws(net, batch);
+  Mlp<float>::Gradient grad(net);
+  Matrix x(1, batch), target(1, batch), d_y(1, batch);
+  const auto mse = [&] {
+    for (Index j = 0; j < batch; ++j) {
+      x(0, j) = -1.5f + 3.0f * float(j) / float(batch - 1);
+      target(0, j) = std::sin(2.0f * x(0, j));
+    }
+    return (net.forward(x, ws) - target).squaredNorm() / float(batch);
+  };
+  const float start = mse();
+  for (int step = 0; step < 3000; ++step) {
+    for (Index j = 0; j < batch; ++j) {
+      x(0, j) = -1.5f + 3.0f * u();
+      target(0, j) = std::sin(2.0f * x(0, j));
+    }
+    d_y = (net.forward(x, ws) - target) * (2.0f / float(batch));
+    net.backward(x, ws, d_y, grad);
+    adam.step(net, grad);
+  }
+  const float end = mse();
+  EXPECT_GT(start, 0.1f);
+  EXPECT_LT(end, 2e-3f) << "from " << start;
+}
+
 TEST(NnAdam, StateEnumeratesBothMomentsAndResets) {
   Mlp<float> net({146, 64, 64, 4}, Activation::fast_tanh, Activation::fast_tanh);
   Adam<float> adam(net);
@@ -137,6 +174,8 @@ TEST(NnAdam, StateEnumeratesBothMomentsAndResets) {
 
   adam.reset();
   EXPECT_EQ(adam.state().step, 0);
+  Mlp<float> other({146, 64, 4}, Activation::fast_tanh, Activation::fast_tanh);
+  EXPECT_THROW(adam.step(net, MlpGradient<float>(other)), std::invalid_argument);
   sum = 0;
   const auto& state = std::as_const(adam).state();
   state.for_each_tensor([&](Eigen::Map<const Mlp<float>::Vector> t, ParameterKind) { sum += t.cwiseAbs().sum(); });

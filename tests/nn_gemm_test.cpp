@@ -66,6 +66,27 @@ TEST(NnGemm, NnMatchesEigenDouble) { check_nn<double>(1e-14); }
 TEST(NnGemm, NtMatchesEigenFloat) { check_nt<float>(5e-6); }
 TEST(NnGemm, NtMatchesEigenDouble) { check_nt<double>(1e-14); }
 
+// Few-row paths work through stack chunks of the depth (nn) or columns (nt).
+TEST(NnGemm, FewRowsSpanSeveralChunks) {
+  std::mt19937 rng(4);
+  for (int m : {1, 3, 4, 7}) {
+    const auto a = random_matrix<float>(m, 600, rng);
+    const auto b = random_matrix<float>(600, 9, rng);
+    const auto bias = random_matrix<float>(m, 1, rng);
+    GemmMatrix<float> c(m, 9);
+    gemm_nn<float>(c, a, b, bias.data());
+    const GemmMatrix<float> want = a * b + bias.replicate(1, 9);
+    EXPECT_LT(relative_error(c, want), 5e-6) << m;
+
+    const auto at = random_matrix<float>(m, 5, rng);
+    const auto bt = random_matrix<float>(601, 5, rng);
+    GemmMatrix<float> ct(m, 601);
+    gemm_nt<float>(ct, at, bt);
+    const GemmMatrix<float> want_t = at * bt.transpose();
+    EXPECT_LT(relative_error(ct, want_t), 5e-6) << m;
+  }
+}
+
 TEST(NnGemm, StridedBlocksReadAndWriteOnlyTheirElements) {
   std::mt19937 rng(3);
   const auto big_a = random_matrix<float>(80, 90, rng);

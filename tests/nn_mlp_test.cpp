@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 namespace rotorlab::nn {
@@ -270,6 +271,27 @@ TEST(NnMlp, BackwardInputOfActionRowsEqualsThoseRowsOfTheFullInputGradient) {
   critic.backward_input(ws, d_q, actions, 28);
   EXPECT_LT((actions - full.bottomRows(4)).cwiseAbs().maxCoeff(), 1e-6f);
   EXPECT_GT(actions.cwiseAbs().maxCoeff(), 1e-5f);
+}
+
+TEST(NnMlp, ShapeErrorsThrowInsteadOfOverrunningTheWorkspace) {
+  std::mt19937 rng(22);
+  const auto net = random_mlp<float>({32, 64, 64, 1}, Activation::fast_tanh, Activation::identity, rng);
+  Mlp<float>::Workspace ws(net, 8);
+  Mlp<float>::Gradient grad(net);
+  EXPECT_THROW(net.forward(Matrix<float>::Zero(32, 9), ws), std::invalid_argument);
+  EXPECT_THROW(net.forward(Matrix<float>::Zero(31, 8), ws), std::invalid_argument);
+  const Matrix<float> x = Matrix<float>::Zero(32, 8);
+  net.forward(x, ws);
+  EXPECT_THROW(net.backward(x, ws, Matrix<float>::Zero(1, 7), grad), std::invalid_argument);
+  const auto other = random_mlp<float>({32, 64, 63, 1}, Activation::fast_tanh, Activation::identity, rng);
+  Mlp<float>::Gradient wrong(other);
+  EXPECT_THROW(net.backward(x, ws, Matrix<float>::Zero(1, 8), wrong), std::invalid_argument);
+  auto target = net;
+  EXPECT_THROW(polyak_update(target, other, 0.5f), std::invalid_argument);
+  EXPECT_THROW(copy_parameters(target, other), std::invalid_argument);
+  Matrix<float> d_action(4, 8);
+  EXPECT_THROW(net.backward_input(ws, Matrix<float>::Zero(1, 8), d_action, 29), std::invalid_argument);
+  EXPECT_NO_THROW(net.backward_input(ws, Matrix<float>::Zero(1, 8), d_action, 28));
 }
 
 TEST(NnMlp, PolyakUpdateBlendsTowardsTheSource) {

@@ -93,10 +93,9 @@ TEST(NnNoAllocation, CounterSeesEigenAndOperatorNewAllocations) {
   }
   {
     HeapCallCounter counter;
-    auto* p = new std::vector<int>(1000, 1);
-    sink = sink + float((*p)[999]);
-    delete p;
-    EXPECT_GE(counter.calls(), 2);
+    std::vector<int> v(1000, 1);  // operator new ends in malloc too
+    sink = sink + float(v[999]);
+    EXPECT_GE(counter.calls(), 1);
   }
   EXPECT_EQ(sink, 2.0f);
 }

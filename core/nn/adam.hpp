@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 
 #include "core/nn/mlp.hpp"
 
@@ -52,8 +53,9 @@ class Adam {
 
   // One update of net from grad (shaped like net). Allocates nothing.
   void step(Mlp<Scalar>& net, const MlpGradient<Scalar>& grad) {
-    eigen_assert(static_cast<int>(grad.layers.size()) == net.layer_count() &&
-                 static_cast<int>(state_.first_moment.layers.size()) == net.layer_count());
+    if (!same_shape(net, grad) || !same_shape(net, state_.first_moment) ||
+        !same_shape(net, state_.second_moment))
+      throw std::invalid_argument("Adam::step: gradient or state not shaped like the network");
     ++state_.step;
     const double t = static_cast<double>(state_.step);
     const Coefficients k{Scalar(config_.learning_rate),
@@ -68,7 +70,6 @@ class Adam {
       auto& m = state_.first_moment.layers[l];
       auto& v = state_.second_moment.layers[l];
       const auto& g = grad.layers[l];
-      eigen_assert(g.weight.size() == layer.weight.size() && g.bias.size() == layer.bias.size());
       update(k, weight_decay, layer.weight.size(), layer.weight.data(), g.weight.data(),
              m.weight.data(), v.weight.data());
       update(k, Scalar(0), layer.bias.size(), layer.bias.data(), g.bias.data(), m.bias.data(),

@@ -15,7 +15,8 @@
 // output layers) would leave most lanes of a broadcast empty, so they take other routes:
 // for A B each element becomes a dot product along the depth, and A B^T is computed
 // transposed (B's columns are long). Eigen's product is not used at all.
-// The kernel relies on the compiler contracting a * b + c into FMA (GCC does in its
+//
+// The kernels rely on the compiler contracting a * b + c into FMA (GCC does in its
 // default GNU mode, clang within an expression).
 #pragma once
 
@@ -47,6 +48,10 @@ template <typename Scalar, int Bytes>
 struct SimdType {
   typedef Scalar type __attribute__((vector_size(Bytes)));
 };
+template <typename Scalar>
+using Wide = typename SimdType<Scalar, kSimdBytes>::type;
+template <typename Scalar>
+inline constexpr Index kLanes = sizeof(Wide<Scalar>) / sizeof(Scalar);
 
 template <class V, typename Scalar>
 inline V load(const Scalar* p) {
@@ -60,6 +65,19 @@ inline void store(Scalar* p, const V& v) {
   std::memcpy(p, &v, sizeof(V));
 }
 
+// Where a result block goes: C at row/column offsets.
+template <typename Scalar>
+struct Output {
+  Scalar* c;
+  Index ldc;
+
+  Output at(Index row, Index col) const { return {c + row + col * ldc, ldc}; }
+  template <class V>
+  void put(Index row, Index col, const V& v) const {
+    store(c + row + col * ldc, v);
+  }
+};
+
 // Where B's element (k, j) lives: B is KxN column-major for nn, NxK for nt (B^T used).
 template <bool TransposedB>
 inline Index b_offset(Index k, Index j, Index ldb) {
@@ -69,65 +87,65 @@ inline Index b_offset(Index k, Index j, Index ldb) {
 // One register tile: C[0 : MR*lanes, 0 : NR] = bias + sum_k A[:, k] B[k, 0 : NR].
 template <class V, int MR, int NR, bool TransposedB, typename Scalar>
 inline void tile(Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
-                 const Scalar* bias, Scalar* c, Index ldc) {
-  constexpr int kLanes = sizeof(V) / sizeof(Scalar);
+                 const Scalar* bias, const Output<Scalar>& out) {
+  constexpr int kL = sizeof(V) / sizeof(Scalar);
   V acc[MR][NR];
   for (int r = 0; r < MR; ++r) {
-    const V init = bias ? load<V>(bias + r * kLanes) : V{};
+    const V init = bias ? load<V>(bias + r * kL) : V{};
     for (int col = 0; col < NR; ++col) acc[r][col] = init;
   }
   for (Index k = 0; k < depth; ++k) {
     V column[MR];
-    for (int r = 0; r < MR; ++r) column[r] = load<V>(a + k * lda + r * kLanes);
+    for (int r = 0; r < MR; ++r) column[r] = load<V>(a + k * lda + r * kL);
     for (int col = 0; col < NR; ++col) {
       const Scalar s = b[b_offset<TransposedB>(k, col, ldb)];
       for (int r = 0; r < MR; ++r) acc[r][col] += column[r] * s;
     }
   }
   for (int col = 0; col < NR; ++col)
-    for (int r = 0; r < MR; ++r) store(c + col * ldc + r * kLanes, acc[r][col]);
+    for (int r = 0; r < MR; ++r) out.put(r * kL, col, acc[r][col]);
 }
 
 // The last n < kTileCols columns: pick the tile width at compile time.
 template <class V, int MR, int NR, bool TransposedB, typename Scalar>
 inline void tail_tile(Index n, Index depth, const Scalar* a, Index lda, const Scalar* b,
-                      Index ldb, const Scalar* bias, Scalar* c, Index ldc) {
+                      Index ldb, const Scalar* bias, const Output<Scalar>& out) {
   if constexpr (NR > 0) {
     if (n == NR)
-      tile<V, MR, NR, TransposedB>(depth, a, lda, b, ldb, bias, c, ldc);
+      tile<V, MR, NR, TransposedB>(depth, a, lda, b, ldb, bias, out);
     else
-      tail_tile<V, MR, NR - 1, TransposedB>(n, depth, a, lda, b, ldb, bias, c, ldc);
+      tail_tile<V, MR, NR - 1, TransposedB>(n, depth, a, lda, b, ldb, bias, out);
   }
 }
 
 // All columns of C for one block of MR vectors of rows.
 template <class V, int MR, bool TransposedB, typename Scalar>
 void row_block(Index cols, Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
-               const Scalar* bias, Scalar* c, Index ldc) {
+               const Scalar* bias, const Output<Scalar>& out) {
   Index j = 0;
   for (; j + kTileCols <= cols; j += kTileCols)
     tile<V, MR, kTileCols, TransposedB>(depth, a, lda, b + b_offset<TransposedB>(0, j, ldb), ldb,
-                                        bias, c + j * ldc, ldc);
-  tail_tile<V, MR, kTileCols - 1, TransposedB>(cols - j, depth, a, lda,
-                                               b + b_offset<TransposedB>(0, j, ldb), ldb, bias,
-                                               c + j * ldc, ldc);
+                                        bias, out.at(0, j));
+  tail_tile<V, MR, kTileCols - 1, TransposedB>(
+      cols - j, depth, a, lda, b + b_offset<TransposedB>(0, j, ldb), ldb, bias, out.at(0, j));
 }
 
-// Rows [0, rows) in blocks of up to kTileVectors vectors of type V; returns the number of
-// rows covered (a multiple of the vector length).
-template <class V, bool TransposedB, typename Scalar>
+// Rows [0, rows) in blocks of up to kTileVectors wide vectors; returns the number of rows
+// covered (a multiple of the vector length).
+template <bool TransposedB, typename Scalar>
 Index vector_rows(Index rows, Index cols, Index depth, const Scalar* a, Index lda,
-                  const Scalar* b, Index ldb, const Scalar* bias, Scalar* c, Index ldc) {
-  constexpr Index kLanes = sizeof(V) / sizeof(Scalar);
+                  const Scalar* b, Index ldb, const Scalar* bias, const Output<Scalar>& out) {
+  using V = Wide<Scalar>;
   Index row = 0;
   const auto block = [&](auto vectors) {
     constexpr int kVectors = decltype(vectors)::value;
     row_block<V, kVectors, TransposedB>(cols, depth, a + row, lda, b, ldb,
-                                        bias ? bias + row : nullptr, c + row, ldc);
-    row += kVectors * kLanes;
+                                        bias ? bias + row : nullptr, out.at(row, 0));
+    row += kVectors * kLanes<Scalar>;
   };
-  while (row + kTileVectors * kLanes <= rows) block(std::integral_constant<int, kTileVectors>{});
-  switch ((rows - row) / kLanes) {
+  while (row + kTileVectors * kLanes<Scalar> <= rows)
+    block(std::integral_constant<int, kTileVectors>{});
+  switch ((rows - row) / kLanes<Scalar>) {
     case 3: block(std::integral_constant<int, 3>{}); break;
     case 2: block(std::integral_constant<int, 2>{}); break;
     case 1: block(std::integral_constant<int, 1>{}); break;
@@ -135,11 +153,6 @@ Index vector_rows(Index rows, Index cols, Index depth, const Scalar* a, Index ld
   }
   return row;
 }
-
-template <typename Scalar>
-using Wide = typename SimdType<Scalar, kSimdBytes>::type;
-template <typename Scalar>
-inline constexpr Index kLanes = sizeof(Wide<Scalar>) / sizeof(Scalar);
 
 // Sum of a vector's lanes, halving the width each step.
 template <typename Scalar, int Bytes>
@@ -160,17 +173,16 @@ inline Scalar horizontal_sum(const typename SimdType<Scalar, Bytes>::type& v) {
 // (nn) or column (nt) entries.
 inline constexpr Index kChunk = 256;
 
-// C[0 : MR, 0 : NC] (+)= A B over one depth chunk, each element a dot product of a row of
-// A (transposed into at, MR x kChunk) and a column of B, vectorised along the depth.
-// first: start from the bias (or 0) instead of adding to C.
+// C[0 : MR, 0 : NC] = (first ? bias : C) + A B over one depth chunk, each element a dot
+// product of a row of A (transposed into at) and a column of B, vectorised along the
+// depth.
 template <int MR, int NC, typename Scalar>
 inline void dot_tile(Index depth, const Scalar (&at)[MR][kChunk], const Scalar* b, Index ldb,
-                     const Scalar* bias, bool first, Scalar* c, Index ldc) {
+                     const Scalar* bias, bool first, const Output<Scalar>& out) {
   using V = Wide<Scalar>;
-  constexpr Index kL = kLanes<Scalar>;
   V acc[MR][NC] = {};
   Index k = 0;
-  for (; k + kL <= depth; k += kL) {
+  for (; k + kLanes<Scalar> <= depth; k += kLanes<Scalar>) {
     V row[MR];
     for (int r = 0; r < MR; ++r) row[r] = load<V>(&at[r][k]);
     for (int col = 0; col < NC; ++col) {
@@ -182,19 +194,19 @@ inline void dot_tile(Index depth, const Scalar (&at)[MR][kChunk], const Scalar* 
     for (int r = 0; r < MR; ++r) {
       Scalar sum = horizontal_sum<Scalar, sizeof(V)>(acc[r][col]);
       for (Index kk = k; kk < depth; ++kk) sum += at[r][kk] * b[col * ldb + kk];
-      Scalar& out = c[col * ldc + r];
-      out = (first ? (bias ? bias[r] : Scalar(0)) : out) + sum;
+      Scalar& result = out.c[r + col * out.ldc];
+      result = (first ? (bias ? bias[r] : Scalar(0)) : result) + sum;
     }
 }
 
 template <int MR, int NC, typename Scalar>
 inline void dot_tail(Index n, Index depth, const Scalar (&at)[MR][kChunk], const Scalar* b,
-                     Index ldb, const Scalar* bias, bool first, Scalar* c, Index ldc) {
+                     Index ldb, const Scalar* bias, bool first, const Output<Scalar>& out) {
   if constexpr (NC > 0) {
     if (n == NC)
-      dot_tile<MR, NC>(depth, at, b, ldb, bias, first, c, ldc);
+      dot_tile<MR, NC>(depth, at, b, ldb, bias, first, out);
     else
-      dot_tail<MR, NC - 1>(n, depth, at, b, ldb, bias, first, c, ldc);
+      dot_tail<MR, NC - 1>(n, depth, at, b, ldb, bias, first, out);
   }
 }
 
@@ -202,31 +214,32 @@ inline void dot_tail(Index n, Index depth, const Scalar (&at)[MR][kChunk], const
 // critic output layers, where broadcasting B would leave most vector lanes empty.
 template <int MR, typename Scalar>
 void dot_rows(Index cols, Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
-              const Scalar* bias, Scalar* c, Index ldc) {
+              const Scalar* bias, const Output<Scalar>& out) {
   constexpr int kCols = 4;
   Scalar at[MR][kChunk];
   for (Index k0 = 0; k0 == 0 || k0 < depth; k0 += kChunk) {
     const Index kc = std::min(kChunk, depth - k0);
+    const bool first = k0 == 0;
     for (Index k = 0; k < kc; ++k)
       for (int r = 0; r < MR; ++r) at[r][k] = a[r + (k0 + k) * lda];
     Index j = 0;
     for (; j + kCols <= cols; j += kCols)
-      dot_tile<MR, kCols>(kc, at, b + j * ldb + k0, ldb, bias, k0 == 0, c + j * ldc, ldc);
-    dot_tail<MR, kCols - 1>(cols - j, kc, at, b + j * ldb + k0, ldb, bias, k0 == 0,
-                            c + j * ldc, ldc);
+      dot_tile<MR, kCols>(kc, at, b + j * ldb + k0, ldb, bias, first, out.at(0, j));
+    dot_tail<MR, kCols - 1>(cols - j, kc, at, b + j * ldb + k0, ldb, bias, first, out.at(0, j));
   }
 }
 
 template <typename Scalar>
 void few_rows_nn(Index rows, Index cols, Index depth, const Scalar* a, Index lda,
-                 const Scalar* b, Index ldb, const Scalar* bias, Scalar* c, Index ldc) {
+                 const Scalar* b, Index ldb, const Scalar* bias, const Output<Scalar>& out) {
   for (Index row = 0; row < rows; row += 4) {
     const Scalar* row_bias = bias ? bias + row : nullptr;
+    const Output<Scalar> row_out = out.at(row, 0);
     switch (std::min<Index>(4, rows - row)) {
-      case 4: dot_rows<4>(cols, depth, a + row, lda, b, ldb, row_bias, c + row, ldc); break;
-      case 3: dot_rows<3>(cols, depth, a + row, lda, b, ldb, row_bias, c + row, ldc); break;
-      case 2: dot_rows<2>(cols, depth, a + row, lda, b, ldb, row_bias, c + row, ldc); break;
-      default: dot_rows<1>(cols, depth, a + row, lda, b, ldb, row_bias, c + row, ldc); break;
+      case 4: dot_rows<4>(cols, depth, a + row, lda, b, ldb, row_bias, row_out); break;
+      case 3: dot_rows<3>(cols, depth, a + row, lda, b, ldb, row_bias, row_out); break;
+      case 2: dot_rows<2>(cols, depth, a + row, lda, b, ldb, row_bias, row_out); break;
+      default: dot_rows<1>(cols, depth, a + row, lda, b, ldb, row_bias, row_out); break;
     }
   }
 }
@@ -240,8 +253,9 @@ void few_rows_nt(Index rows, Index cols, Index depth, const Scalar* a, Index lda
   Scalar ct[kChunk * (kLanes<Scalar> - 1)];  // chunk columns x rows, column-major
   for (Index j0 = 0; j0 < cols; j0 += kChunk) {
     const Index n = std::min(kChunk, cols - j0);
+    const Output<Scalar> scratch{ct, n};
     const Index done =
-        vector_rows<Wide<Scalar>, true, Scalar>(n, rows, depth, b + j0, ldb, a, lda, nullptr, ct, n);
+        vector_rows<true, Scalar>(n, rows, depth, b + j0, ldb, a, lda, nullptr, scratch);
     for (Index j = done; j < n; ++j)
       for (Index i = 0; i < rows; ++i) {
         Scalar sum = 0;
@@ -251,6 +265,15 @@ void few_rows_nt(Index rows, Index cols, Index depth, const Scalar* a, Index lda
     for (Index j = 0; j < n; ++j)
       for (Index i = 0; i < rows; ++i) c[i + (j0 + j) * ldc] = ct[j + i * n];
   }
+}
+
+template <typename Scalar>
+void nn(Index rows, Index cols, Index depth, const Scalar* a, Index lda, const Scalar* b,
+        Index ldb, const Scalar* bias, const Output<Scalar>& out) {
+  const Index done = vector_rows<false, Scalar>(rows, cols, depth, a, lda, b, ldb, bias, out);
+  if (done < rows)
+    few_rows_nn(rows - done, cols, depth, a + done, lda, b, ldb, bias ? bias + done : nullptr,
+                out.at(done, 0));
 }
 
 }  // namespace gemm_detail
@@ -263,14 +286,9 @@ using GemmMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
 template <typename Scalar>
 void gemm_nn(Eigen::Ref<GemmMatrix<Scalar>> c, const Eigen::Ref<const GemmMatrix<Scalar>>& a,
              const Eigen::Ref<const GemmMatrix<Scalar>>& b, const Scalar* bias = nullptr) {
-  using namespace gemm_detail;
   eigen_assert(a.rows() == c.rows() && b.rows() == a.cols() && b.cols() == c.cols());
-  const Index done = vector_rows<Wide<Scalar>, false, Scalar>(c.rows(), c.cols(), a.cols(), a.data(),
-                                                      a.outerStride(), b.data(), b.outerStride(),
-                                                      bias, c.data(), c.outerStride());
-  if (done < c.rows())
-    few_rows_nn(c.rows() - done, c.cols(), a.cols(), a.data() + done, a.outerStride(), b.data(),
-                b.outerStride(), bias ? bias + done : nullptr, c.data() + done, c.outerStride());
+  gemm_detail::nn(c.rows(), c.cols(), a.cols(), a.data(), a.outerStride(), b.data(),
+                  b.outerStride(), bias, gemm_detail::Output<Scalar>{c.data(), c.outerStride()});
 }
 
 // C = A B^T. A: M x K, B: N x K, C: M x N; C must not overlap A or B.
@@ -279,9 +297,10 @@ void gemm_nt(Eigen::Ref<GemmMatrix<Scalar>> c, const Eigen::Ref<const GemmMatrix
              const Eigen::Ref<const GemmMatrix<Scalar>>& b) {
   using namespace gemm_detail;
   eigen_assert(a.rows() == c.rows() && b.cols() == a.cols() && b.rows() == c.cols());
-  const Index done = vector_rows<Wide<Scalar>, true, Scalar>(c.rows(), c.cols(), a.cols(), a.data(),
-                                                     a.outerStride(), b.data(), b.outerStride(),
-                                                     nullptr, c.data(), c.outerStride());
+  const Output<Scalar> out{c.data(), c.outerStride()};
+  const Index done = vector_rows<true, Scalar>(c.rows(), c.cols(), a.cols(), a.data(),
+                                               a.outerStride(), b.data(), b.outerStride(),
+                                               nullptr, out);
   if (done < c.rows())
     few_rows_nt(c.rows() - done, c.cols(), a.cols(), a.data() + done, a.outerStride(), b.data(),
                 b.outerStride(), c.data() + done, c.outerStride());

@@ -7,13 +7,16 @@
 // Buffers live outside the network: an MlpWorkspace holds one forward pass's
 // pre-activations and activations (and the backward pass's scratch) for up to max_batch
 // samples, so forward and backward allocate nothing once it exists. A network can have
-// several workspaces (e.g. one for s and one for s'), and const networks are shared.
+// several workspaces (e.g. one for s and one for s'); forward and backward are const and
+// write only to the workspace and gradient, so threads may share a network as long as
+// each has its own workspace.
 //
 // Gradients are overwritten, not accumulated, and are gradients of whatever d_output
 // describes: for a mean loss over the batch, d_output already carries the 1/batch.
 #pragma once
 
 #include <Eigen/Core>
+#include <stdexcept>
 #include <vector>
 
 #include "core/nn/activation.hpp"
@@ -166,8 +169,9 @@ class Mlp {
   // result, a view into ws valid until ws is next used.
   OutputView forward(const Eigen::Ref<const Matrix>& input, Workspace& ws) const {
     const Index batch = input.cols();
-    eigen_assert(input.rows() == input_size() && batch <= ws.max_batch_ &&
-                 ws.layers_.size() == layers_.size());
+    require(input.rows() == input_size() && batch <= ws.max_batch_ &&
+                ws.layers_.size() == layers_.size(),
+            "Mlp::forward: input rows, batch or workspace do not fit this network");
     ws.batch_ = batch;
     for (int l = 0; l < layer_count(); ++l) {
       auto& buffers = ws.layers_[l];
@@ -202,6 +206,11 @@ class Mlp {
  private:
   using ConstView = Eigen::Map<const Matrix, 0, Eigen::OuterStride<>>;
 
+  // Shape errors would write past the workspace, so they are checked in every build.
+  static void require(bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(what);
+  }
+
   // grad/input and d_input are optional (null). Walks the layers backwards carrying
   // delta = dL/d(pre) of the current layer, stored in the workspace (or, for an identity
   // output layer, d_output itself).
@@ -210,10 +219,12 @@ class Mlp {
                      Eigen::Ref<Matrix>* d_input, Index first_input) const {
     const Index batch = ws.batch_;
     const int last = layer_count() - 1;
-    eigen_assert(d_output.rows() == output_size() && d_output.cols() == batch);
-    eigen_assert(!input || input->cols() == batch);
-    eigen_assert(!d_input || (d_input->cols() == batch &&
-                              first_input + d_input->rows() <= input_size()));
+    require(ws.layers_.size() == layers_.size() && (!grad || same_shape(*this, *grad)) &&
+                d_output.rows() == output_size() && d_output.cols() == batch &&
+                (!input || input->cols() == batch) &&
+                (!d_input || (d_input->cols() == batch && first_input >= 0 &&
+                              first_input + d_input->rows() <= input_size())),
+            "Mlp::backward: shapes do not match the network or the last forward pass");
 
     const Scalar* delta_data = d_output.data();
     Index delta_stride = d_output.outerStride();
@@ -266,11 +277,21 @@ bool same_shape(const Mlp<Scalar>& a, const Mlp<Scalar>& b) {
       return false;
   return true;
 }
+template <typename Scalar>
+bool same_shape(const Mlp<Scalar>& net, const MlpGradient<Scalar>& g) {
+  if (static_cast<int>(g.layers.size()) != net.layer_count()) return false;
+  for (int l = 0; l < net.layer_count(); ++l)
+    if (g.layers[l].weight.rows() != net.layer(l).output_size() ||
+        g.layers[l].weight.cols() != net.layer(l).input_size() ||
+        g.layers[l].bias.size() != net.layer(l).output_size())
+      return false;
+  return true;
+}
 
 // target = polyak * target + (1 - polyak) * source, parameter by parameter.
 template <typename Scalar>
 void polyak_update(Mlp<Scalar>& target, const Mlp<Scalar>& source, Scalar polyak) {
-  eigen_assert(same_shape(target, source));
+  if (!same_shape(target, source)) throw std::invalid_argument("polyak_update: shapes differ");
   for (int l = 0; l < target.layer_count(); ++l) {
     auto& t = target.layer(l);
     const auto& s = source.layer(l);
@@ -282,7 +303,7 @@ void polyak_update(Mlp<Scalar>& target, const Mlp<Scalar>& source, Scalar polyak
 // target's parameters = source's (shapes must match; no allocation).
 template <typename Scalar>
 void copy_parameters(Mlp<Scalar>& target, const Mlp<Scalar>& source) {
-  eigen_assert(same_shape(target, source));
+  if (!same_shape(target, source)) throw std::invalid_argument("copy_parameters: shapes differ");
   for (int l = 0; l < target.layer_count(); ++l) {
     target.layer(l).weight = source.layer(l).weight;
     target.layer(l).bias = source.layer(l).bias;
