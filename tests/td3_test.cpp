@@ -178,7 +178,8 @@ int main(void) {
 TEST(Td3, ShortRunLearnsToStayUpLonger) {
   // 150k steps of the paper's configuration: the episode length must clearly improve
   // on the untrained policy (about 40 steps: it falls out of the box). Deterministic
-  // for a given build; a broken gradient, target or buffer makes this fail.
+  // for a given build but not across compilers and vector units (71-121 steps seen at
+  // 150k), hence the margin; a broken gradient, target or buffer stays near 40.
   Td3Config c;
   c.total_steps = 150000;
   const MdpConfig mdp;
@@ -187,5 +188,5 @@ TEST(Td3, ShortRunLearnsToStayUpLonger) {
   td3.run(150000);
   const double after = evaluate_policy(td3.actor(), td3.model(), mdp, 128, 3).length_mean;
   std::printf("episode length: %.1f untrained, %.1f after 150k steps\n", before, after);
-  EXPECT_GT(after, 2 * before);
+  EXPECT_GT(after, 1.5 * before);
 }
