@@ -126,11 +126,19 @@ void validate(const PolicyHeaderInfo& info) {
 
 // Shortest text that reads back as the same float: %.9g digits always round-trip a float.
 // std::to_chars is used because it ignores the C locale (a ',' decimal point would break C).
+// libc++ before 14 (Emscripten 3.1.6) has no floating-point to_chars; its libc knows only
+// the "C" locale, so snprintf is as safe there.
 std::string c_float(float value) {
   char buffer[48];
+#if defined(_LIBCPP_VERSION) && _LIBCPP_VERSION < 14000
+  const int n = std::snprintf(buffer, sizeof(buffer), "%.9g", static_cast<double>(value));
+  if (n <= 0 || n >= static_cast<int>(sizeof(buffer))) throw std::runtime_error("write_policy_header: cannot format a float");
+  std::string text(buffer, static_cast<std::size_t>(n));
+#else
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 9);
   if (result.ec != std::errc()) throw std::runtime_error("write_policy_header: cannot format a float");
   std::string text(buffer, result.ptr);
+#endif
   // "1" or "-0" would read as integers; a float literal needs a '.' or an exponent.
   if (text.find_first_of(".e") == std::string::npos) text += ".0";
   return text + "f";

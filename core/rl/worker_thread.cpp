@@ -2,7 +2,17 @@
 
 namespace rotorlab {
 
-WorkerThread::WorkerThread(bool enabled) : enabled_(enabled) {
+namespace {
+// A WebAssembly module built without pthreads cannot start a thread; its tasks run inline,
+// which computes the same numbers (a flag in a loaded checkpoint only says where they ran).
+#if defined(__EMSCRIPTEN__) && !defined(__EMSCRIPTEN_PTHREADS__)
+constexpr bool kThreadsAvailable = false;
+#else
+constexpr bool kThreadsAvailable = true;
+#endif
+}  // namespace
+
+WorkerThread::WorkerThread(bool enabled) : enabled_(enabled && kThreadsAvailable) {
   if (enabled_) thread_ = std::thread([this] { loop(); });
 }
 

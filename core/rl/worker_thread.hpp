@@ -1,7 +1,7 @@
 #pragma once
 // One persistent helper thread for fork-join work inside the training loop: start(f)
 // hands it a task, wait() joins. Starting a thread per update would cost more than the
-// update. With `enabled` false (single-threaded builds, or one core) tasks run inline.
+// update. With `enabled` false, or in a WebAssembly build without threads, tasks run inline.
 #include <condition_variable>
 #include <mutex>
 #include <thread>

@@ -1,0 +1,168 @@
+// The browser trainer's benchmark: full training runs in the page in headless Chromium.
+//   node tests/bench/browser_train.mjs [--runs 3] [--steps 300000] [--seed 1]
+//        [--eval-interval 10000] [--threads 0|1] [--native] [--json FILE]
+// For each run: a fresh page, Start training, wait for "Training finished". Reports the
+// wall time from the click to the end (the median over the runs), the worker's own
+// training time, steps/s, the last evaluation, the frame rate while training (per
+// second, minimum and median) and the worker's memory (the WebAssembly heap's peak, and
+// the browser's measurement of the whole worker, performance.measureUserAgentSpecificMemory). --native also times the same configuration natively
+// (wasm/native/reference, the same session code) for the ratio.
+import { spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+
+import { buildNativeReference } from '../web/native-reference.mjs';
+import { launch } from '../web/browser.mjs';
+
+function option(name, fallback) {
+  const i = process.argv.indexOf(`--${name}`);
+  if (i < 0) return fallback;
+  const v = process.argv[i + 1];
+  return v === undefined || v.startsWith('--') ? true : v;
+}
+
+const runs = Number(option('runs', 3));
+const steps = Number(option('steps', 300000));
+const seed = Number(option('seed', 1));
+const evalInterval = Number(option('eval-interval', 10000));
+const threads = option('threads', null);
+const native = Boolean(option('native', false));
+const jsonOut = option('json', null);
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  const m = s.length >> 1;
+  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
+};
+
+async function oneRun(index, b) {
+  const { page, url } = b;
+  await page.goto(threads === null ? url : `${url}?threads=${threads}`);
+  await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+  await page.fill('#setting-seed', String(seed));
+  await page.fill('#setting-total-steps', String(steps));
+  await page.fill('#setting-eval-interval', String(evalInterval));
+  await page.evaluate(() => {
+    // Frames the 3D view actually drew, per whole second of training.
+    const w = window.__rotorlab;
+    w.bench = { seconds: [], start: 0, frames: 0 };
+    const tick = () => {
+      const b = w.bench;
+      const now = performance.now();
+      if (w.page.state === 'running') {
+        if (!b.start) {
+          b.start = now;
+          b.frames = w.scene.frames;
+        } else if (now - b.start >= 1000) {
+          b.seconds.push(((w.scene.frames - b.frames) * 1000) / (now - b.start));
+          b.start = now;
+          b.frames = w.scene.frames;
+        }
+      }
+      if (!w.page.finishedAt) setTimeout(tick, 50);
+    };
+    tick();
+  });
+  const t0 = Date.now();
+  await page.getByRole('button', { name: 'Start training' }).click();
+  let peakWasm = 0;
+  const deadline = t0 + 20 * 60 * 1000;
+  for (;;) {
+    const s = await page.evaluate(async () => {
+      const w = window.__rotorlab;
+      // The browser's own account of the worker's memory (JavaScript heap, the WebAssembly
+      // memory included), started once training is well under way; it resolves at a GC.
+      if (!w.memory && w.page.step > 0.6 * w.page.total && performance.measureUserAgentSpecificMemory) {
+        w.memory = performance.measureUserAgentSpecificMemory().then(
+          (m) => (w.memoryResult = m),
+          (e) => (w.memoryResult = { error: String(e) }),
+        );
+      }
+      const stats = await w.client.request('stats').catch(() => null);
+      return { done: Boolean(w.page.finishedAt), stats, errors: w.page.errors };
+    });
+    if (s.stats) {
+      peakWasm = Math.max(peakWasm, s.stats.memoryBytes || 0);
+    }
+    if (s.errors.length) throw new Error(`page error: ${s.errors.join('; ')}`);
+    if (s.done) break;
+    if (Date.now() > deadline) throw new Error('training did not finish in 20 minutes');
+    await page.waitForTimeout(1000);
+  }
+  const wall = (Date.now() - t0) / 1000;
+  await page.waitForFunction(() => !window.__rotorlab.memory || window.__rotorlab.memoryResult, null, { timeout: 120000, polling: 1000 }).catch(() => {});
+  const measured = await page.evaluate(() => {
+    const m = window.__rotorlab.memoryResult;
+    if (!m || !m.breakdown) return null;
+    const worker = m.breakdown.filter((b) => b.attribution.some((a) => a.scope === 'DedicatedWorkerGlobalScope'));
+    return { worker: worker.reduce((n, b) => n + b.bytes, 0), total: m.bytes };
+  });
+  const r = await page.evaluate(() => {
+    const w = window.__rotorlab;
+    const evals = w.page.evaluations;
+    return { finished: w.page.finishedAt, last: evals[evals.length - 1], evaluations: evals.length, fps: w.bench.seconds };
+  });
+  const fps = r.fps.length ? r.fps : [0];
+  const result = {
+    run: index + 1,
+    wall_s: wall,
+    train_s: r.finished.elapsed,
+    steps_per_s: steps / r.finished.elapsed,
+    last_evaluation: {
+      step: r.last.step,
+      length_mean: r.last.lengthMean,
+      length_std: r.last.lengthStd,
+      return_mean: r.last.returnMean,
+    },
+    evaluations: r.evaluations,
+    fps_min: Math.min(...fps),
+    fps_median: median(fps),
+    fps_seconds_below_30: fps.filter((f) => f < 30).length,
+    fps_seconds: fps.length,
+    peak_wasm_heap_mb: peakWasm / 2 ** 20,
+    worker_memory_mb: measured ? measured.worker / 2 ** 20 : null,
+    page_memory_mb: measured ? measured.total / 2 ** 20 : null,
+  };
+  console.log(JSON.stringify(result));
+  return result;
+}
+
+const results = [];
+const b = await launch();
+try {
+  for (let i = 0; i < runs; ++i) results.push(await oneRun(i, b));
+} finally {
+  await b.close();
+}
+
+const summary = {
+  steps,
+  seed,
+  runs,
+  threads: threads === null ? 'auto' : threads,
+  median_wall_s: median(results.map((r) => r.wall_s)),
+  median_train_s: median(results.map((r) => r.train_s)),
+  median_last_length: median(results.map((r) => r.last_evaluation.length_mean)),
+  min_fps: Math.min(...results.map((r) => r.fps_min)),
+  median_fps: median(results.map((r) => r.fps_median)),
+  peak_wasm_heap_mb: Math.max(...results.map((r) => r.peak_wasm_heap_mb)),
+  worker_memory_mb: Math.max(...results.map((r) => r.worker_memory_mb || 0)),
+  load_average: fs.readFileSync('/proc/loadavg', 'utf8').trim(),
+};
+
+if (native) {
+  const exe = buildNativeReference();
+  const config = JSON.stringify({ seed, td3: { total_steps: steps } });
+  const times = [];
+  for (let i = 0; i < runs; ++i) {
+    const p = spawnSync(exe, ['train', config, String(evalInterval), '32', '12345'], { encoding: 'utf8' });
+    if (p.status !== 0) throw new Error(`native reference failed: ${p.stderr}`);
+    const done = JSON.parse(p.stdout.trim().split('\n').pop());
+    times.push(done.seconds);
+    console.log(JSON.stringify({ native_run: i + 1, seconds: done.seconds, final: done.final }));
+  }
+  summary.native_median_s = median(times);
+  summary.browser_over_native = summary.median_wall_s / summary.native_median_s;
+}
+
+console.log(JSON.stringify(summary, null, 2));
+if (jsonOut) fs.writeFileSync(jsonOut, `${JSON.stringify({ summary, results }, null, 2)}\n`);

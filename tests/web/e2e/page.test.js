@@ -1,0 +1,191 @@
+// The page in Debian's Chromium (headless, playwright-core): what a person does with it.
+// Short runs (a few thousand steps) keep the suite fast; the full 300k-step run is the
+// benchmark's (tests/bench/browser_train.mjs).
+import fs from 'node:fs';
+import path from 'node:path';
+
+import { launch } from '../browser.mjs';
+import { compileAndRunHeader, tempDir } from '../helpers.mjs';
+
+let b;
+let page;
+let dir;
+
+const state = () => page.evaluate(() => ({ ...window.__rotorlab.page, status: document.getElementById('status').textContent }));
+const button = (name) => page.getByRole('button', { name, exact: true });
+
+async function setRun(steps, evalInterval) {
+  await page.fill('#setting-seed', '1');
+  await page.fill('#setting-total-steps', String(steps));
+  await page.fill('#setting-eval-interval', String(evalInterval));
+}
+
+beforeAll(async () => {
+  dir = tempDir('rotorlab-e2e-');
+  b = await launch();
+  page = b.page;
+  await page.goto(b.url);
+  await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+});
+
+afterAll(async () => {
+  if (b) await b.close();
+  fs.rmSync(dir, { recursive: true, force: true });
+});
+
+afterEach(async () => {
+  // Anything the page logged as an error is part of a failure's story.
+  const errors = b.logs.filter((l) => l.startsWith('pageerror'));
+  if (errors.length) console.log(errors.join('\n'));
+});
+
+describe('browser trainer page', () => {
+  test('is served cross-origin isolated and offers real buttons', async () => {
+    expect(await page.evaluate(() => crossOriginIsolated)).toBe(true);
+    expect(await page.evaluate(() => window.__rotorlab.page.threads)).toBe(true); // the pthreads module
+    for (const name of ['Start training', 'Pause', 'Reset', 'Download policy header', 'Save checkpoint', 'Load checkpoint', 'Fly figure-eight']) {
+      expect(await button(name).count()).toBe(1);
+    }
+    expect(await button('Start training').isEnabled()).toBe(true);
+    expect(await page.textContent('#status')).toMatch('Ready');
+  });
+
+  test('trains: steps advance, a drone is drawn, the curve gets points, pause and resume work', async () => {
+    await setRun(20000, 2500);
+    await button('Start training').click();
+    await page.waitForFunction(() => window.__rotorlab.page.step > 0, null, { timeout: 20000 });
+    expect((await state()).status).toMatch('Training');
+
+    // Pause once the critics train (before 15k steps nothing learns and the steps fly by;
+    // after it they take a few seconds): the steps stop.
+    await page.waitForFunction(() => window.__rotorlab.page.step >= 15500, null, { timeout: 30000 });
+    await button('Pause').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'paused', null, { timeout: 10000 });
+    expect(await page.textContent('#status')).toMatch('Paused');
+    const paused = (await state()).step;
+    await page.waitForTimeout(700);
+    expect((await state()).step).toBe(paused);
+    expect(await button('Resume').count()).toBe(1);
+
+    // The 3D view draws: the canvas is not one flat colour, and drones are in it.
+    await page.waitForFunction(() => window.__rotorlab.scene.flight !== null, null, { timeout: 20000 });
+    await page.waitForTimeout(300);
+    const shot = await page.locator('#scene canvas').screenshot({ path: path.join(dir, 'scene.png') });
+    expect(shot.length).toBeGreaterThan(5000);
+    // Decoded by the browser itself: distinct colours, and dark pixels (the drones' frames).
+    const pixels = await page.evaluate(async (b64) => {
+      const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+      const probe = new OffscreenCanvas(bitmap.width, bitmap.height);
+      const ctx = probe.getContext('2d');
+      ctx.drawImage(bitmap, 0, 0);
+      const d = ctx.getImageData(0, 0, bitmap.width, bitmap.height).data;
+      const colours = new Set();
+      let dark = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        colours.add(`${d[i] >> 4},${d[i + 1] >> 4},${d[i + 2] >> 4}`);
+        if (d[i] + d[i + 1] + d[i + 2] < 200) dark += 1;
+      }
+      return { colours: colours.size, dark };
+    }, shot.toString('base64'));
+    expect(pixels.colours).toBeGreaterThan(8);
+    expect(pixels.dark).toBeGreaterThan(0); // the drones' dark frames
+    expect(await page.evaluate(() => window.__rotorlab.scene.flight.drones)).toBe(6);
+
+    // Resume: the steps go on.
+    await button('Resume').click();
+    await page.waitForFunction((s) => window.__rotorlab.page.step > s, paused, { timeout: 20000 });
+
+    // Learning curve points arrive with the evaluations.
+    await page.waitForFunction(() => window.__rotorlab.curves.points() >= 2, null, { timeout: 60000 });
+    expect(await page.textContent('#stat-eval')).toMatch(/length \d+ \/ 500/);
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 120000 });
+    expect(await page.textContent('#status')).toMatch('Training finished');
+    expect(await page.evaluate(() => window.__rotorlab.curves.points())).toBe(8);
+    expect(await page.textContent('#stat-steps')).toBe('20,000 / 20,000');
+  });
+
+  test('downloads the policy header, which compiles with gcc -std=c99 -Wall -Wextra -Werror', async () => {
+    const [download] = await Promise.all([page.waitForEvent('download'), button('Download policy header').click()]);
+    expect(download.suggestedFilename()).toBe('rotorlab_policy_seed1_20k.h');
+    const file = path.join(dir, download.suggestedFilename());
+    await download.saveAs(file);
+    const text = fs.readFileSync(file, 'utf8');
+    expect(text).toContain('#define ROTORLAB_POLICY_STEPS 20000LL');
+    const r = compileAndRunHeader(text, dir);
+    expect(r.output).toContain('self-test passed');
+    expect(r.status).toBe(0);
+  });
+
+  test('flies the figure-eight after training and shows the RMSE', async () => {
+    await button('Fly figure-eight').click();
+    await page.waitForFunction(() => /RMSE|Lost/.test(document.getElementById('tracking-result').textContent), null, { timeout: 20000 });
+    // 20k steps do not make a pilot: it may lose the curve; either way the RMSE is shown.
+    expect(await page.textContent('#tracking-result')).toMatch(/RMSE( until then)? \d+\.\d cm/);
+    expect(await page.evaluate(() => window.__rotorlab.scene.mode)).toBe('figure-eight');
+    await button('Back to hover flights').click();
+    expect(await page.evaluate(() => window.__rotorlab.scene.mode)).toBe('hover');
+  });
+
+  test('saves a checkpoint and loads it back', async () => {
+    const [download] = await Promise.all([page.waitForEvent('download'), button('Save checkpoint').click()]);
+    expect(download.suggestedFilename()).toBe('rotorlab_seed1_20k.ckpt');
+    const file = path.join(dir, 'saved.ckpt');
+    await download.saveAs(file);
+    await page.setInputFiles('#checkpoint-file', file);
+    await page.waitForFunction(() => /Loaded saved\.ckpt/.test(document.getElementById('status').textContent), null, { timeout: 20000 });
+    expect(await page.textContent('#status')).toMatch('a finished run of 20,000 steps');
+    expect(await page.isHidden('#error')).toBe(true);
+  });
+
+  test('a bad checkpoint file gives an error on the page, and the page stays usable', async () => {
+    const junk = path.join(dir, 'junk.ckpt');
+    fs.writeFileSync(junk, 'this is not a checkpoint at all');
+    await page.setInputFiles('#checkpoint-file', junk);
+    await page.waitForSelector('#error:not([hidden])', { timeout: 20000 });
+    const text = await page.textContent('#error');
+    expect(text).toMatch('Could not load the checkpoint');
+    expect(text).toMatch('not a rotorlab checkpoint');
+
+    // A truncated real checkpoint says so too.
+    const saved = fs.readFileSync(path.join(dir, 'saved.ckpt'));
+    fs.writeFileSync(junk, saved.subarray(0, saved.length >> 1));
+    await page.setInputFiles('#checkpoint-file', junk);
+    await page.waitForFunction(() => /truncated/.test(document.getElementById('error').textContent), null, { timeout: 20000 });
+
+    // Still usable: the loaded run is intact and a new run starts.
+    expect(await button('Download policy header').isEnabled()).toBe(true);
+    await setRun(2000, 1000);
+    await button('Start training').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 60000 });
+    expect(await page.isHidden('#error')).toBe(true);
+  });
+
+  test('bad settings are refused in words, on the page and from the worker', async () => {
+    await page.fill('#setting-seed', '2.5');
+    await button('Start training').click();
+    expect(await page.textContent('#error')).toMatch('Bad settings: Seed must be a whole number (got "2.5")');
+    await page.fill('#setting-seed', '1');
+
+    // A configuration the core refuses (sent past the form's own checks).
+    await page.evaluate(() => window.__rotorlab.client.send('start', { config: { seed: 1, td3: { batch_size: 0 } } }));
+    await page.waitForFunction(() => /td3\.batch_size/.test(document.getElementById('error').textContent), null, { timeout: 20000 });
+    expect(await page.textContent('#error')).toMatch('Bad settings: config field "td3.batch_size"');
+
+    await button('Reset').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'idle', null, { timeout: 10000 });
+    expect(await button('Start training').isEnabled()).toBe(true);
+    expect(await page.isHidden('#error')).toBe(true);
+  });
+
+  test('falls back to the single-threaded module (?threads=0, or a page without isolation)', async () => {
+    await page.goto(`${b.url}?threads=0`);
+    await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+    expect(await page.evaluate(() => window.__rotorlab.page.threads)).toBe(false);
+    await setRun(2000, 1000);
+    await button('Start training').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 60000 });
+    expect(await page.evaluate(() => window.__rotorlab.curves.points())).toBe(2);
+    expect(await page.isHidden('#error')).toBe(true);
+  });
+});

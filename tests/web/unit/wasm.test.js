@@ -1,0 +1,117 @@
+// The WebAssembly trainer through its JavaScript API, in Node.
+import { compileAndRunHeader, loadWasm } from '../helpers.mjs';
+import { EvaluationJob, FRAME_VALUES, START_VALUES, WasmTrainer } from '../../../web/src/wasm-api.js';
+
+let m;
+beforeAll(async () => {
+  m = await loadWasm();
+});
+
+const small = (steps, extra = {}) => ({ seed: 1, td3: { total_steps: steps, critic_warmup: 500, actor_warmup: 1000, ...extra } });
+
+describe('WebAssembly trainer', () => {
+  test('is the single-threaded build', () => {
+    expect(WasmTrainer.threads(m)).toBe(false);
+  });
+
+  test('bad settings fail with the field named, and the module stays usable', () => {
+    expect(() => WasmTrainer.create(m, { seed: 1, mdp: { action_history: -1 } })).toThrow('config field "mdp.action_history"');
+    expect(() => WasmTrainer.create(m, { seed: -3 })).toThrow('config field "seed"');
+    expect(() => WasmTrainer.create(m, { td3: { totl_steps: 5 } })).toThrow('config field "td3.totl_steps": unknown field');
+    const t = WasmTrainer.create(m, small(100));
+    expect(t.run(1000)).toBe(100);
+    expect(t.finished).toBe(true);
+    t.destroy();
+  });
+
+  test('trains in chunks, evaluates, and evaluation in pieces gives the same numbers', () => {
+    const t = WasmTrainer.create(m, small(3000));
+    expect(t.config().td3.parallel_critics).toBe(false);
+    let n = 0;
+    while (!t.finished) n += t.run(250);
+    expect(n).toBe(3000);
+    expect(t.step).toBe(3000);
+    const whole = t.evaluate(16, 99);
+    const job = new EvaluationJob(t, 16, 99);
+    let pieces = 0;
+    while (!job.advance(7)) pieces += 1;
+    expect(pieces).toBeGreaterThan(0);
+    expect(job.result()).toEqual(whole);
+    job.destroy();
+    expect(whole.episodes).toBe(16);
+    expect(whole.length_mean).toBeGreaterThan(0);
+    t.destroy();
+  });
+
+  test('rolls out the current policy from sampled and from given starts', () => {
+    const t = WasmTrainer.create(m, small(1000));
+    t.run(1000);
+    const r = t.rolloutSampled(3, 50, 4);
+    expect(r.frames.length).toBe(3 * 51 * FRAME_VALUES);
+    expect(r.lengths.length).toBe(3);
+    for (const l of r.lengths) expect(l).toBeGreaterThanOrEqual(1);
+    // Given starts: level at the origin, still, no disturbance; rotors start mid-range.
+    const starts = new Float32Array(2 * START_VALUES);
+    starts.set([0, 0, 0, 1, 0, 0, 0], 0);
+    starts.set([0.1, 0.2, -0.1, 1, 0, 0, 0], START_VALUES);
+    const g = t.rollout(starts, 20, 5);
+    expect(Array.from(g.frames.slice(0, 7))).toEqual([0, 0, 0, 1, 0, 0, 0]);
+    expect(g.frames[21 * FRAME_VALUES + 0]).toBeCloseTo(0.1, 6);
+    expect(g.frames[7]).toBeCloseTo(10851, 0);
+    expect(() => t.rollout(new Float32Array(5), 10, 1)).toThrow('multiple of 19');
+    t.destroy();
+  });
+
+  test('flies the figure-eight and reports the RMSE', () => {
+    const t = WasmTrainer.create(m, small(1000));
+    const r = t.figureEight({ period: 5.5, scale: 1, laps: 1 });
+    expect(r.steps).toBe(550);
+    expect(r.reference.length).toBe(551 * 3);
+    expect(Array.from(r.reference.slice(0, 3))).toEqual([1, 0, 0]);
+    expect(r.reference[275 * 3]).toBeCloseTo(-1, 4); // half a period: (-1, 0, 0)
+    expect(r.rmse).toBeGreaterThan(0);
+    expect(typeof r.lost).toBe('boolean');
+    expect(() => t.figureEight({ period: 0.2 })).toThrow('period');
+    t.destroy();
+  });
+
+  test('exports a header that compiles as C99 with -Werror and passes its self-test', () => {
+    const t = WasmTrainer.create(m, small(2000));
+    t.run(2000);
+    const header = t.exportHeader();
+    expect(header).toContain('#define ROTORLAB_POLICY_STEPS 2000LL');
+    expect(header).toContain('#define ROTORLAB_POLICY_SEED 1ULL');
+    const r = compileAndRunHeader(header);
+    expect(r.output).toContain('self-test passed');
+    expect(r.status).toBe(0);
+    t.destroy();
+  });
+
+  test('a checkpoint continues bit for bit', () => {
+    const a = WasmTrainer.create(m, small(4000));
+    a.run(2500);
+    const bytes = a.checkpoint();
+    const b = WasmTrainer.fromCheckpoint(m, bytes);
+    expect(b.step).toBe(2500);
+    a.run(1500);
+    b.run(1500);
+    expect(b.evaluate(8, 3)).toEqual(a.evaluate(8, 3));
+    expect(Array.from(b.checkpoint())).toEqual(Array.from(a.checkpoint()));
+    a.destroy();
+    b.destroy();
+  });
+
+  test('bad checkpoint files fail in words', () => {
+    const a = WasmTrainer.create(m, small(1000));
+    a.run(600);
+    const bytes = a.checkpoint();
+    a.destroy();
+    expect(() => WasmTrainer.fromCheckpoint(m, new TextEncoder().encode('hello, not a checkpoint'))).toThrow('not a rotorlab checkpoint');
+    expect(() => WasmTrainer.fromCheckpoint(m, bytes.slice(0, bytes.length - 100))).toThrow('truncated');
+    const corrupt = bytes.slice();
+    corrupt[corrupt.length - 50] ^= 0xff;
+    expect(() => WasmTrainer.fromCheckpoint(m, corrupt)).toThrow('corrupted');
+    // Still usable afterwards.
+    expect(WasmTrainer.fromCheckpoint(m, bytes).step).toBe(600);
+  });
+});

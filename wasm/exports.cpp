@@ -1,0 +1,231 @@
+// The C interface JavaScript calls (web/src/wasm-api.js wraps it). Small and explicit:
+//   rl_create(config json) -> session | 0      rl_destroy(session)
+//   rl_run(session, n) -> steps taken          rl_step / rl_total_steps / rl_finished
+//   rl_evaluate(session, episodes, seed) -> JSON, or in pieces:
+//   rl_eval_start(session, episodes, seed) -> job; rl_eval_advance(job, steps) -> done;
+//   rl_eval_result(job) -> JSON; rl_eval_destroy(job)
+//   rl_rollout_sampled(session, drones, steps, seed) / rl_rollout(session, starts, ...)
+//       -> float buffer: drones lengths, then frames (see session.hpp)
+//   rl_figure_eight(session, period, scale, laps, seed) -> JSON (rmse, lost), float buffer
+//   rl_export_header(session) -> text           rl_checkpoint(session) -> bytes
+//   rl_checkpoint_input(size) -> where to write a file; rl_load_checkpoint() -> session | 0
+// Every call that can fail returns 0 (or -1) and leaves the reason in rl_last_error().
+// Results live in one buffer per kind, valid until the next call of that kind: read
+// them (rl_result_data / rl_result_size) right away.
+#include <emscripten/emscripten.h>
+
+#include <cmath>
+#include <exception>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "wasm/evaluation_job.hpp"
+#include "wasm/session.hpp"
+
+using rotorlab::web::EvaluationJob;
+using rotorlab::web::TrainerSession;
+
+namespace {
+
+#ifdef __EMSCRIPTEN_PTHREADS__
+constexpr bool kThreads = true;
+#else
+constexpr bool kThreads = false;
+#endif
+
+std::string g_error;
+std::string g_text;           // JSON and header results
+std::string g_bytes;          // checkpoint out
+std::string g_input;          // checkpoint in
+std::vector<float> g_floats;  // rollouts
+
+template <class F>
+auto guarded(F&& f, decltype(f()) failure) -> decltype(f()) {
+  g_error.clear();
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    g_error = e.what();
+  } catch (...) {
+    g_error = "unknown error";
+  }
+  return failure;
+}
+
+const char* text(std::string s) {
+  g_text = std::move(s);
+  return g_text.c_str();
+}
+
+void put_rollout(const rotorlab::web::Rollout& r) {
+  g_floats.assign(r.length.begin(), r.length.end());
+  g_floats.insert(g_floats.end(), r.frames.begin(), r.frames.end());
+}
+
+double number(double x) { return std::isfinite(x) ? x : 0.0; }
+
+const char* evaluation_json(const rotorlab::EvaluationResult& r) {
+  return text(nlohmann::json{{"episodes", r.episodes},
+                             {"length_mean", number(r.length_mean)},
+                             {"length_std", number(r.length_std)},
+                             {"return_mean", number(r.return_mean)},
+                             {"return_std", number(r.return_std)}}
+                  .dump());
+}
+
+}  // namespace
+
+extern "C" {
+
+EMSCRIPTEN_KEEPALIVE const char* rl_last_error() { return g_error.c_str(); }
+EMSCRIPTEN_KEEPALIVE int rl_threads() { return kThreads ? 1 : 0; }
+EMSCRIPTEN_KEEPALIVE int rl_frame_values() { return rotorlab::web::kFrameValues; }
+
+EMSCRIPTEN_KEEPALIVE TrainerSession* rl_create(const char* config_json) {
+  return guarded([&] { return new TrainerSession(config_json, kThreads); }, nullptr);
+}
+
+EMSCRIPTEN_KEEPALIVE void rl_destroy(TrainerSession* s) { delete s; }
+
+EMSCRIPTEN_KEEPALIVE double rl_run(TrainerSession* s, double steps) {
+  return guarded([&] { return static_cast<double>(s->run(static_cast<int64_t>(steps))); }, -1.0);
+}
+
+EMSCRIPTEN_KEEPALIVE double rl_step(TrainerSession* s) { return static_cast<double>(s->step()); }
+EMSCRIPTEN_KEEPALIVE double rl_total_steps(TrainerSession* s) { return static_cast<double>(s->total_steps()); }
+EMSCRIPTEN_KEEPALIVE int rl_finished(TrainerSession* s) { return s->finished() ? 1 : 0; }
+
+EMSCRIPTEN_KEEPALIVE const char* rl_config(TrainerSession* s) {
+  return guarded([&] { return text(s->config_json()); }, nullptr);
+}
+
+EMSCRIPTEN_KEEPALIVE const char* rl_evaluate(TrainerSession* s, int episodes, double seed) {
+  return guarded([&] { return evaluation_json(s->evaluate(episodes, static_cast<uint64_t>(seed))); }, nullptr);
+}
+
+EMSCRIPTEN_KEEPALIVE EvaluationJob* rl_eval_start(TrainerSession* s, int episodes, double seed) {
+  return guarded(
+      [&] {
+        if (episodes < 1 || episodes > 4096) throw std::invalid_argument("evaluation episodes must be 1 to 4096");
+        const auto& t = s->trainer();
+        return new EvaluationJob(t.actor(), t.model(), t.mdp(), episodes, static_cast<uint64_t>(seed));
+      },
+      nullptr);
+}
+EMSCRIPTEN_KEEPALIVE int rl_eval_advance(EvaluationJob* job, int steps) { return job->advance(steps) ? 1 : 0; }
+EMSCRIPTEN_KEEPALIVE const char* rl_eval_result(EvaluationJob* job) { return evaluation_json(job->result()); }
+EMSCRIPTEN_KEEPALIVE void rl_eval_destroy(EvaluationJob* job) { delete job; }
+
+EMSCRIPTEN_KEEPALIVE const char* rl_timing(TrainerSession* s) {
+  const auto& t = s->trainer().timing();
+  return text(nlohmann::json{{"simulation", t.simulation},
+                             {"action_inference", t.action_inference},
+                             {"critic_updates", t.critic_updates},
+                             {"actor_updates", t.actor_updates},
+                             {"bookkeeping", t.bookkeeping}}
+                  .dump());
+}
+
+EMSCRIPTEN_KEEPALIVE int rl_rollout_sampled(TrainerSession* s, int drones, int steps, double seed) {
+  return guarded(
+      [&] {
+        put_rollout(s->rollout_sampled(drones, steps, static_cast<uint64_t>(seed)));
+        return 1;
+      },
+      0);
+}
+
+// starts: drones x 19 floats: position (3), orientation (w x y z), linear velocity (3),
+// angular velocity (3, body), disturbance force (3, N) and torque (3, N m). Rotor speeds
+// start mid-range, as in training.
+EMSCRIPTEN_KEEPALIVE int rl_rollout(TrainerSession* s, const float* starts, int drones, int steps, double seed) {
+  return guarded(
+      [&] {
+        const auto& model = s->trainer().model();
+        const float rpm = static_cast<float>(model.rpm_setpoint(0.0));
+        std::vector<rotorlab::EpisodeStart> list(static_cast<size_t>(drones));
+        for (int i = 0; i < drones; ++i) {
+          const float* v = starts + 19 * i;
+          auto& st = list[i].state;
+          for (int k = 0; k < 13; ++k) st[k] = v[k];
+          for (int k = 0; k < 4; ++k) st.rpm()[k] = rpm;
+          const float* q = st.orientation();
+          const float norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+          if (!(norm > 1e-6f)) throw std::invalid_argument("start " + std::to_string(i) + ": orientation is not a quaternion");
+          for (int k = 0; k < 4; ++k) st.orientation()[k] /= norm;
+          for (int k = 0; k < 3; ++k) {
+            list[i].disturbance.force[k] = v[13 + k];
+            list[i].disturbance.torque[k] = v[16 + k];
+          }
+        }
+        put_rollout(s->rollout(list, steps, static_cast<uint64_t>(seed)));
+        return 1;
+      },
+      0);
+}
+
+EMSCRIPTEN_KEEPALIVE const char* rl_figure_eight(TrainerSession* s, float period, float scale, int laps, double seed) {
+  return guarded(
+      [&] {
+        if (!(period >= 1.0f && period <= 60.0f)) throw std::invalid_argument("figure-eight period must be 1 to 60 s");
+        if (!(scale > 0.0f && scale <= 5.0f)) throw std::invalid_argument("figure-eight scale must be in (0, 5] m");
+        if (laps < 1 || laps > 20) throw std::invalid_argument("figure-eight laps must be 1 to 20");
+        rotorlab::web::TrackingOptions o;
+        o.period = period;
+        o.scale = scale;
+        o.laps = laps;
+        o.seed = static_cast<uint64_t>(seed);
+        const auto r = s->figure_eight(o);
+        // Buffer: length, frames, then the reference (3 per frame).
+        put_rollout(r.flight);
+        g_floats.insert(g_floats.end(), r.reference.begin(), r.reference.end());
+        return text(nlohmann::json{{"rmse", r.rmse},
+                                   {"rmse_after_first_lap", r.rmse_after_first_lap},
+                                   {"lost", r.lost},
+                                   {"steps", r.flight.steps},
+                                   {"flown", r.flight.length[0]},
+                                   {"period", period},
+                                   {"scale", scale},
+                                   {"laps", laps}}
+                        .dump());
+      },
+      nullptr);
+}
+
+EMSCRIPTEN_KEEPALIVE const float* rl_floats() { return g_floats.data(); }
+EMSCRIPTEN_KEEPALIVE int rl_floats_size() { return static_cast<int>(g_floats.size()); }
+
+EMSCRIPTEN_KEEPALIVE const char* rl_export_header(TrainerSession* s) {
+  return guarded([&] { return text(s->export_header()); }, nullptr);
+}
+
+// Bytes of the checkpoint; rl_bytes_size() says how many. rl_release_bytes() frees them.
+EMSCRIPTEN_KEEPALIVE const char* rl_checkpoint(TrainerSession* s) {
+  return guarded(
+      [&] {
+        g_bytes = s->checkpoint();
+        return g_bytes.data();
+      },
+      nullptr);
+}
+EMSCRIPTEN_KEEPALIVE double rl_bytes_size() { return static_cast<double>(g_bytes.size()); }
+EMSCRIPTEN_KEEPALIVE void rl_release_bytes() { std::string().swap(g_bytes); }
+
+// Loading: JavaScript writes the file straight into this buffer (no second copy), then
+// calls rl_load_checkpoint.
+EMSCRIPTEN_KEEPALIVE char* rl_checkpoint_input(double size) {
+  return guarded(
+      [&] {
+        g_input.assign(static_cast<size_t>(size), '\0');
+        return g_input.data();
+      },
+      nullptr);
+}
+
+EMSCRIPTEN_KEEPALIVE TrainerSession* rl_load_checkpoint() {
+  TrainerSession* s = guarded([&] { return TrainerSession::from_checkpoint(g_input).release(); }, nullptr);
+  std::string().swap(g_input);
+  return s;
+}
+
+}  // extern "C"

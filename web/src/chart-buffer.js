@@ -1,0 +1,70 @@
+// Column buffers for the learning curves, in the shape uPlot draws: [x[], y1[], y2[], ...].
+// Points arrive in step order; one that is not after the last (a run continued from an
+// earlier checkpoint) drops the points from its step on, so the curve never folds back.
+
+export class SeriesBuffer {
+  constructor(names) {
+    if (!Array.isArray(names) || names.length === 0) throw new TypeError('SeriesBuffer needs series names');
+    this.names = names;
+    this.clear();
+  }
+
+  clear() {
+    this.x = [];
+    this.columns = this.names.map(() => []);
+  }
+
+  get length() {
+    return this.x.length;
+  }
+
+  // x: the step; values: {name: number} (a missing or non-finite value is drawn as a gap).
+  push(x, values) {
+    if (!Number.isFinite(x)) throw new TypeError('x must be a finite number');
+    let keep = this.x.length;
+    while (keep > 0 && this.x[keep - 1] >= x) keep -= 1;
+    if (keep < this.x.length) {
+      this.x.length = keep;
+      for (const c of this.columns) c.length = keep;
+    }
+    this.x.push(x);
+    this.names.forEach((name, i) => {
+      const v = values[name];
+      this.columns[i].push(Number.isFinite(v) ? v : null);
+    });
+  }
+
+  // uPlot's data argument.
+  data() {
+    return [this.x, ...this.columns];
+  }
+
+  last() {
+    if (this.x.length === 0) return null;
+    const i = this.x.length - 1;
+    return Object.fromEntries([['x', this.x[i]], ...this.names.map((n, k) => [n, this.columns[k][i]])]);
+  }
+
+  toCSV(xName = 'step') {
+    const rows = [[xName, ...this.names].join(',')];
+    for (let i = 0; i < this.x.length; ++i) rows.push([this.x[i], ...this.columns.map((c) => c[i] ?? '')].join(','));
+    return `${rows.join('\n')}\n`;
+  }
+}
+
+// The two learning curves the page shows, from evaluation events.
+export function evaluationBuffers() {
+  return {
+    length: new SeriesBuffer(['mean', 'low', 'high']),
+    ret: new SeriesBuffer(['mean', 'low', 'high']),
+  };
+}
+
+export function addEvaluation(buffers, e) {
+  buffers.length.push(e.step, {
+    mean: e.lengthMean,
+    low: e.lengthMean - e.lengthStd,
+    high: Math.min(e.lengthMean + e.lengthStd, 500),
+  });
+  buffers.ret.push(e.step, { mean: e.returnMean, low: e.returnMean - e.returnStd, high: e.returnMean + e.returnStd });
+}

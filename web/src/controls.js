@@ -1,0 +1,84 @@
+// The settings form and the buttons: reads the form into settings, enables what makes
+// sense in each state, and shows status and errors in words.
+import { ABLATIONS, DEFAULTS, parseSettings } from './settings.js';
+
+const $ = (id) => document.getElementById(id);
+
+export function buildAblationInputs(container) {
+  for (const a of ABLATIONS) {
+    const label = document.createElement('label');
+    label.className = a.kind === 'bool' ? 'switch' : 'number';
+    const input = document.createElement('input');
+    input.id = `setting-${a.key}`;
+    input.name = a.key;
+    if (a.kind === 'bool') {
+      input.type = 'checkbox';
+      input.checked = a.default;
+      label.append(input, ` ${a.label}`);
+    } else {
+      input.type = 'number';
+      input.min = String(a.min);
+      input.max = String(a.max);
+      input.step = '1';
+      input.value = String(a.default);
+      label.append(`${a.label} `, input);
+    }
+    container.appendChild(label);
+  }
+}
+
+export function readSettings() {
+  const values = { seed: $('setting-seed').value, totalSteps: $('setting-total-steps').value };
+  for (const a of ABLATIONS) {
+    const input = $(`setting-${a.key}`);
+    values[a.key] = a.kind === 'bool' ? input.checked : input.value;
+  }
+  return parseSettings(values);
+}
+
+export function writeSettings(config) {
+  // From a loaded checkpoint's TrainingConfig.
+  $('setting-seed').value = String(config.seed);
+  $('setting-total-steps').value = String(config.td3.total_steps);
+  for (const a of ABLATIONS) {
+    const input = $(`setting-${a.key}`);
+    if (a.kind === 'bool') input.checked = Boolean(config.mdp[a.key]);
+    else input.value = String(config.mdp[a.key]);
+  }
+}
+
+export function resetSettings() {
+  $('setting-seed').value = String(DEFAULTS.seed);
+  $('setting-total-steps').value = String(DEFAULTS.totalSteps);
+  for (const a of ABLATIONS) {
+    const input = $(`setting-${a.key}`);
+    if (a.kind === 'bool') input.checked = a.default;
+    else input.value = String(a.default);
+  }
+}
+
+// Which controls work in which state. `hasRun`: a session exists (trained or loaded).
+export function applyState(state, { hasRun, ready }) {
+  const running = state === 'running';
+  const paused = state === 'paused';
+  $('start').disabled = !ready || running;
+  const pause = $('pause');
+  pause.disabled = !(running || paused);
+  pause.textContent = paused ? 'Resume' : 'Pause';
+  $('reset').disabled = !ready;
+  $('download-header').disabled = !hasRun;
+  $('save-checkpoint').disabled = !hasRun;
+  $('load-checkpoint').disabled = !ready || running;
+  $('fly-figure-eight').disabled = !hasRun || running;
+  for (const el of document.querySelectorAll('#settings input')) el.disabled = running || paused;
+}
+
+export function setStatus(text) {
+  $('status').textContent = text;
+}
+
+export function showError(text) {
+  const box = $('error');
+  box.textContent = text;
+  box.hidden = !text;
+}

@@ -1,0 +1,260 @@
+// The page: wires the trainer worker, the 3D view, the learning curves and the controls.
+// The trainer runs only in the worker; this thread draws and reacts.
+import { LearningCurves } from './charts.js';
+import { applyState, buildAblationInputs, readSettings, resetSettings, setStatus, showError, writeSettings } from './controls.js';
+import { checkHeader, CHECKPOINT_TYPE, HEADER_TYPE, readFileBytes, saveFile } from './download.js';
+import { errorText } from './protocol.js';
+import { FlightScene } from './scene.js';
+import { checkpointFileName, headerFileName, trainingConfig } from './settings.js';
+import { eta, formatBytes, formatDuration, formatRate, formatSteps } from './stats.js';
+import { TrainerClient } from './trainer-client.js';
+
+const $ = (id) => document.getElementById(id);
+
+const page = {
+  ready: false,
+  state: 'idle',
+  hasRun: false,
+  step: 0,
+  total: 0,
+  evaluations: [],
+  errors: [],
+  rolloutSeed: 1000,
+  rolloutPending: false,
+  trackingPending: false,
+};
+
+buildAblationInputs($('ablations'));
+const query = new URLSearchParams(location.search);
+const scene = new FlightScene($('scene'), {
+  antialias: query.has('aa') ? query.get('aa') === '1' : undefined,
+  pixelRatio: query.has('scale') ? Number(query.get('scale')) : undefined,
+  maxFps: query.has('maxfps') ? Number(query.get('maxfps')) : undefined,
+});
+const curves = new LearningCurves($('chart-length'), $('chart-return'), 300000);
+
+const workerUrl = new URL('./worker.js', import.meta.url);
+if (query.has('threads')) workerUrl.searchParams.set('threads', query.get('threads'));
+const client = new TrainerClient(new Worker(workerUrl, { type: 'module' }));
+
+function refreshControls() {
+  applyState(page.state, { hasRun: page.hasRun, ready: page.ready });
+}
+
+function fail(text) {
+  page.errors.push(text);
+  showError(text);
+}
+
+const STATUS = {
+  idle: () => (page.ready ? 'Ready: choose the settings and press Start training' : 'Loading the trainer…'),
+  running: () => 'Training…',
+  paused: () => `Paused at step ${page.step.toLocaleString('en-US')}: press Resume to continue`,
+  finished: () => `Training finished: ${page.step.toLocaleString('en-US')} steps`,
+};
+
+client.on('ready', (m) => {
+  page.ready = true;
+  page.threads = m.threads;
+  setStatus(STATUS.idle());
+  refreshControls();
+});
+
+client.on('state', (m) => {
+  page.state = m.state;
+  page.step = m.step;
+  page.total = m.total || page.total;
+  setStatus(STATUS[m.state]());
+  refreshControls();
+  if (m.state === 'running' && !scene.flight) requestFlights();
+});
+
+client.on('progress', (m) => {
+  page.step = m.step;
+  page.total = m.total;
+  page.lastProgress = m;
+  $('stat-steps').textContent = formatSteps(m.step, m.total);
+  $('stat-rate').textContent = formatRate(m.stepsPerSecond);
+  $('stat-elapsed').textContent = formatDuration(m.elapsed);
+  $('stat-eta').textContent = page.state === 'running' ? formatDuration(eta(m.step, m.total, m.stepsPerSecond)) : '–';
+  $('stat-memory').textContent = formatBytes(m.memoryBytes);
+  $('progress').value = m.total ? m.step / m.total : 0;
+});
+
+client.on('evaluation', (m) => {
+  page.evaluations.push(m);
+  curves.add(m);
+  $('stat-eval').textContent = `length ${m.lengthMean.toFixed(0)} / 500, return ${m.returnMean.toFixed(0)} (step ${formatSteps(m.step)})`;
+});
+
+client.on('finished', (m) => {
+  page.finishedAt = m;
+  $('stat-eta').textContent = '0 s';
+  setStatus(`Training finished: ${m.step.toLocaleString('en-US')} steps in ${formatDuration(m.elapsed)}`);
+  refreshControls();
+});
+
+client.on('error', (m) => fail(m.message));
+
+async function requestFlights() {
+  if (!page.hasRun || page.rolloutPending || scene.mode !== 'hover') return;
+  page.rolloutPending = true;
+  try {
+    const drones = Number($('drone-count').value);
+    const flight = await client.request('rollout', { drones, steps: 500, seed: page.rolloutSeed++ });
+    scene.showFlights(flight);
+  } catch (e) {
+    if (page.hasRun) fail(`Could not fly the policy: ${errorText(e)}`);
+  } finally {
+    page.rolloutPending = false;
+  }
+}
+scene.needNext = requestFlights;
+
+function evaluationInterval() {
+  const v = Number($('setting-eval-interval').value);
+  if (!Number.isInteger(v) || v < 500 || v > 1000000) throw new RangeError('Evaluate every must be a whole number of steps from 500 to 1000000');
+  return v;
+}
+
+$('start').addEventListener('click', () => {
+  showError('');
+  let settings;
+  let interval;
+  try {
+    settings = readSettings();
+    interval = evaluationInterval();
+  } catch (e) {
+    fail(`Bad settings: ${errorText(e)}`);
+    return;
+  }
+  page.evaluations = [];
+  page.finishedAt = null;
+  page.hasRun = true;
+  page.seed = settings.seed;
+  curves.setTotal(settings.totalSteps);
+  curves.clear();
+  scene.reset();
+  $('tracking-result').textContent = '';
+  $('show-hover').hidden = true;
+  $('stat-eval').textContent = '–';
+  client.send('start', { config: trainingConfig(settings), evaluation: { interval } });
+});
+
+$('pause').addEventListener('click', () => {
+  client.send(page.state === 'paused' ? 'resume' : 'pause');
+});
+
+$('reset').addEventListener('click', () => {
+  showError('');
+  page.hasRun = false;
+  page.evaluations = [];
+  page.finishedAt = null;
+  curves.clear();
+  scene.reset();
+  resetSettings();
+  for (const id of ['stat-steps', 'stat-rate', 'stat-elapsed', 'stat-eta', 'stat-eval', 'stat-memory']) $(id).textContent = '–';
+  $('progress').value = 0;
+  $('tracking-result').textContent = '';
+  $('show-hover').hidden = true;
+  client.send('reset');
+});
+
+$('download-header').addEventListener('click', async () => {
+  try {
+    const r = await client.request('export-header');
+    const name = headerFileName(r.seed, r.step);
+    saveFile(name, checkHeader(r.text), HEADER_TYPE);
+    page.lastDownload = name;
+  } catch (e) {
+    fail(`Could not export the policy header: ${errorText(e)}`);
+  }
+});
+
+$('save-checkpoint').addEventListener('click', async () => {
+  try {
+    const r = await client.request('save-checkpoint');
+    saveFile(checkpointFileName(r.seed, r.step), r.bytes, CHECKPOINT_TYPE);
+  } catch (e) {
+    fail(`Could not save a checkpoint: ${errorText(e)}`);
+  }
+});
+
+$('load-checkpoint').addEventListener('click', () => $('checkpoint-file').click());
+$('checkpoint-file').addEventListener('change', async (event) => {
+  const input = event.target;
+  const file = input.files && input.files[0];
+  input.value = '';
+  if (!file) return;
+  showError('');
+  try {
+    const bytes = await readFileBytes(file);
+    setStatus(`Loading ${file.name}…`);
+    const r = await client.request('load-checkpoint', { bytes }, { transfer: true });
+    writeSettings(r.config);
+    page.hasRun = true;
+    page.seed = r.config.seed;
+    page.step = r.step;
+    page.evaluations = [];
+    curves.setTotal(r.total);
+    curves.clear();
+    scene.reset();
+    $('stat-steps').textContent = formatSteps(r.step, r.total);
+    $('progress').value = r.step / r.total;
+    setStatus(
+      r.step >= r.total
+        ? `Loaded ${file.name}: a finished run of ${r.step.toLocaleString('en-US')} steps`
+        : `Loaded ${file.name} at step ${r.step.toLocaleString('en-US')}: press Resume to continue`,
+    );
+    refreshControls();
+    requestFlights();
+  } catch (e) {
+    fail(errorText(e).startsWith('Could not load') ? errorText(e) : `Could not load the checkpoint: ${errorText(e)}`);
+    setStatus(STATUS[page.state]());
+  }
+});
+
+$('fly-figure-eight').addEventListener('click', async () => {
+  if (page.trackingPending) return;
+  page.trackingPending = true;
+  $('tracking-result').textContent = 'Flying the figure-eight…';
+  try {
+    const period = Number($('tracking-period').value);
+    const r = await client.request('figure-eight', { period, scale: 1, laps: 2 });
+    page.tracking = { rmse: r.rmse, rmseAfterFirstLap: r.rmse_after_first_lap, lost: r.lost, period };
+    scene.showTracking(r);
+    $('show-hover').hidden = false;
+    $('tracking-result').textContent = r.lost
+      ? `Lost the figure-eight after ${(r.flown * 0.01).toFixed(1)} s (RMSE until then ${(r.rmse * 100).toFixed(1)} cm)`
+      : `RMSE ${(r.rmse * 100).toFixed(1)} cm over 2 laps, ${(r.rmse_after_first_lap * 100).toFixed(1)} cm on the second (T = ${period} s)`;
+  } catch (e) {
+    $('tracking-result').textContent = '';
+    fail(`Could not fly the figure-eight: ${errorText(e)}`);
+  } finally {
+    page.trackingPending = false;
+  }
+});
+
+$('show-hover').addEventListener('click', () => {
+  $('show-hover').hidden = true;
+  scene.setMode('hover');
+  scene.flight = null;
+  requestFlights();
+});
+
+$('playback-speed').addEventListener('change', (e) => scene.setSpeed(Number(e.target.value)));
+$('drone-count').addEventListener('change', () => {
+  if (scene.mode === 'hover') {
+    scene.flight = null;
+    requestFlights();
+  }
+});
+
+// Frame rate readout, twice a second.
+setInterval(() => {
+  $('stat-fps').textContent = `${scene.fps().toFixed(0)} frames/s`;
+}, 500);
+
+// For the browser tests and the benchmark.
+window.__rotorlab = { page, scene, curves, client, requestFlights, fps: () => scene.fps() };
+refreshControls();

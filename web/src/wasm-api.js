@@ -1,0 +1,166 @@
+// JavaScript face of the WebAssembly trainer (wasm/exports.cpp): one class, plain values
+// in and out. Used by the Web Worker and by the Node tests; never on the page's thread.
+
+export const FRAME_VALUES = 11; // position (3), orientation w x y z (4), rotor speeds RPM (4)
+export const START_VALUES = 19; // position, orientation, velocity, angular velocity, force, torque
+
+function lastError(m) {
+  return m.UTF8ToString(m._rl_last_error()) || 'unknown error in the trainer';
+}
+
+function withString(m, text, f) {
+  const size = m.lengthBytesUTF8(text) + 1;
+  const ptr = m._malloc(size);
+  try {
+    m.stringToUTF8(text, ptr, size);
+    return f(ptr);
+  } finally {
+    m._free(ptr);
+  }
+}
+
+function json(m, ptr) {
+  if (!ptr) throw new Error(lastError(m));
+  return JSON.parse(m.UTF8ToString(ptr));
+}
+
+// The float buffer of the last rollout: drones lengths, then frames.
+function readRollout(m, drones, steps) {
+  const ptr = m._rl_floats() >> 2;
+  const size = m._rl_floats_size();
+  const all = m.HEAPF32.slice(ptr, ptr + size);
+  const frameCount = drones * (steps + 1) * FRAME_VALUES;
+  return {
+    drones,
+    steps,
+    lengths: Int32Array.from(all.subarray(0, drones)),
+    frames: all.slice(drones, drones + frameCount),
+    rest: all.subarray(drones + frameCount),
+  };
+}
+
+export class WasmTrainer {
+  constructor(module, handle) {
+    this.m = module;
+    this.handle = handle;
+  }
+
+  static threads(module) {
+    return module._rl_threads() === 1;
+  }
+
+  // config: TrainingConfig as an object ({seed, mdp: {...}, td3: {...}}); throws an Error
+  // with the core's message (e.g. 'config field "td3.total_steps": ...').
+  static create(module, config) {
+    const handle = withString(module, JSON.stringify(config), (ptr) => module._rl_create(ptr));
+    if (!handle) throw new Error(lastError(module));
+    return new WasmTrainer(module, handle);
+  }
+
+  static fromCheckpoint(module, bytes) {
+    const ptr = module._rl_checkpoint_input(bytes.length);
+    if (!ptr) throw new Error(lastError(module));
+    module.HEAPU8.set(bytes, ptr);
+    const handle = module._rl_load_checkpoint();
+    if (!handle) throw new Error(lastError(module));
+    return new WasmTrainer(module, handle);
+  }
+
+  destroy() {
+    if (this.handle) this.m._rl_destroy(this.handle);
+    this.handle = 0;
+  }
+
+  run(steps) {
+    const n = this.m._rl_run(this.handle, steps);
+    if (n < 0) throw new Error(lastError(this.m));
+    return n;
+  }
+
+  get step() {
+    return this.m._rl_step(this.handle);
+  }
+  get totalSteps() {
+    return this.m._rl_total_steps(this.handle);
+  }
+  get finished() {
+    return this.m._rl_finished(this.handle) === 1;
+  }
+
+  config() {
+    return json(this.m, this.m._rl_config(this.handle));
+  }
+  timing() {
+    return json(this.m, this.m._rl_timing(this.handle));
+  }
+  evaluate(episodes, seed) {
+    return json(this.m, this.m._rl_evaluate(this.handle, episodes, seed));
+  }
+
+  rolloutSampled(drones, steps, seed) {
+    if (!this.m._rl_rollout_sampled(this.handle, drones, steps, seed)) throw new Error(lastError(this.m));
+    const { rest, ...r } = readRollout(this.m, drones, steps);
+    return r;
+  }
+
+  // starts: Float32Array of drones x START_VALUES.
+  rollout(starts, steps, seed) {
+    const drones = starts.length / START_VALUES;
+    if (!Number.isInteger(drones) || drones < 1) throw new Error(`rollout starts must be a multiple of ${START_VALUES} values`);
+    const ptr = this.m._malloc(starts.length * 4);
+    try {
+      this.m.HEAPF32.set(starts, ptr >> 2);
+      if (!this.m._rl_rollout(this.handle, ptr, drones, steps, seed)) throw new Error(lastError(this.m));
+    } finally {
+      this.m._free(ptr);
+    }
+    const { rest, ...r } = readRollout(this.m, drones, steps);
+    return r;
+  }
+
+  figureEight({ period = 5.5, scale = 1, laps = 2, seed = 1 } = {}) {
+    const summary = json(this.m, this.m._rl_figure_eight(this.handle, period, scale, laps, seed));
+    const { rest, ...flight } = readRollout(this.m, 1, summary.steps);
+    return { ...summary, flight, reference: rest.slice() };
+  }
+
+  exportHeader() {
+    const ptr = this.m._rl_export_header(this.handle);
+    if (!ptr) throw new Error(lastError(this.m));
+    return this.m.UTF8ToString(ptr);
+  }
+
+  // A copy of the checkpoint bytes (the module's buffer is freed at once).
+  checkpoint() {
+    const ptr = this.m._rl_checkpoint(this.handle);
+    if (!ptr) throw new Error(lastError(this.m));
+    const size = this.m._rl_bytes_size();
+    const bytes = this.m.HEAPU8.slice(ptr, ptr + size);
+    this.m._rl_release_bytes();
+    return bytes;
+  }
+
+  memoryBytes() {
+    return this.m.HEAPU8.length;
+  }
+}
+
+// evaluate() in pieces over a snapshot of the current actor: advance(steps) flies that
+// many steps of the batch and says whether it is done; result() gives what evaluate gives.
+export class EvaluationJob {
+  constructor(trainer, episodes, seed) {
+    this.m = trainer.m;
+    this.handle = this.m._rl_eval_start(trainer.handle, episodes, seed);
+    if (!this.handle) throw new Error(lastError(this.m));
+  }
+  advance(steps) {
+    return this.m._rl_eval_advance(this.handle, steps) === 1;
+  }
+  result() {
+    return json(this.m, this.m._rl_eval_result(this.handle));
+  }
+  destroy() {
+    if (this.handle) this.m._rl_eval_destroy(this.handle);
+    this.handle = 0;
+  }
+}

@@ -1,0 +1,294 @@
+// The trainer's Web Worker (a module worker): owns the WebAssembly module and the one
+// training session, trains in chunks of ~25 ms and answers the page between chunks.
+// Nothing here touches the DOM; the page's thread never runs the trainer.
+import { ChunkSizer, RateMeter } from './chunking.js';
+import { errorText, event, replyError, replyOk, transferables, validateCommand } from './protocol.js';
+import { EvaluationJob, WasmTrainer } from './wasm-api.js';
+
+const DEFAULT_EVALUATION = { interval: 10000, episodes: 32, seed: 12345 };
+const PROGRESS_INTERVAL_MS = 100;
+
+let module = null; // the Emscripten module
+let broken = null; // why the module can no longer be used (a WebAssembly trap)
+let session = null; // WasmTrainer
+let state = 'idle';
+let evaluation = { ...DEFAULT_EVALUATION };
+let nextEvaluation = Infinity;
+let job = null; // {job: EvaluationJob, step}
+let elapsedMs = 0; // training time, pauses excluded
+let sliceStart = 0;
+let lastProgress = 0;
+let looping = false;
+const trainSizer = new ChunkSizer({ targetMs: 25 });
+const evalSizer = new ChunkSizer({ targetMs: 15, initial: 20, min: 1, max: 500 });
+const rate = new RateMeter(2000);
+
+function post(message) {
+  const keep = module ? [module.HEAPU8.buffer] : [];
+  self.postMessage(message, transferables(message, keep));
+}
+
+function setState(next) {
+  state = next;
+  post(event('state', { state, step: session ? session.step : 0, total: session ? session.totalSteps : 0 }));
+}
+
+async function loadModule() {
+  const params = new URL(self.location.href).searchParams;
+  const wantThreads = params.get('threads') !== '0' && self.crossOriginIsolated === true;
+  const names = wantThreads ? ['rotorlab-threads', 'rotorlab'] : ['rotorlab'];
+  let lastError = null;
+  for (const name of names) {
+    try {
+      const url = new URL(`./wasm/${name}.mjs`, import.meta.url).href;
+      const { default: create } = await import(url);
+      return await create({
+        print: (text) => console.log(text),
+        printErr: (text) => console.warn(text),
+      });
+    } catch (e) {
+      lastError = e;
+    }
+  }
+  throw new Error(`the WebAssembly trainer could not be loaded: ${errorText(lastError)}`);
+}
+
+// A trap or abort leaves the module in an unknown state: say so and start over on Reset.
+function fatal(error) {
+  broken = errorText(error);
+  session = null;
+  job = null;
+  state = 'idle';
+  post(event('error', { message: `The trainer stopped: ${broken}. Press Reset to start again.` }));
+  setState('idle');
+}
+
+function isTrap(error) {
+  return error instanceof WebAssembly.RuntimeError || /Aborted\(/.test(errorText(error));
+}
+
+function evaluationEvent(step, r) {
+  return event('evaluation', {
+    step,
+    lengthMean: r.length_mean,
+    lengthStd: r.length_std,
+    returnMean: r.return_mean,
+    returnStd: r.return_std,
+    episodes: r.episodes,
+    elapsed: elapsedMs / 1000,
+  });
+}
+
+function progressEvent() {
+  return event('progress', {
+    step: session.step,
+    total: session.totalSteps,
+    stepsPerSecond: rate.rate(),
+    elapsed: elapsedMs / 1000,
+    memoryBytes: session.memoryBytes(),
+  });
+}
+
+function startEvaluation() {
+  job = { job: new EvaluationJob(session, evaluation.episodes, evaluation.seed), step: session.step };
+  nextEvaluation = (Math.floor(session.step / evaluation.interval) + 1) * evaluation.interval;
+}
+
+// One slice of work: a piece of the pending evaluation, or a chunk of training.
+function slice() {
+  const t0 = performance.now();
+  if (job) {
+    const n = evalSizer.next();
+    const done = job.job.advance(n);
+    evalSizer.record(n, performance.now() - t0);
+    if (done) {
+      post(evaluationEvent(job.step, job.job.result()));
+      job.job.destroy();
+      job = null;
+    }
+  } else if (!session.finished) {
+    const n = Math.max(1, Math.min(trainSizer.next(), nextEvaluation - session.step));
+    const taken = session.run(n);
+    trainSizer.record(taken, performance.now() - t0);
+    if (session.step >= nextEvaluation || session.finished) startEvaluation();
+  }
+  const now = performance.now();
+  elapsedMs += now - t0;
+  rate.add(elapsedMs, session.step);
+  if (now - lastProgress >= PROGRESS_INTERVAL_MS) {
+    lastProgress = now;
+    post(progressEvent());
+  }
+  if (session.finished && !job) {
+    post(progressEvent());
+    setState('finished');
+    post(event('finished', { step: session.step, elapsed: elapsedMs / 1000 }));
+  }
+}
+
+// Yields to the worker's message queue without setTimeout's clamping.
+const channel = new MessageChannel();
+let resumeLoop = null;
+channel.port1.onmessage = () => resumeLoop && resumeLoop();
+const yieldToMessages = () =>
+  new Promise((resolve) => {
+    resumeLoop = resolve;
+    channel.port2.postMessage(0);
+  });
+
+async function loop() {
+  if (looping) return;
+  looping = true;
+  try {
+    while (state === 'running' && session) {
+      try {
+        slice();
+      } catch (e) {
+        if (isTrap(e)) fatal(e);
+        else {
+          post(event('error', { message: `Training failed: ${errorText(e)}` }));
+          setState('paused');
+        }
+      }
+      await yieldToMessages();
+    }
+  } finally {
+    looping = false;
+  }
+}
+
+function destroySession() {
+  if (job) job.job.destroy();
+  job = null;
+  if (session) session.destroy();
+  session = null;
+  elapsedMs = 0;
+  rate.reset();
+}
+
+function requireSession() {
+  if (!session) throw new Error('no training run: press Start training or load a checkpoint first');
+  return session;
+}
+
+async function ensureModule() {
+  if (broken) {
+    module = await loadModule();
+    broken = null;
+  }
+  return module;
+}
+
+const handlers = {
+  async start(m) {
+    await ensureModule();
+    destroySession();
+    evaluation = { ...DEFAULT_EVALUATION, ...(m.evaluation || {}) };
+    try {
+      session = WasmTrainer.create(module, m.config);
+    } catch (e) {
+      setState('idle');
+      throw new Error(`Bad settings: ${errorText(e)}`);
+    }
+    nextEvaluation = evaluation.interval;
+    rate.add(0, 0);
+    setState('running');
+    loop();
+  },
+  pause() {
+    if (state === 'running') setState('paused');
+  },
+  resume() {
+    if (state === 'paused' && session && !session.finished) {
+      setState('running');
+      loop();
+    }
+  },
+  async reset() {
+    destroySession();
+    await ensureModule();
+    setState('idle');
+  },
+  rollout(m) {
+    const s = requireSession();
+    if (m.drones < 1 || m.drones > 64 || m.steps < 1 || m.steps > 5000) throw new Error('rollout: 1-64 drones, 1-5000 steps');
+    const r = m.starts ? s.rollout(Float32Array.from(m.starts), m.steps, m.seed) : s.rolloutSampled(m.drones, m.steps, m.seed);
+    return { ...r, step: s.step, dt: 0.01 };
+  },
+  'figure-eight'(m) {
+    const s = requireSession();
+    return { ...s.figureEight({ period: m.period, scale: m.scale, laps: m.laps, seed: 1 }), step: s.step, dt: 0.01 };
+  },
+  'export-header'() {
+    const s = requireSession();
+    return { text: s.exportHeader(), step: s.step, seed: s.config().seed };
+  },
+  'save-checkpoint'() {
+    const s = requireSession();
+    const bytes = s.checkpoint();
+    return { bytes, step: s.step, seed: s.config().seed };
+  },
+  async 'load-checkpoint'(m) {
+    await ensureModule();
+    const bytes = m.bytes instanceof Uint8Array ? m.bytes : new Uint8Array(m.bytes);
+    // Keep the current run until the file has proven good.
+    let loaded;
+    try {
+      loaded = WasmTrainer.fromCheckpoint(module, bytes);
+    } catch (e) {
+      throw new Error(`Could not load the checkpoint: ${errorText(e)}`);
+    }
+    destroySession();
+    session = loaded;
+    job = null;
+    nextEvaluation = (Math.floor(session.step / evaluation.interval) + 1) * evaluation.interval;
+    setState(session.finished ? 'finished' : 'paused');
+    return { step: session.step, total: session.totalSteps, config: session.config() };
+  },
+  stats() {
+    return {
+      memoryBytes: module ? module.HEAPU8.length : 0,
+      threads: module ? WasmTrainer.threads(module) : false,
+      state,
+      step: session ? session.step : 0,
+      timing: session ? session.timing() : null,
+      elapsed: elapsedMs / 1000,
+    };
+  },
+};
+
+async function handle(message) {
+  let m;
+  try {
+    m = validateCommand(message);
+  } catch (e) {
+    post(event('error', { message: `The page sent a bad message: ${errorText(e)}` }));
+    return;
+  }
+  try {
+    if (!module && m.type !== 'reset') throw new Error(broken || 'the trainer is still loading');
+    const result = await handlers[m.type](m);
+    if ('id' in m) post(replyOk(m.id, result ?? null));
+  } catch (e) {
+    if (isTrap(e)) fatal(e);
+    if ('id' in m) post(replyError(m.id, e));
+    else post(event('error', { message: errorText(e) }));
+  }
+}
+
+// Messages that arrive while the module loads wait for it.
+const ready = loadModule().then(
+  (m) => {
+    module = m;
+    post(event('ready', { threads: WasmTrainer.threads(m) }));
+    setState('idle');
+  },
+  (e) => {
+    broken = errorText(e);
+    post(event('error', { message: broken }));
+  },
+);
+
+self.onmessage = (e) => {
+  ready.then(() => handle(e.data));
+};
