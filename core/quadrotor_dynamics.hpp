@@ -68,15 +68,17 @@ struct DynamicsConstants {
 // state's scalar (float, double or Pack), S the constants' (float or double).
 #define ROTORLAB_INLINE inline __attribute__((always_inline))
 
-template <typename T, typename S>
+// The airframe switches are template parameters so each of the four stages is straight-line
+// code (rk4_step picks the variant once per step).
+template <bool kRotorDelay, bool kBodyZ, bool kDiagonal, typename T, typename S>
 ROTORLAB_INLINE QuadrotorState<T> state_derivative(const DynamicsConstants<S>& c, const QuadrotorState<T>& s,
-                                          const T sp[kRotors], const Disturbance<T>& d) {
+                                                   const T sp[kRotors], const Disturbance<T>& d) {
   QuadrotorState<T> ds;
   T f[kRotors];
   for (int r = 0; r < kRotors; ++r) {
     const T w = s.rpm()[r];
     f[r] = c.k0 + (c.k1 + c.k2 * w) * w;
-    ds.rpm()[r] = c.rotor_delay ? (sp[r] - w) * T(c.inverse_time_constant) : T(0);
+    ds.rpm()[r] = kRotorDelay ? (sp[r] - w) * T(c.inverse_time_constant) : T(0);
   }
   T torque[3];
   for (int i = 0; i < 3; ++i) torque[i] = f[0] * c.moment[0][i] + f[1] * c.moment[1][i] + f[2] * c.moment[2][i] + f[3] * c.moment[3][i];
@@ -84,7 +86,7 @@ ROTORLAB_INLINE QuadrotorState<T> state_derivative(const DynamicsConstants<S>& c
   const T qw = s.orientation()[0], qx = s.orientation()[1], qy = s.orientation()[2], qz = s.orientation()[3];
   // Body thrust rotated into the world frame: R(q) F.
   T thrust_world[3];
-  if (c.thrust_along_body_z) {
+  if constexpr (kBodyZ) {
     const T fz = f[0] + f[1] + f[2] + f[3];
     thrust_world[0] = 2 * (qx * qz + qw * qy) * fz;
     thrust_world[1] = 2 * (qy * qz - qw * qx) * fz;
@@ -112,7 +114,7 @@ ROTORLAB_INLINE QuadrotorState<T> state_derivative(const DynamicsConstants<S>& c
   // w' = J^-1 (tau + t_r - w x (J w))
   const T* w = s.angular_velocity();
   T Jw[3], net[3];
-  if (c.diagonal_inertia) {
+  if constexpr (kDiagonal) {
     for (int i = 0; i < 3; ++i) Jw[i] = c.inertia[i][i] * w[i];
   } else {
     for (int i = 0; i < 3; ++i) Jw[i] = c.inertia[i][0] * w[0] + c.inertia[i][1] * w[1] + c.inertia[i][2] * w[2];
@@ -120,7 +122,7 @@ ROTORLAB_INLINE QuadrotorState<T> state_derivative(const DynamicsConstants<S>& c
   net[0] = torque[0] + d.torque[0] - (w[1] * Jw[2] - w[2] * Jw[1]);
   net[1] = torque[1] + d.torque[1] - (w[2] * Jw[0] - w[0] * Jw[2]);
   net[2] = torque[2] + d.torque[2] - (w[0] * Jw[1] - w[1] * Jw[0]);
-  if (c.diagonal_inertia) {
+  if constexpr (kDiagonal) {
     for (int i = 0; i < 3; ++i) ds.angular_velocity()[i] = c.inverse_inertia[i][i] * net[i];
   } else {
     for (int i = 0; i < 3; ++i)
@@ -138,6 +140,21 @@ ROTORLAB_INLINE QuadrotorState<T> add_scaled(const QuadrotorState<T>& s, S h, co
   return out;
 }
 
+template <bool kRotorDelay, bool kBodyZ, bool kDiagonal, typename T, typename S>
+ROTORLAB_INLINE void rk4_stages(const DynamicsConstants<S>& c, QuadrotorState<T>& s, const T sp[kRotors],
+                                const Disturbance<T>& d) {
+  const S h = c.dt;
+  const auto derivative = [&](const QuadrotorState<T>& x) {
+    return state_derivative<kRotorDelay, kBodyZ, kDiagonal>(c, x, sp, d);
+  };
+  const QuadrotorState<T> k1 = derivative(s);
+  const QuadrotorState<T> k2 = derivative(add_scaled(s, h / 2, k1));
+  const QuadrotorState<T> k3 = derivative(add_scaled(s, h / 2, k2));
+  const QuadrotorState<T> k4 = derivative(add_scaled(s, h, k3));
+  const T h6 = h / 6;
+  for (int i = 0; i < QuadrotorState<T>::kSize; ++i) s[i] += h6 * (k1[i] + 2 * (k2[i] + k3[i]) + k4[i]);
+}
+
 // One control step: actions in [-1, 1] (clamped here) become RPM setpoints held over
 // the four RK4 stages; afterwards the quaternion is renormalised and the rotor speeds
 // clamped to their range.
@@ -150,18 +167,28 @@ inline void rk4_step(const DynamicsConstants<S>& c, QuadrotorState<T>& s, const 
     sp[r] = c.rpm_min + (a + T(1)) * T(0.5) * T(c.rpm_max - c.rpm_min);
     if (!c.rotor_delay) s.rpm()[r] = sp[r];
   }
-  const S h = c.dt;
-  const QuadrotorState<T> k1 = state_derivative(c, s, sp, d);
-  const QuadrotorState<T> k2 = state_derivative(c, add_scaled(s, h / 2, k1), sp, d);
-  const QuadrotorState<T> k3 = state_derivative(c, add_scaled(s, h / 2, k2), sp, d);
-  const QuadrotorState<T> k4 = state_derivative(c, add_scaled(s, h, k3), sp, d);
-  const T h6 = h / 6;
-  for (int i = 0; i < QuadrotorState<T>::kSize; ++i) s[i] += h6 * (k1[i] + 2 * (k2[i] + k3[i]) + k4[i]);
+  if (c.thrust_along_body_z && c.diagonal_inertia) {  // the Crazyflie
+    if (c.rotor_delay)
+      rk4_stages<true, true, true>(c, s, sp, d);
+    else
+      rk4_stages<false, true, true>(c, s, sp, d);
+  } else {
+    if (c.rotor_delay)
+      rk4_stages<true, false, false>(c, s, sp, d);
+    else
+      rk4_stages<false, false, false>(c, s, sp, d);
+  }
   for (int i = 0; i < kRotors; ++i) s.rpm()[i] = clamp_to(s.rpm()[i], T(c.rpm_min), T(c.rpm_max));
   using std::sqrt;
   const T* q = s.orientation();
   const T inv_norm = T(1) / sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   for (int i = 0; i < 4; ++i) s.orientation()[i] *= inv_norm;
 }
+
+// The single environment's step is compiled once, in quadrotor_dynamics.cpp, with the
+// flags that suit scalar code (see core/CMakeLists.txt); without this every file that
+// steps a float state would carry its own copy and the linker could pick any of them.
+extern template void rk4_step<float, float>(const DynamicsConstants<float>&, QuadrotorState<float>&,
+                                            const float*, const Disturbance<float>&);
 
 }  // namespace rotorlab
