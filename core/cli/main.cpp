@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   rotorlab::cli::add_train_command(app);
   rotorlab::cli::add_eval_command(app);
   rotorlab::cli::add_export_command(app);
+  rotorlab::cli::add_track_command(app);
   rotorlab::cli::add_bench_command(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,167 @@
+// `rotorlab track`: fly a trajectory with the learned policy or a classical controller
+// in the simulator (reference §5), print the tracking error and write the flown path;
+// or, with --table, fly the paper's comparison and print its table; with --plot DIR,
+// draw the comparison's paths.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/cli/commands.hpp"
+#include "core/cli/track_comparison.hpp"
+#include "core/cli/track_plot.hpp"
+#include "core/control/classical_controllers.hpp"
+#include "core/control/waypoint_file.hpp"
+
+namespace rotorlab::cli {
+namespace {
+
+struct TrackOptions {
+  std::string controller, trajectory = "lissajous:5.5", gains, out, plot;
+  std::vector<std::string> policies;
+  std::vector<double> periods = {15.0, 5.5, 3.5};
+  int cycles = 4, seeds = 1;
+  double hover_s = 10, hold_s = 3;
+  bool table = false, json = false, print_gains = false;
+  ClipOptions clip;
+  TrackingConditions conditions;
+};
+
+double positive_number(const std::string& text, const std::string& what) {
+  size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(x > 0) || !std::isfinite(x))
+    throw CommandError(what + " must be a positive number of seconds, got \"" + text + "\"");
+  return x;
+}
+
+// lissajous:T | hover | waypoints:FILE | steps:FILE
+std::unique_ptr<Trajectory> parse_trajectory(const TrackOptions& o) {
+  const std::string& spec = o.trajectory;
+  const size_t colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon), argument = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  try {
+    if (kind == "lissajous" && colon != std::string::npos)
+      return std::make_unique<LissajousTrajectory>(positive_number(argument, "the figure-eight period"), o.cycles);
+    if (kind == "hover" && colon == std::string::npos) return std::make_unique<HoverTrajectory>(o.hover_s);
+    if (kind == "waypoints" && !argument.empty())
+      return std::make_unique<WaypointTrajectory>(load_waypoint_file(argument));
+    if (kind == "steps" && !argument.empty())
+      return std::make_unique<StepTrajectory>(load_waypoint_file(argument), o.hold_s);
+  } catch (const TrajectoryError& e) {
+    throw CommandError(e.what());
+  }
+  throw CommandError("unknown trajectory \"" + spec + "\" (expected lissajous:T, hover, waypoints:FILE or steps:FILE)");
+}
+
+std::string flights_csv(const FlightSummary& summary) {
+  std::ostringstream out;
+  out << "seed,t,x,y,z,x_ref,y_ref,z_ref\n";
+  char line[160];
+  for (size_t k = 0; k < summary.flights.size(); ++k)
+    for (const TrackingSample& s : summary.flights[k].samples) {
+      std::snprintf(line, sizeof line, "%zu,%.2f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n", k + 1, s.time_s, s.position.x(),
+                    s.position.y(), s.position.z(), s.reference.x(), s.reference.y(), s.reference.z());
+      out << line;
+    }
+  return out.str();
+}
+
+void run_single(const TrackOptions& o) {
+  if (o.controller.empty()) throw CommandError("--controller is required (or --table / --plot)");
+  const Pilot pilot = parse_pilot(o.controller, o.gains);
+  const auto trajectory = parse_trajectory(o);
+  const FlightSummary s = fly(pilot, *trajectory, o.clip, o.conditions, o.seeds);
+  if (!o.out.empty()) write_file_atomically(o.out, flights_csv(s));
+  if (o.json) {
+    nlohmann::json j = {{"controller", o.controller}, {"trajectory", o.trajectory}, {"seeds", o.seeds},
+                        {"crashes", s.crashes}};
+    j["rmse_m"] = std::isfinite(s.rmse_m) ? nlohmann::json(s.rmse_m) : nlohmann::json(nullptr);
+    j["rmse_xy_m"] = std::isfinite(s.rmse_xy_m) ? nlohmann::json(s.rmse_xy_m) : nlohmann::json(nullptr);
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::printf("%s on %s, %d seed%s: RMSE %.3f m, xy-RMSE %.3f m", o.controller.c_str(), o.trajectory.c_str(), o.seeds,
+              o.seeds > 1 ? "s" : "", s.rmse_m, s.rmse_xy_m);
+  if (s.crashes) {
+    std::printf(" (%d crashed, first at t = %.2f s)", s.crashes, [&] {
+      for (const auto& f : s.flights)
+        if (f.crashed) return f.crash_time_s;
+      return 0.0;
+    }());
+  }
+  std::printf("\n");
+}
+
+void run_comparison_command(const TrackOptions& o) {
+  if (!o.controller.empty()) throw CommandError("--table and --plot fly every controller; leave out --controller");
+  std::vector<Pilot> pilots;
+  for (const char* name : kClassicalControllers) pilots.push_back(classical_pilot(name));
+  for (const std::string& dir : o.policies) pilots.push_back(policy_pilot(dir));
+  for (double t : o.periods)
+    if (!(t > 0) || !std::isfinite(t)) throw CommandError("--periods must be positive seconds");
+  const Comparison c = run_comparison(std::move(pilots), o.periods, o.cycles, o.seeds, o.clip, o.conditions);
+  if (o.table) std::cout << comparison_markdown(c);
+  if (!o.plot.empty())
+    for (const std::string& file : write_comparison_plots(c, o.plot)) std::cerr << "wrote " << file << "\n";
+}
+
+}  // namespace
+
+void add_track_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("track", "Fly a trajectory with the policy or a classical controller; --table compares them");
+  static TrackOptions o;
+  cmd->add_option("--controller", o.controller, "policy:DIR | pid | geometric | nonlinear | indi");
+  cmd->add_option("--trajectory", o.trajectory, "lissajous:T | hover | waypoints:FILE | steps:FILE (lines \"t x y z\")")
+      ->capture_default_str();
+  cmd->add_option("--gains", o.gains, "Gains JSON for a classical controller (see --print-gains)");
+  cmd->add_flag("--print-gains", o.print_gains, "Print the default gains of --controller as JSON and exit");
+  cmd->add_option("--seeds", o.seeds, "Flights per controller (noise seeds 1..N)")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--cycles", o.cycles, "Figure-eight cycles")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--hover-seconds", o.hover_s, "Duration of --trajectory hover")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--hold-seconds", o.hold_s, "How long steps: holds its last setpoint")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--settle", o.conditions.settle_s, "Seconds of hover at the first point before the clock starts")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--crash-distance", o.conditions.crash_distance_m, "Distance from the reference that counts as a crash, m")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_flag("--disturbances", o.conditions.disturbances, "Sample the MDP's per-flight disturbance force and torque");
+  cmd->add_option_function<double>(
+         "--initial-tilt",
+         [](double degrees) {
+           const double half = degrees * M_PI / 360;
+           o.conditions.initial_orientation = {std::cos(half), std::sin(half), 0, 0};
+         },
+         "Start rolled by this many degrees (a recovery test)")
+      ->check(CLI::Range(-180.0, 180.0));
+  cmd->add_option_function<double>("--position-clip", [](double x) { o.clip.position_m = x; },
+                                   "Policy position offset clip per axis, m (default: the training box)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option_function<double>("--velocity-clip", [](double x) { o.clip.velocity_m_s = x; },
+                                   "Policy velocity offset clip per axis, m/s (default 2)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--out", o.out, "CSV of the flown trajectory (seed, t, position, reference)");
+  cmd->add_flag("--json", o.json, "Print one JSON object");
+  cmd->add_flag("--table", o.table, "Fly every controller on the figure eight at each period and print the table");
+  cmd->add_option("--policy", o.policies, "Trained run directories for --table / --plot")->expected(1, -1);
+  cmd->add_option("--periods", o.periods, "Figure-eight periods for --table / --plot, s")->delimiter(',')->capture_default_str();
+  cmd->add_option("--plot", o.plot, "Directory for SVG figures of the comparison's flown paths");
+  cmd->callback([] {
+    if (o.print_gains) {
+      if (!is_classical_controller(o.controller)) throw CommandError("--print-gains needs --controller pid|geometric|nonlinear|indi");
+      std::cout << default_gains(o.controller).dump(2) << "\n";
+      return;
+    }
+    if (o.table || !o.plot.empty())
+      run_comparison_command(o);
+    else
+      run_single(o);
+  });
+}
+
+}  // namespace rotorlab::cli

@@ -1,0 +1,39 @@
+#include "core/control/policy_controller.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace rotorlab {
+
+namespace {
+constexpr double kTrainedVelocityRange = 2.0;  // m/s per axis, see training_clip
+}
+
+TrackingClip training_clip(const MdpConfig& mdp) { return {mdp.position_limit, kTrainedVelocityRange}; }
+
+void write_tracking_offsets(float* observation, const TrajectoryPoint& reference, const TrackingClip& clip) {
+  for (int i = 0; i < 3; ++i) {
+    const double p = observation[i] - reference.position[i], v = observation[12 + i] - reference.velocity[i];
+    observation[i] = static_cast<float>(std::clamp(p, -clip.position_m, clip.position_m));
+    observation[12 + i] = static_cast<float>(std::clamp(v, -clip.velocity_m_s, clip.velocity_m_s));
+  }
+}
+
+PolicyController::PolicyController(const nn::Mlp<float>& actor, int observation_dim, const TrackingClip& clip)
+    : actor_(actor), clip_(clip), input_(observation_dim, 1), workspace_(actor, 1) {
+  if (actor.input_size() != observation_dim)
+    throw std::invalid_argument("policy takes " + std::to_string(actor.input_size()) + " inputs, the observation has " +
+                                std::to_string(observation_dim));
+  if (!(clip.position_m > 0) || !(clip.velocity_m_s > 0))
+    throw std::invalid_argument("tracking clip must be positive");
+}
+
+void PolicyController::act(const float* observation, const TrajectoryPoint& reference, float action[4]) {
+  std::copy(observation, observation + input_.size(), input_.data());
+  write_tracking_offsets(input_.data(), reference, clip_);
+  const auto out = actor_.forward(input_, workspace_);
+  for (int i = 0; i < 4; ++i) action[i] = out(i, 0);
+}
+
+}  // namespace rotorlab

@@ -1,0 +1,44 @@
+#pragma once
+// The learned position controller flying a trajectory, as the paper does (reference §5):
+// it was trained to hold the origin, so it is shown the drone relative to the moving
+// reference, its position minus the reference position and its velocity minus the
+// reference velocity, each clipped per axis to what training covered. Attitude, body
+// rates and action history are passed through unchanged.
+#include <Eigen/Core>
+
+#include "core/control/controller.hpp"
+#include "core/mdp_config.hpp"
+#include "core/nn/mlp.hpp"
+
+namespace rotorlab {
+
+struct TrackingClip {
+  double position_m;    // per axis
+  double velocity_m_s;  // per axis
+};
+
+// What training covered: positions inside the termination box (|p_i| <= position_limit,
+// 0.6 m; starts are within 0.2 m but every state an episode visits before termination is
+// inside the box), velocities up to 2 m/s per axis (starts are within 1 m/s and the
+// policy's own recoveries reach about twice that; the value the Crazyflie deployment of
+// reference §6 uses).
+TrackingClip training_clip(const MdpConfig& mdp);
+
+// Replaces the position and velocity of an actor observation with the clipped offsets.
+void write_tracking_offsets(float* observation, const TrajectoryPoint& reference, const TrackingClip& clip);
+
+class PolicyController : public Controller {
+ public:
+  // `observation_dim` must be the actor's input size (the MDP's actor observation).
+  PolicyController(const nn::Mlp<float>& actor, int observation_dim, const TrackingClip& clip);
+  void reset() override {}
+  void act(const float* observation, const TrajectoryPoint& reference, float action[4]) override;
+
+ private:
+  const nn::Mlp<float>& actor_;
+  TrackingClip clip_;
+  Eigen::MatrixXf input_;  // one column: the network's batch of one
+  nn::MlpWorkspace<float> workspace_;
+};
+
+}  // namespace rotorlab

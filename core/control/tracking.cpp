@@ -1,0 +1,75 @@
+#include "core/control/tracking.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/environment.hpp"
+
+namespace rotorlab {
+
+TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Trajectory& trajectory,
+                     Controller& controller, const TrackingConditions& conditions) {
+  if (!(conditions.settle_s >= 0) || !(conditions.crash_distance_m > 0))
+    throw std::invalid_argument("tracking needs a settling time >= 0 and a positive crash distance");
+  MdpConfig flight = mdp;
+  flight.position_limit = INFINITY;  // the trajectory leaves the training box; crashes are judged here
+  flight.episode_steps = INT_MAX;
+  Environment env(model, flight);
+  Rng rng(conditions.seed);
+
+  EpisodeStart start = sample_episode_start(model, flight, rng);  // for the disturbance draw
+  if (!conditions.disturbances) start.disturbance = {};
+  auto& s = start.state;
+  const TrajectoryPoint first = trajectory.at(0);
+  const Eigen::Vector4d q = conditions.initial_orientation.normalized();
+  s.set(s.position(), {float(first.position.x()), float(first.position.y()), float(first.position.z())});
+  s.set(s.orientation(), {float(q[0]), float(q[1]), float(q[2]), float(q[3])});
+  s.set(s.linear_velocity(), {0, 0, 0});
+  s.set(s.angular_velocity(), {0, 0, 0});
+  env.reset(start);
+  controller.reset();
+
+  const int settle = static_cast<int>(std::lround(conditions.settle_s / model.dt));
+  const int steps = settle + static_cast<int>(std::lround(trajectory.duration() / model.dt));
+  TrajectoryPoint hold;
+  hold.position = first.position;
+  TrackingResult result;
+  result.samples.reserve(static_cast<size_t>(steps));
+  std::vector<float> observation(static_cast<size_t>(env.actor_observation_dim()));
+  double squared = 0, squared_xy = 0;
+  int counted = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double t = (k - settle) * model.dt;
+    env.observe(observation.data(), nullptr, rng);
+    float action[4];
+    controller.act(observation.data(), t < 0 ? hold : trajectory.at(t), action);
+    env.step(action, flight.reward_weights.target);
+
+    const double next = t + model.dt;
+    const Eigen::Vector3d reference = next < 0 ? hold.position : trajectory.at(next).position;
+    const float* p = env.state().position();
+    const Eigen::Vector3d position(p[0], p[1], p[2]);
+    result.samples.push_back({next, position.cast<float>(), reference.cast<float>()});
+    const Eigen::Vector3d error = position - reference;
+    bool finite = true;
+    for (float x : env.state().values) finite &= std::isfinite(x);
+    if (!finite || !(error.norm() <= conditions.crash_distance_m)) {
+      result.crashed = true;
+      result.crash_time_s = next;
+      result.rmse_m = result.rmse_xy_m = INFINITY;
+      return result;
+    }
+    if (next > 1e-9) {
+      squared += error.squaredNorm();
+      squared_xy += error.head<2>().squaredNorm();
+      ++counted;
+    }
+  }
+  result.rmse_m = std::sqrt(squared / std::max(counted, 1));
+  result.rmse_xy_m = std::sqrt(squared_xy / std::max(counted, 1));
+  return result;
+}
+
+}  // namespace rotorlab

@@ -1,0 +1,107 @@
+// `rotorlab track` end to end on a short horizon: one flight writes its CSV and prints
+// both errors; --table flies all five controllers on the three periods and prints the
+// paper-style table (a barely trained policy crashes: infinity) with the paper's numbers;
+// --plot writes one SVG per period; bad input is named.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kRotorlab = std::string(ROTORLAB_BINARY_DIR) + "/rotorlab";
+
+int run(const std::string& args, std::string* output = nullptr) {
+  FILE* pipe = popen((kRotorlab + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  if (output) *output = out;
+  return WEXITSTATUS(pclose(pipe));
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST(TrackCommand, OneFlightWritesItsPathAndErrors) {
+  const fs::path dir = fresh_dir("track_one");
+  std::string out;
+  ASSERT_EQ(run("track --controller geometric --trajectory lissajous:15 --cycles 1 --seeds 2 --out " +
+                    (dir / "flight.csv").string(), &out), 0) << out;
+  EXPECT_NE(out.find("geometric on lissajous:15, 2 seeds: RMSE 0.0"), std::string::npos) << out;
+  EXPECT_NE(out.find("xy-RMSE"), std::string::npos);
+  std::istringstream csv(read(dir / "flight.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "seed,t,x,y,z,x_ref,y_ref,z_ref");
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 2 * (200 + 1500));  // 2 seeds x (2 s settling + one 15 s cycle) at 100 Hz
+
+  std::ofstream(dir / "points.txt") << "0 0 0 0\n2 0.3 0 0\n4 0 0.3 0\n";
+  ASSERT_EQ(run("track --controller pid --trajectory waypoints:" + (dir / "points.txt").string(), &out), 0) << out;
+  ASSERT_EQ(run("track --controller indi --trajectory steps:" + (dir / "points.txt").string(), &out), 0) << out;
+}
+
+TEST(TrackCommand, TablePrintsAllControllersAndPeriods) {
+  const fs::path dir = fresh_dir("track_table");
+  std::ofstream(dir / "small.json") << R"({"td3": {"critic_warmup": 1000, "actor_warmup": 2000, "batch_size": 64}})";
+  std::string out;
+  ASSERT_EQ(run("train --steps 3000 --eval-interval 3000 --eval-episodes 4 --config " + (dir / "small.json").string() +
+                    " --out " + (dir / "run").string(), &out), 0) << out;
+  ASSERT_EQ(run("track --table --policy " + (dir / "run").string() + " --cycles 1 --settle 0.2 --plot " +
+                    (dir / "plots").string(), &out), 0) << out;
+  for (const char* row : {"| PID |", "| Geometric |", "| Nonlinear |", "| INDI |", "| Ours, mean of 1 run |",
+                          "| Ours, median of 1 run |", "| Ours, minimum of 1 run |", "| Controller | 15 s e | 15 s e_xy |",
+                          "5.5 s e_xy", "3.5 s e_xy", "real-flight numbers", "| Ours (policy) | 0.08 | 0.08 | 0.17 |"})
+    EXPECT_NE(out.find(row), std::string::npos) << row << "\n" << out;
+  // 3000 steps of training cannot fly: the policy's rows are infinite and its crashes listed.
+  EXPECT_NE(out.find("| Ours, mean of 1 run | ∞ | ∞ |"), std::string::npos) << out;
+  EXPECT_NE(out.find("Ours at 15 s: 1/1 runs crashed"), std::string::npos) << out;
+  for (const char* svg : {"lissajous_15s.svg", "lissajous_5.5s.svg", "lissajous_3.5s.svg"}) {
+    const std::string text = read(dir / "plots" / svg);
+    EXPECT_NE(text.find("<polyline"), std::string::npos) << svg;
+    EXPECT_NE(text.find("geometric, T ="), std::string::npos) << svg;
+  }
+}
+
+TEST(TrackCommand, BadInputIsNamed) {
+  std::string out;
+  EXPECT_EQ(run("track --controller lqr", &out), 1);
+  EXPECT_NE(out.find("unknown controller \"lqr\""), std::string::npos) << out;
+  EXPECT_EQ(run("track --controller pid --trajectory lissajous:-2", &out), 1);
+  EXPECT_NE(out.find("period"), std::string::npos) << out;
+  EXPECT_EQ(run("track --controller pid --trajectory circle", &out), 1);
+  EXPECT_NE(out.find("unknown trajectory \"circle\""), std::string::npos) << out;
+  EXPECT_EQ(run("track --controller policy:/nonexistent/run", &out), 1);
+  EXPECT_NE(out.find("no trained run at /nonexistent/run"), std::string::npos) << out;
+  EXPECT_EQ(run("track --controller pid --trajectory waypoints:/nonexistent/points", &out), 1);
+  EXPECT_NE(out.find("cannot open waypoint file"), std::string::npos) << out;
+  const fs::path dir = fresh_dir("track_bad");
+  std::ofstream(dir / "gains.json") << R"({"position_xy": 1})";
+  EXPECT_EQ(run("track --controller pid --gains " + (dir / "gains.json").string(), &out), 1);
+  EXPECT_NE(out.find("\"position_z\": missing"), std::string::npos) << out;
+  EXPECT_EQ(run("track --table --controller pid", &out), 1);
+  EXPECT_NE(out.find("leave out --controller"), std::string::npos) << out;
+  ASSERT_EQ(run("track --controller nonlinear --print-gains", &out), 0);
+  EXPECT_NE(out.find("\"tilt_time_constant\""), std::string::npos) << out;
+}
