@@ -83,5 +83,5 @@ TEST(PolicyTracking, FlightsStartAtTheFirstPointAndCrashesAreInfinite) {
   EXPECT_NEAR(r.samples.front().time_s, -0.49, 1e-9);
   ASSERT_TRUE(r.crashed);
   EXPECT_FALSE(std::isfinite(r.rmse_m));
-  EXPECT_GT(r.samples.back().reference.z() - r.samples.back().position.z(), 0.5f);  // it fell
+  EXPECT_GT(r.samples.back().reference.z() - r.samples.back().position.z(), 1.0f);  // it fell
 }

@@ -3,28 +3,20 @@
 // paper-style table (a barely trained policy crashes: infinity) with the paper's numbers;
 // --plot writes one SVG per period; bad input is named.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "tests/rotorlab_cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kRotorlab = std::string(ROTORLAB_BINARY_DIR) + "/rotorlab";
+using rotorlab_cli_test::run;
 
-int run(const std::string& args, std::string* output = nullptr) {
-  FILE* pipe = popen((kRotorlab + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  if (output) *output = out;
-  return WEXITSTATUS(pclose(pipe));
-}
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));

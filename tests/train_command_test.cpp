@@ -13,11 +13,14 @@
 #include <sstream>
 #include <thread>
 
+#include "tests/rotorlab_cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kRotorlab = std::string(ROTORLAB_BINARY_DIR) + "/rotorlab";
+using rotorlab_cli_test::kRotorlab;
+using rotorlab_cli_test::run;
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
@@ -33,16 +36,6 @@ fs::path small_config(const fs::path& dir) {
   return path;
 }
 
-int run(const std::string& args, std::string* output = nullptr) {
-  const std::string cmd = kRotorlab + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  if (output) *output = out;
-  return WEXITSTATUS(pclose(pipe));
-}
 
 // metrics.csv without the wall-clock column.
 std::string metrics_without_wall_clock(const fs::path& dir) {

@@ -12,7 +12,7 @@ namespace rotorlab {
 struct PidGains {
   double position_xy = 2.8, position_z = 2.8;                    // 1/s
   double velocity_xy = 5.6, velocity_z = 7.8;                    // 1/s
-  double velocity_integral_xy = 0.34, velocity_integral_z = 0.69; // 1/s^2
+  double velocity_integral_xy = 0.12, velocity_integral_z = 0.69; // 1/s^2
   double integral_limit = 2.0;                                   // m/s^2, anti-windup
   double max_tilt = 1.18;                                        // rad
   double attitude_roll_pitch = 6.0, attitude_yaw = 4.2;          // 1/s
@@ -37,13 +37,13 @@ struct PidGains {
 // and attitude and rate errors on SO(3). `lee_se3` adds Lee et al.'s gyroscopic
 // compensation w x J w.
 struct GeometricGains {
-  double position_xy = 11.2, position_z = 22.0;                 // 1/s^2
+  double position_xy = 11.2, position_z = 30.8;                 // 1/s^2
   double velocity_xy = 4.0, velocity_z = 11.0;                  // 1/s
   double position_integral_xy = 0.0, position_integral_z = 0.0; // 1/s^3
   double integral_limit = 2.0;                                  // m/s^2
   double max_tilt = 0.63;                                       // rad
-  double attitude_roll_pitch = 100.0, attitude_yaw = 20.6;      // 1/s^2
-  double rate_roll_pitch = 20.0, rate_yaw = 13.7;               // 1/s
+  double attitude_roll_pitch = 100.0, attitude_yaw = 56.5;      // 1/s^2
+  double rate_roll_pitch = 20.0, rate_yaw = 13.4;               // 1/s
   bool lee_se3 = false;
 
   template <class F>
@@ -61,12 +61,12 @@ struct GeometricGains {
 // law with its own time constants for tilt and yaw, first-order rate loops, and the
 // collective acceleration limited to a range.
 struct NonlinearGains {
-  double position_time_constant_xy = 0.35, position_damping_xy = 1.76;  // s, 1
-  double position_time_constant_z = 0.196, position_damping_z = 0.88;   // s, 1
+  double position_time_constant_xy = 0.245, position_damping_xy = 1.76; // s, 1
+  double position_time_constant_z = 0.196, position_damping_z = 1.72;   // s, 1
   double tilt_time_constant = 0.25, yaw_time_constant = 0.17;           // s
-  double rate_time_constant_roll_pitch = 0.017, rate_time_constant_yaw = 0.069;  // s
+  double rate_time_constant_roll_pitch = 0.017, rate_time_constant_yaw = 0.097;  // s
   // The top is above the rotors' 22 m/s^2: the search found the mixer's own limit better.
-  double collective_min = 1.0, collective_max = 28.0;                   // m/s^2
+  double collective_min = 1.96, collective_max = 28.0;                  // m/s^2
 
   template <class F>
   void visit(F&& f) {
@@ -85,11 +85,11 @@ struct NonlinearGains {
 // Position and attitude loops in front of it as in the geometric controller.
 struct IndiGains {
   double position_xy = 15.7, position_z = 15.7;           // 1/s^2
-  double velocity_xy = 4.0, velocity_z = 4.0;             // 1/s
+  double velocity_xy = 4.0, velocity_z = 5.6;             // 1/s
   double max_tilt = 1.26;                                 // rad
-  double attitude_roll_pitch = 5.6, attitude_yaw = 2.94;  // 1/s: rate setpoint per rad of error
+  double attitude_roll_pitch = 5.6, attitude_yaw = 4.1;   // 1/s: rate setpoint per rad of error
   double rate_roll_pitch = 28.0, rate_yaw = 19.6;         // 1/s: angular acceleration per rad/s
-  double filter_cutoff_hz = 22.0;                         // second-order low-pass on gyro and rotor model
+  double filter_cutoff_hz = 43.0;                         // second-order low-pass on gyro and rotor model
 
   template <class F>
   void visit(F&& f) {

@@ -20,7 +20,7 @@ namespace rotorlab {
 
 struct TrackingConditions {
   double settle_s = 2.0;        // hover at the first point before the trajectory starts
-  double crash_distance_m = 1.0;
+  double crash_distance_m = 2.0;  // the figure eight is 2 m wide: this far off, the drone is lost
   bool disturbances = false;    // sample the MDP's per-flight force and torque
   Eigen::Vector4d initial_orientation{1, 0, 0, 0};  // w x y z, body to world
   uint64_t seed = 1;            // observation noise (and disturbances)

@@ -1,0 +1,23 @@
+#pragma once
+// Runs the built rotorlab binary for the command-line tests: exit code, and standard
+// output and error together.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+
+namespace rotorlab_cli_test {
+
+const std::string kRotorlab = std::string(ROTORLAB_BINARY_DIR) + "/rotorlab";
+
+inline int run(const std::string& args, std::string* output = nullptr) {
+  FILE* pipe = popen((kRotorlab + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  if (output) *output = out;
+  return WEXITSTATUS(pclose(pipe));
+}
+
+}  // namespace rotorlab_cli_test
