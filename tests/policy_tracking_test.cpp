@@ -80,7 +80,7 @@ TEST(PolicyTracking, FlightsStartAtTheFirstPointAndCrashesAreInfinite) {
   conditions.settle_s = 0.5;
   const TrackingResult r = track(crazyflie_model(), mdp, LissajousTrajectory(5.5, 1), policy, conditions);
   EXPECT_LT((r.samples.front().position - Eigen::Vector3f(1, 0, 0)).norm(), 0.01f);
-  EXPECT_NEAR(r.samples.front().time_s, -0.49, 1e-9);
+  EXPECT_NEAR(r.samples.front().time_s, -0.5, 1e-9);  // the start, before the first step
   ASSERT_TRUE(r.crashed);
   EXPECT_FALSE(std::isfinite(r.rmse_m));
   EXPECT_GT(r.samples.back().reference.z() - r.samples.back().position.z(), 1.0f);  // it fell

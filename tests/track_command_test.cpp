@@ -47,7 +47,7 @@ TEST(TrackCommand, OneFlightWritesItsPathAndErrors) {
   EXPECT_EQ(line, "seed,t,x,y,z,x_ref,y_ref,z_ref");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
-  EXPECT_EQ(rows, 2 * (200 + 1500));  // 2 seeds x (2 s settling + one 15 s cycle) at 100 Hz
+  EXPECT_EQ(rows, 2 * (1 + 200 + 1500));  // 2 seeds x (the start, 2 s settling, one 15 s cycle at 100 Hz)
 
   std::ofstream(dir / "points.txt") << "0 0 0 0\n2 0.3 0 0\n4 0 0.3 0\n";
   ASSERT_EQ(run("track --controller pid --trajectory waypoints:" + (dir / "points.txt").string(), &out), 0) << out;

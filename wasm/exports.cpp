@@ -6,7 +6,7 @@
 //   rl_eval_result(job) -> JSON; rl_eval_destroy(job)
 //   rl_rollout_sampled(session, drones, steps, seed) / rl_rollout(session, starts, ...)
 //       -> float buffer: drones lengths, then frames (see session.hpp)
-//   rl_figure_eight(session, period, scale, laps, seed) -> JSON (rmse, lost), float buffer
+//   rl_figure_eight(session, period, scale, cycles, seed) -> JSON (rmse, rmse_xy, crashed), float buffer
 //   rl_export_header(session) -> text           rl_checkpoint(session) -> bytes
 //   rl_checkpoint_input(size) -> where to write a file; rl_load_checkpoint() -> session | 0
 // Every call that can fail returns 0 (or -1) and leaves the reason in rl_last_error().
@@ -164,29 +164,29 @@ EMSCRIPTEN_KEEPALIVE int rl_rollout(TrainerSession* s, const float* starts, int 
       0);
 }
 
-EMSCRIPTEN_KEEPALIVE const char* rl_figure_eight(TrainerSession* s, float period, float scale, int laps, double seed) {
+EMSCRIPTEN_KEEPALIVE const char* rl_figure_eight(TrainerSession* s, double period, double scale, int cycles, double seed) {
   return guarded(
       [&] {
-        if (!(period >= 1.0f && period <= 60.0f)) throw std::invalid_argument("figure-eight period must be 1 to 60 s");
-        if (!(scale > 0.0f && scale <= 5.0f)) throw std::invalid_argument("figure-eight scale must be in (0, 5] m");
-        if (laps < 1 || laps > 20) throw std::invalid_argument("figure-eight laps must be 1 to 20");
-        rotorlab::web::TrackingOptions o;
+        if (!(period >= 1.0 && period <= 60.0)) throw std::invalid_argument("figure-eight period must be 1 to 60 s");
+        if (!(scale > 0.0 && scale <= 5.0)) throw std::invalid_argument("figure-eight scale must be in (0, 5] m");
+        if (cycles < 1 || cycles > 20) throw std::invalid_argument("figure-eight cycles must be 1 to 20");
+        rotorlab::web::FigureEightOptions o;
         o.period = period;
         o.scale = scale;
-        o.laps = laps;
+        o.cycles = cycles;
         o.seed = static_cast<uint64_t>(seed);
         const auto r = s->figure_eight(o);
-        // Buffer: length, frames, then the reference (3 per frame).
+        // Buffer: length, frames, then the reference (3 per frame). A crash's RMSE is
+        // infinite, which JSON writes as null.
         put_rollout(r.flight);
         g_floats.insert(g_floats.end(), r.reference.begin(), r.reference.end());
         return text(nlohmann::json{{"rmse", r.rmse},
-                                   {"rmse_after_first_lap", r.rmse_after_first_lap},
-                                   {"lost", r.lost},
+                                   {"rmse_xy", r.rmse_xy},
+                                   {"crashed", r.crashed},
                                    {"steps", r.flight.steps},
-                                   {"flown", r.flight.length[0]},
                                    {"period", period},
                                    {"scale", scale},
-                                   {"laps", laps}}
+                                   {"cycles", cycles}}
                         .dump());
       },
       nullptr);

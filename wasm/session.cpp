@@ -4,6 +4,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/control/policy_controller.hpp"
+#include "core/control/tracking.hpp"
+#include "core/control/trajectory.hpp"
 #include "core/environment.hpp"
 #include "core/observation.hpp"
 #include "core/rl/checkpoint.hpp"
@@ -11,8 +14,6 @@
 
 namespace rotorlab::web {
 namespace {
-
-constexpr float kTwoPi = 6.28318531f;
 
 TrainingConfig parse_config(const std::string& text, bool threads) {
   TrainingConfig config = training_config_from_json(nlohmann::json::parse(text));
@@ -34,17 +35,6 @@ bool finite_state(const QuadrotorState<float>& s) {
 }
 
 }  // namespace
-
-void figure_eight_reference(float t, float period, float scale, float position[3], float velocity[3]) {
-  const float omega = kTwoPi / period;
-  const float phase = omega * std::fmod(t, period);
-  position[0] = scale * std::cos(phase);
-  position[1] = scale * 0.5f * std::sin(2.0f * phase);
-  position[2] = 0.0f;
-  velocity[0] = -scale * omega * std::sin(phase);
-  velocity[1] = scale * omega * std::cos(2.0f * phase);
-  velocity[2] = 0.0f;
-}
 
 TrainerSession::TrainerSession(const std::string& config_json, bool threads) {
   const TrainingConfig c = parse_config(config_json, threads);
@@ -106,80 +96,32 @@ Rollout TrainerSession::rollout(const std::vector<EpisodeStart>& starts, int ste
   return r;
 }
 
-TrackingResult TrainerSession::figure_eight(const TrackingOptions& o) const {
-  const MdpConfig& mdp = td3_->mdp();
-  const QuadrotorModel& model = td3_->model();
-  const int dim = mdp.actor_observation_dim();
-  const int steps = std::max(1, static_cast<int>(std::lround(o.laps * o.period / model.dt)));
-  const int lap_steps = static_cast<int>(std::lround(o.period / model.dt));
+FigureEightFlight TrainerSession::figure_eight(const FigureEightOptions& o) const {
+  const LissajousTrajectory trajectory(o.period, o.cycles, o.scale);
+  PolicyController policy(td3_->actor(), td3_->mdp().actor_observation_dim(), training_clip(td3_->mdp()));
+  TrackingConditions conditions;
+  conditions.seed = o.seed;
+  const TrackingResult flown = track(td3_->model(), td3_->mdp(), trajectory, policy, conditions);
 
-  // Start hovering, level and still, on the reference's first point; the disturbance is
-  // drawn as in training.
-  Rng rng(o.seed, 22);
-  EpisodeStart start = sample_episode_start(model, mdp, rng);
-  float p_ref[3], v_ref[3];
-  figure_eight_reference(0, o.period, o.scale, p_ref, v_ref);
-  auto& s = start.state;
-  s.set(s.position(), {p_ref[0], p_ref[1], p_ref[2]});
-  s.set(s.orientation(), {1, 0, 0, 0});
-  s.set(s.linear_velocity(), {0, 0, 0});
-  s.set(s.angular_velocity(), {0, 0, 0});
-  const float hover = static_cast<float>(hover_rpm(model));
-  s.set(s.rpm(), {hover, hover, hover, hover});
-
-  TrackingResult result;
-  Rollout& r = result.flight;
-  r.drones = 1;
-  r.steps = steps;
-  r.length = {1};
-  r.frames.resize(static_cast<size_t>(steps + 1) * kFrameValues);
-  result.reference.resize(static_cast<size_t>(steps + 1) * 3);
-  Environment env(model, mdp);
-  env.reset(start);
-  write_frame(env.state(), r.frames.data());
-  std::copy_n(p_ref, 3, result.reference.data());
-
-  std::vector<float> observation(static_cast<size_t>(dim));
-  float action[4];
-  double squared = 0, squared_late = 0;
-  int counted = 0, counted_late = 0;
-  for (int t = 1; t <= steps; ++t) {
-    if (!result.lost) {
-      figure_eight_reference(static_cast<float>((t - 1) * model.dt), o.period, o.scale, p_ref, v_ref);
-      env.observe(observation.data(), nullptr, rng);
-      for (int i = 0; i < 3; ++i) {
-        observation[i] = std::clamp(observation[i] - p_ref[i], -o.position_clip, o.position_clip);
-        observation[12 + i] = std::clamp(observation[12 + i] - v_ref[i], -o.velocity_clip, o.velocity_clip);
-      }
-      td3_->act(observation.data(), 1, action);
-      env.step(action, mdp.reward_weights.target);  // the position box does not apply here
-    }
-    figure_eight_reference(static_cast<float>(t * model.dt), o.period, o.scale, p_ref, v_ref);
-    std::copy_n(p_ref, 3, &result.reference[static_cast<size_t>(t) * 3]);
-    float* f = &r.frames[static_cast<size_t>(t) * kFrameValues];
-    if (result.lost) {
-      std::copy_n(f - kFrameValues, kFrameValues, f);
-      continue;
-    }
-    write_frame(env.state(), f);
-    const float* p = env.state().position();
-    const double e2 = (p[0] - p_ref[0]) * (p[0] - p_ref[0]) + (p[1] - p_ref[1]) * (p[1] - p_ref[1]) +
-                      (p[2] - p_ref[2]) * (p[2] - p_ref[2]);
-    if (!finite_state(env.state()) || !(std::sqrt(e2) <= o.lost_distance)) {
-      result.lost = true;
-      continue;
-    }
-    r.length[0] = t + 1;
-    squared += e2;
-    ++counted;
-    if (t > lap_steps) {
-      squared_late += e2;
-      ++counted_late;
-    }
+  FigureEightFlight r;
+  r.rmse = flown.rmse_m;
+  r.rmse_xy = flown.rmse_xy_m;
+  r.crashed = flown.crashed;
+  const int frames = static_cast<int>(flown.samples.size());
+  r.flight.drones = 1;
+  r.flight.steps = frames - 1;
+  r.flight.length = {frames};
+  r.flight.frames.resize(static_cast<size_t>(frames) * kFrameValues);
+  r.reference.resize(static_cast<size_t>(frames) * 3);
+  for (int k = 0; k < frames; ++k) {
+    const TrackingSample& s = flown.samples[static_cast<size_t>(k)];
+    float* f = &r.flight.frames[static_cast<size_t>(k) * kFrameValues];
+    for (int i = 0; i < 3; ++i) f[i] = s.position[i];
+    for (int i = 0; i < 4; ++i) f[3 + i] = s.orientation[i];
+    for (int i = 0; i < 4; ++i) f[7 + i] = s.rpm[i];
+    for (int i = 0; i < 3; ++i) r.reference[static_cast<size_t>(k) * 3 + i] = s.reference[i];
   }
-  result.rmse = counted ? std::sqrt(squared / counted) : 0;
-  result.rmse_after_first_lap = counted_late ? std::sqrt(squared_late / counted_late) : 0;
-  return result;
+  return r;
 }
 
 std::string TrainerSession::export_header() const { return export_policy_header(*td3_); }

@@ -30,24 +30,21 @@ struct Rollout {
   std::vector<float> frames;
 };
 
-// The figure-eight of reference §5: p(t) = scale (cos(2 pi t / T), sin(4 pi t / T) / 2, 0)
-// around the origin, the policy fed the offsets to p(t) and v(t), clipped.
-struct TrackingOptions {
-  float period = 5.5f;  // s
-  float scale = 1.0f;   // m
-  int laps = 2;
-  float position_clip = 0.5f;  // m, per axis
-  float velocity_clip = 2.0f;  // m/s, per axis
-  float lost_distance = 1.5f;  // m from the reference: the flight is counted as lost
-  uint64_t seed = 1;           // observation noise and disturbance
+// The figure-eight of reference §5 flown by the current policy, by the core's tracker
+// (core/control/tracking.hpp, the same flight as `rotorlab track`): level at the first
+// point, 2 s of hover, then `cycles` periods, the policy fed the clipped offsets.
+struct FigureEightOptions {
+  double period = 5.5;  // s
+  double scale = 1.0;   // m
+  int cycles = 4;
+  uint64_t seed = 1;    // observation noise
 };
 
-struct TrackingResult {
-  Rollout flight;                  // one drone
-  std::vector<float> reference;    // 3 per frame, same frames as the flight
-  double rmse = 0;                 // m, over all frames flown
-  double rmse_after_first_lap = 0; // m, the transient from the start excluded (0 if lost before)
-  bool lost = false;
+struct FigureEightFlight {
+  Rollout flight;                // one drone, the start and every step
+  std::vector<float> reference;  // 3 per frame, same frames as the flight
+  double rmse = 0, rmse_xy = 0;  // m, over the cycles (after the hover); infinite after a crash
+  bool crashed = false;
 };
 
 class TrainerSession {
@@ -72,7 +69,7 @@ class TrainerSession {
   Rollout rollout_sampled(int drones, int steps, uint64_t seed) const;
   // From given starts, disturbances included; observation noise drawn from `seed`.
   Rollout rollout(const std::vector<EpisodeStart>& starts, int steps, uint64_t seed) const;
-  TrackingResult figure_eight(const TrackingOptions& options) const;
+  FigureEightFlight figure_eight(const FigureEightOptions& options) const;
 
   std::string export_header() const;
   std::string checkpoint();
@@ -82,7 +79,5 @@ class TrainerSession {
   std::unique_ptr<Td3> td3_;
 };
 
-// The reference point and velocity of the figure-eight at time t.
-void figure_eight_reference(float t, float period, float scale, float position[3], float velocity[3]);
 
 }  // namespace rotorlab::web

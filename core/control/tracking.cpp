@@ -36,7 +36,14 @@ TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Tr
   TrajectoryPoint hold;
   hold.position = first.position;
   TrackingResult result;
-  result.samples.reserve(static_cast<size_t>(steps));
+  result.samples.reserve(static_cast<size_t>(steps) + 1);
+  const auto record = [&](double t, const Eigen::Vector3d& reference) {
+    const QuadrotorState<float>& state = env.state();
+    result.samples.push_back({t, Eigen::Map<const Eigen::Vector3f>(state.position()), reference.cast<float>(),
+                              Eigen::Map<const Eigen::Vector4f>(state.orientation()),
+                              Eigen::Map<const Eigen::Vector4f>(state.rpm())});
+  };
+  record(-settle * model.dt, hold.position);
   std::vector<float> observation(static_cast<size_t>(env.actor_observation_dim()));
   double squared = 0, squared_xy = 0;
   int counted = 0;
@@ -51,7 +58,7 @@ TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Tr
     const Eigen::Vector3d reference = next < 0 ? hold.position : trajectory.at(next).position;
     const float* p = env.state().position();
     const Eigen::Vector3d position(p[0], p[1], p[2]);
-    result.samples.push_back({next, position.cast<float>(), reference.cast<float>()});
+    record(next, reference);
     const Eigen::Vector3d error = position - reference;
     bool finite = true;
     for (float x : env.state().values) finite &= std::isfinite(x);

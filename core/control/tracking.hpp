@@ -29,10 +29,12 @@ struct TrackingConditions {
 struct TrackingSample {
   double time_s;  // trajectory time: negative while settling
   Eigen::Vector3f position, reference;
+  Eigen::Vector4f orientation;  // w x y z, for drawing the flight
+  Eigen::Vector4f rpm;
 };
 
 struct TrackingResult {
-  std::vector<TrackingSample> samples;  // every step flown, settling included
+  std::vector<TrackingSample> samples;  // the start, then every step flown, settling included
   bool crashed = false;
   double crash_time_s = 0;  // trajectory time of the crash
   double rmse_m = 0, rmse_xy_m = 0;  // over the trajectory's duration; infinite after a crash

@@ -220,13 +220,12 @@ $('fly-figure-eight').addEventListener('click', async () => {
   $('tracking-result').textContent = 'Flying the figure-eight…';
   try {
     const period = Number($('tracking-period').value);
-    const r = await client.request('figure-eight', { period, scale: 1, laps: 2 });
-    page.tracking = { rmse: r.rmse, rmseAfterFirstLap: r.rmse_after_first_lap, lost: r.lost, period };
+    const r = await client.request('figure-eight', { period, scale: 1, cycles: 4 });
     scene.showTracking(r);
     $('show-hover').hidden = false;
-    $('tracking-result').textContent = r.lost
-      ? `Lost the figure-eight after ${(r.flown * 0.01).toFixed(1)} s (RMSE until then ${(r.rmse * 100).toFixed(1)} cm)`
-      : `RMSE ${(r.rmse * 100).toFixed(1)} cm over 2 laps, ${(r.rmse_after_first_lap * 100).toFixed(1)} cm on the second (T = ${period} s)`;
+    $('tracking-result').textContent = r.crashed
+      ? `Lost the figure-eight after ${(r.steps * 0.01).toFixed(1)} s of ${(2 + 4 * period).toFixed(1)} s (T = ${period} s): more than 2 m from the reference`
+      : `RMSE ${(r.rmse * 100).toFixed(1)} cm (${(r.rmse_xy * 100).toFixed(1)} cm in xy) over 4 cycles of T = ${period} s`;
   } catch (e) {
     $('tracking-result').textContent = '';
     fail(`Could not fly the figure-eight: ${errorText(e)}`);

@@ -14,7 +14,7 @@ const COMMANDS = {
   resume: {},
   reset: {},
   rollout: { id: 'number', drones: 'number', steps: 'number', seed: 'number', starts: 'object?' },
-  'figure-eight': { id: 'number', period: 'number', scale: 'number', laps: 'number' },
+  'figure-eight': { id: 'number', period: 'number', scale: 'number', cycles: 'number' },
   'export-header': { id: 'number' },
   'save-checkpoint': { id: 'number' },
   'load-checkpoint': { id: 'number', bytes: 'object' },

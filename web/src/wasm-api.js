@@ -118,8 +118,8 @@ export class WasmTrainer {
     return r;
   }
 
-  figureEight({ period = 5.5, scale = 1, laps = 2, seed = 1 } = {}) {
-    const summary = json(this.m, this.m._rl_figure_eight(this.handle, period, scale, laps, seed));
+  figureEight({ period = 5.5, scale = 1, cycles = 4, seed = 1 } = {}) {
+    const summary = json(this.m, this.m._rl_figure_eight(this.handle, period, scale, cycles, seed));
     const { rest, ...flight } = readRollout(this.m, 1, summary.steps);
     return { ...summary, flight, reference: rest.slice() };
   }

@@ -217,7 +217,7 @@ const handlers = {
   },
   'figure-eight'(m) {
     const s = requireSession();
-    return { ...s.figureEight({ period: m.period, scale: m.scale, laps: m.laps, seed: 1 }), step: s.step, dt: 0.01 };
+    return { ...s.figureEight({ period: m.period, scale: m.scale, cycles: m.cycles, seed: 1 }), step: s.step, dt: 0.01 };
   },
   'export-header'() {
     const s = requireSession();

@@ -120,8 +120,8 @@ describe('browser trainer page', () => {
   test('flies the figure-eight after training and shows the RMSE', async () => {
     await button('Fly figure-eight').click();
     await page.waitForFunction(() => /RMSE|Lost/.test(document.getElementById('tracking-result').textContent), null, { timeout: 20000 });
-    // 20k steps do not make a pilot: it may lose the curve; either way the RMSE is shown.
-    expect(await page.textContent('#tracking-result')).toMatch(/RMSE( until then)? \d+\.\d cm/);
+    // 20k steps do not make a pilot: it may lose the curve; the page says so, or shows the RMSE.
+    expect(await page.textContent('#tracking-result')).toMatch(/RMSE \d+\.\d cm|Lost the figure-eight after \d+\.\d s/);
     expect(await page.evaluate(() => window.__rotorlab.scene.mode)).toBe('figure-eight');
     await button('Back to hover flights').click();
     expect(await page.evaluate(() => window.__rotorlab.scene.mode)).toBe('hover');

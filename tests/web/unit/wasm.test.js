@@ -64,13 +64,20 @@ describe('WebAssembly trainer', () => {
 
   test('flies the figure-eight and reports the RMSE', () => {
     const t = WasmTrainer.create(m, small(1000));
-    const r = t.figureEight({ period: 5.5, scale: 1, laps: 1 });
-    expect(r.steps).toBe(550);
-    expect(r.reference.length).toBe(551 * 3);
+    const r = t.figureEight({ period: 5.5, scale: 1, cycles: 1 });
+    // 2 s of hover at the first point, then one cycle; a crash ends the flight early.
+    expect(r.steps).toBeLessThanOrEqual(200 + 550);
+    expect(r.flight.frames.length).toBe((r.steps + 1) * 11);
+    expect(r.reference.length).toBe((r.steps + 1) * 3);
     expect(Array.from(r.reference.slice(0, 3))).toEqual([1, 0, 0]);
-    expect(r.reference[275 * 3]).toBeCloseTo(-1, 4); // half a period: (-1, 0, 0)
-    expect(r.rmse).toBeGreaterThan(0);
-    expect(typeof r.lost).toBe('boolean');
+    expect(Array.from(r.flight.frames.slice(0, 7))).toEqual([1, 0, 0, 1, 0, 0, 0]); // level at the first point
+    if (r.crashed) {
+      expect(r.rmse).toBeNull(); // infinite
+    } else {
+      expect(r.steps).toBe(750);
+      expect(r.reference[(200 + 275) * 3]).toBeCloseTo(-1, 4); // half a period in: (-1, 0, 0)
+      expect(r.rmse).toBeGreaterThan(0);
+    }
     expect(() => t.figureEight({ period: 0.2 })).toThrow('period');
     t.destroy();
   });
