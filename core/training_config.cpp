@@ -122,7 +122,7 @@ struct Writer {
 };
 
 [[noreturn]] void fail(const std::string& field, const std::string& what) {
-  throw ConfigError("config field \"" + field + "\": " + what);
+  throw ConfigError("config field \"" + field + "\": " + what, field);
 }
 
 struct Reader {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/mdp_config.hpp"
 #include "core/quadrotor_model.hpp"
@@ -21,7 +22,11 @@ struct TrainingConfig {
 };
 
 struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& what, std::string field = {})
+      : std::runtime_error(what), field(std::move(field)) {}
+  // The offending field as a dotted path ("mdp.action_history"), empty when the error is
+  // not about one field; lets a caller point into its own file (the sweep file's lines).
+  std::string field;
 };
 
 // Every field is written. Reading starts from the defaults and overrides what the JSON

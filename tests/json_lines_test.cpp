@@ -1,0 +1,40 @@
+// Line numbers of JSON values by pointer, for error messages that point into a file.
+#include <gtest/gtest.h>
+
+#include "core/json_lines.hpp"
+
+using rotorlab::JsonLines;
+
+TEST(JsonLines, FindsTheLineOfEveryValue) {
+  const std::string text =
+      "{\n"
+      "  \"a\": 1,\n"
+      "  \"list\": [\n"
+      "    {\"name\": \"x\"},\n"
+      "    {\"name\": \"y\",\n"
+      "     \"deep\": {\"k/ey\": [true, \"s\\\"t\"]}}\n"
+      "  ],\n"
+      "  \"esc\\u0061ped\": null\n"
+      "}\n";
+  const JsonLines lines(text);
+  EXPECT_EQ(lines.line(""), 1);
+  EXPECT_EQ(lines.line("/a"), 2);
+  EXPECT_EQ(lines.line("/list"), 3);
+  EXPECT_EQ(lines.line("/list/0/name"), 4);
+  EXPECT_EQ(lines.line("/list/1"), 5);
+  EXPECT_EQ(lines.line("/list/1/deep/k~1ey/1"), 6);  // '/' in a key is escaped as ~1
+  EXPECT_EQ(lines.line("/escaped"), 8);               // keys are compared decoded
+}
+
+TEST(JsonLines, AMissingValueIsReportedAtItsParent) {
+  const JsonLines lines("{\n \"a\":\n  {\n   \"b\": 2}}");
+  EXPECT_EQ(lines.line("/a/missing/deeper"), 3);
+  EXPECT_EQ(lines.line("/nothing"), 1);
+}
+
+TEST(JsonLines, PointerChildrenAndOffsets) {
+  EXPECT_EQ(rotorlab::json_pointer_child("/a", "b~/c"), "/a/b~0~1c");
+  EXPECT_EQ(rotorlab::line_of_offset("ab\ncd\nef", 0), 1);
+  EXPECT_EQ(rotorlab::line_of_offset("ab\ncd\nef", 3), 2);
+  EXPECT_EQ(rotorlab::line_of_offset("ab\ncd\nef", 100), 3);
+}
