@@ -3,6 +3,7 @@
 file(GLOB ROTORLAB_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/nn/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rl/*.cpp)
 add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES})
 target_include_directories(rotorlab_core PUBLIC ${CMAKE_SOURCE_DIR})
