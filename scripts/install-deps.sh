@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs everything rotorlab needs on a fresh Debian 12 machine: the C++ toolchain and
 # libraries, Emscripten for the WebAssembly build, Chromium for the browser tests, the
-# Arm toolchain and QEMU for the firmware checks, and the npm packages. Idempotent:
+# Arm toolchain and QEMU for the firmware checks, Slurm and MUNGE for the sweep tests
+# (which start a single-node cluster on localhost), and the npm packages. Idempotent:
 # apt-get only runs when a package is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,6 +12,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
   emscripten chromium
   gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

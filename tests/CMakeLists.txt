@@ -18,3 +18,33 @@ if(ROTORLAB_BUILD_BENCHMARKS)
     target_link_libraries(rotorlab_microbench PRIVATE rotorlab_core benchmark::benchmark benchmark::benchmark_main)
   endif()
 endif()
+
+# The sweep tests: a binary of their own, so that each group is one ctest entry named
+# sweep_* with its own fixtures: the local sweep's table (which the resume and Slurm
+# tests must reproduce) and a real single-node Slurm cluster started on this machine.
+file(GLOB ROTORLAB_SWEEP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*_test.cpp)
+add_executable(rotorlab_sweep_tests ${ROTORLAB_SWEEP_TEST_SOURCES})
+target_link_libraries(rotorlab_sweep_tests PRIVATE rotorlab_sweep GTest::gtest GTest::gtest_main)
+target_compile_definitions(rotorlab_sweep_tests PRIVATE
+  ROTORLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ROTORLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+function(rotorlab_sweep_test name filter)
+  add_test(NAME ${name} COMMAND rotorlab_sweep_tests --gtest_filter=${filter})
+endfunction()
+rotorlab_sweep_test(sweep_file "SweepFile.*")
+rotorlab_sweep_test(sweep_report "SweepReport.*")
+rotorlab_sweep_test(sweep_local "SweepLocal.*")
+rotorlab_sweep_test(sweep_resume "SweepResume.*")
+rotorlab_sweep_test(sweep_slurm "SweepSlurm.*")
+set_tests_properties(sweep_local PROPERTIES FIXTURES_SETUP sweep_local_table)
+set_tests_properties(sweep_resume PROPERTIES FIXTURES_REQUIRED sweep_local_table)
+
+set(ROTORLAB_SLURM_DIR ${CMAKE_BINARY_DIR}/slurm_cluster)
+add_test(NAME sweep_slurm_start COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/start.sh ${ROTORLAB_SLURM_DIR})
+add_test(NAME sweep_slurm_stop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/stop.sh ${ROTORLAB_SLURM_DIR})
+set_tests_properties(sweep_slurm_start PROPERTIES FIXTURES_SETUP slurm TIMEOUT 120)
+set_tests_properties(sweep_slurm_stop PROPERTIES FIXTURES_CLEANUP slurm)
+set_tests_properties(sweep_slurm PROPERTIES
+  FIXTURES_REQUIRED "slurm;sweep_local_table"
+  ENVIRONMENT SLURM_CONF=${ROTORLAB_SLURM_DIR}/slurm.conf
+  TIMEOUT 600)

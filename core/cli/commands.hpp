@@ -9,6 +9,7 @@ void add_bench_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
 
 // Thrown by a command to end with this message and exit code 1 (bad input, I/O errors).
 struct CommandError : std::runtime_error {

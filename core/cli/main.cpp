@@ -1,4 +1,5 @@
-// rotorlab: train, evaluate, simulate and benchmark Crazyflie policies from the shell.
+// rotorlab: train, evaluate, simulate and benchmark Crazyflie policies from the shell,
+// and run sweeps of trainings.
 #include <iostream>
 
 #include "core/cli/commands.hpp"
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   rotorlab::cli::add_train_command(app);
   rotorlab::cli::add_eval_command(app);
   rotorlab::cli::add_export_command(app);
+  rotorlab::cli::add_sweep_command(app);
   rotorlab::cli::add_bench_command(app);
   try {
     app.parse(argc, argv);

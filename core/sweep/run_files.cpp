@@ -1,0 +1,156 @@
+#include "core/sweep/run_files.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+
+namespace rotorlab {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+fs::path sweep_file(const fs::path& sweep_dir) { return sweep_dir / "sweep.json"; }
+
+void init_sweep_dir(const fs::path& sweep_dir, const SweepDefinition& sweep) {
+  const json wanted = sweep_to_json(sweep);
+  if (fs::exists(sweep_file(sweep_dir))) {
+    const json held = sweep_to_json(load_sweep_dir(sweep_dir));
+    if (held == wanted) return;
+    std::string differences;
+    for (const auto& item : wanted.items())
+      if (!held.contains(item.key()) || held[item.key()] != item.value())
+        differences += (differences.empty() ? "" : ", ") + item.key();
+    throw SweepError(sweep_dir.string() + " already holds a different sweep (it differs in: " + differences +
+                     "); run this sweep into another folder, or run the one it holds (" + sweep_file(sweep_dir).string() +
+                     ")");
+  }
+  fs::create_directories(sweep_dir);
+  write_file_atomically(sweep_file(sweep_dir).string(), wanted.dump(2) + "\n");
+}
+
+SweepDefinition load_sweep_dir(const fs::path& sweep_dir) {
+  if (!fs::exists(sweep_file(sweep_dir)))
+    throw SweepError(sweep_dir.string() + " holds no sweep (no sweep.json); start one with rotorlab sweep run FILE --out " +
+                     sweep_dir.string());
+  return load_sweep_file(sweep_file(sweep_dir).string());
+}
+
+fs::path configuration_file(const fs::path& sweep_dir, const SweepConfiguration& c) {
+  return sweep_dir / "runs" / c.name / "training_config.json";
+}
+
+std::string run_name(const SweepDefinition& sweep, size_t run) {
+  return sweep.configuration_of(run).name + "/seed_" + std::to_string(sweep.seed_of(run));
+}
+
+RunFiles run_files(const fs::path& sweep_dir, const SweepDefinition& sweep, size_t run) {
+  RunFiles f;
+  const std::string seed = "seed_" + std::to_string(sweep.seed_of(run));
+  f.dir = sweep_dir / "runs" / sweep.configuration_of(run).name / seed;
+  f.result = f.dir / "result.json";
+  f.failure = f.dir / "failure.json";
+  f.lock = f.dir / "lock";
+  f.metrics = f.dir / "metrics.csv";
+  f.checkpoint = f.dir / "checkpoint";
+  f.log = sweep_dir / "logs" / (sweep.configuration_of(run).name + "-" + seed + ".log");
+  return f;
+}
+
+namespace {
+
+std::optional<json> read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+void write_result(const fs::path& path, const RunResult& r) {
+  const json j = {{"steps", r.steps},
+                  {"hover_episodes", r.hover_episodes},
+                  {"hover_seed", r.hover_seed},
+                  {"hover_survival", r.hover_survival},
+                  // JSON has no infinity: null says "no survivor to measure".
+                  {"hover_position_error_m", std::isfinite(r.hover_position_error_m) ? json(r.hover_position_error_m) : json()}};
+  write_file_atomically(path.string(), j.dump(2) + "\n");
+}
+
+std::optional<RunResult> read_result(const fs::path& path) {
+  const auto j = read_json(path);
+  if (!j) return std::nullopt;
+  try {
+    RunResult r;
+    r.steps = j->at("steps").get<int64_t>();
+    r.hover_episodes = j->at("hover_episodes").get<int>();
+    r.hover_seed = j->at("hover_seed").get<uint64_t>();
+    r.hover_survival = j->at("hover_survival").get<double>();
+    const json& e = j->at("hover_position_error_m");
+    r.hover_position_error_m = e.is_null() ? INFINITY : e.get<double>();
+    return r;
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+}
+
+void write_failure(const fs::path& path, const RunFailure& f) {
+  write_file_atomically(path.string(), json{{"interrupted", f.interrupted}, {"reason", f.reason}}.dump(2) + "\n");
+}
+
+std::optional<RunFailure> read_failure(const fs::path& path) {
+  const auto j = read_json(path);
+  if (!j) return std::nullopt;
+  return RunFailure{j->value("interrupted", false), j->value("reason", std::string("unknown"))};
+}
+
+std::vector<MetricsRow> read_metrics(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return {};
+  std::vector<std::string> header;
+  std::istringstream names(line);
+  for (std::string name; std::getline(names, name, ',');) header.push_back(name);
+  const auto column = [&](const char* name) {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    throw std::runtime_error(path.string() + " has no column " + name);
+  };
+  const int step = column("step"), length_mean = column("eval_length_mean"), length_std = column("eval_length_std"),
+            return_mean = column("eval_return_mean"), return_std = column("eval_return_std");
+  std::vector<MetricsRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> values;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) values.push_back(std::strtod(cell.c_str(), nullptr));
+    if (values.size() != header.size()) continue;  // a row cut short by a crash
+    rows.push_back({static_cast<int64_t>(values[step]), values[length_mean], values[length_std], values[return_mean],
+                    values[return_std]});
+  }
+  return rows;
+}
+
+int64_t last_metrics_step(const fs::path& path) {
+  std::ifstream in(path, std::ios::ate);
+  if (!in) return 0;
+  const std::streamoff size = in.tellg();
+  const std::streamoff start = std::max<std::streamoff>(0, size - 512);
+  in.seekg(start);
+  std::string tail(static_cast<size_t>(size - start), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  // The last complete line (rows end with '\n'); a header has no leading digit.
+  const size_t end = tail.find_last_of('\n');
+  if (end == std::string::npos || end == 0) return 0;
+  const size_t begin = tail.find_last_of('\n', end - 1);
+  const size_t first = begin == std::string::npos ? 0 : begin + 1;
+  const std::string row = tail.substr(first, end - first);
+  return !row.empty() && std::isdigit(static_cast<unsigned char>(row[0])) ? std::strtoll(row.c_str(), nullptr, 10) : 0;
+}
+
+}  // namespace rotorlab
