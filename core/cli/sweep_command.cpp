@@ -61,11 +61,19 @@ SlurmQueue queue_or_warn(const fs::path& dir) {
   return queue;
 }
 
-// Follows a submitted sweep until nothing is pending or running; 0 when all are done.
+// Follows a submitted sweep until nothing is queued or running; 0 when all are done.
+// While the queue cannot be read it keeps waiting: without the queue, queued runs
+// would look like runs that never started.
 int wait_for_slurm(const fs::path& dir, const SweepDefinition& sweep) {
   SweepProgress progress;
-  while (true) {
-    const auto status = sweep_status(dir, sweep, queue_or_warn(dir));
+  for (;; std::this_thread::sleep_for(std::chrono::seconds(1))) {
+    std::string error;
+    const SlurmQueue queue = slurm_queue(dir, error);
+    if (!error.empty()) {
+      std::fprintf(stderr, "warning: cannot read the Slurm queue (%s); still waiting\n", error.c_str());
+      continue;
+    }
+    const auto status = sweep_status(dir, sweep, queue);
     const SweepCounts c = count_runs(status, sweep);
     progress.show(c);
     const bool queued = std::any_of(status.begin(), status.end(), [](const RunStatus& s) { return s.queued; });
@@ -73,7 +81,6 @@ int wait_for_slurm(const fs::path& dir, const SweepDefinition& sweep) {
       progress.finish();
       return c.done == sweep.run_count() ? 0 : 1;
     }
-    std::this_thread::sleep_for(std::chrono::seconds(1));
   }
 }
 
@@ -116,11 +123,16 @@ void show_status(const std::string& where) {
   const SweepDefinition sweep = input_errors_as_command_errors([&] { return load_sweep_dir(dir); });
   const auto status = sweep_status(dir, sweep, queue_or_warn(dir));
   const SweepCounts c = count_runs(status, sweep);
-  std::printf("%s: %zu runs: %zu done, %zu running, %zu pending, %zu failed\n", dir.c_str(), status.size(), c.done,
+  const auto queued = std::count_if(status.begin(), status.end(), [](const RunStatus& s) { return s.queued; });
+  std::printf("%s: %zu runs: %zu done, %zu running, %zu pending, %zu failed", dir.c_str(), status.size(), c.done,
               c.running, c.pending, c.failed);
+  if (queued) std::printf(" (%ld of them in the Slurm queue)", static_cast<long>(queued));
+  std::printf("\n");
+  // Running, failed and interrupted runs one per line; untouched and queued ones are
+  // only counted (a paper-size sweep has hundreds).
   for (size_t run = 0; run < status.size(); ++run) {
     const RunStatus& s = status[run];
-    if (s.state == RunState::done || (s.state == RunState::pending && s.step == 0 && s.detail.empty())) continue;
+    if (s.state == RunState::done || s.queued || (s.state == RunState::pending && s.detail.empty())) continue;
     std::printf("  %-8s %-32s step %7lld/%lld  %s\n", name_of(s.state), run_name(sweep, run).c_str(),
                 static_cast<long long>(s.step), static_cast<long long>(sweep.steps), s.detail.c_str());
   }
