@@ -203,6 +203,13 @@ TrainingConfig training_config_from_json(const json& j) {
   return c;
 }
 
+TrainingConfig with_overrides(const TrainingConfig& config, const json& overrides) {
+  if (!overrides.is_object()) throw ConfigError("overrides must be an object, got " + overrides.dump());
+  json merged = training_config_to_json(config);
+  merged.merge_patch(overrides);
+  return training_config_from_json(merged);
+}
+
 void validate(const TrainingConfig& c) {
   const auto positive = [](const char* field, double x) {
     if (!(x > 0)) fail(field, "must be positive, got " + std::to_string(x));

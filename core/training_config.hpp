@@ -37,6 +37,11 @@ nlohmann::json training_config_to_json(const TrainingConfig& config);
 TrainingConfig training_config_from_json(const nlohmann::json& json);
 TrainingConfig load_training_config_file(const std::string& path);
 
+// The configuration with `overrides` (JSON of the same form) applied on top, e.g. the
+// conditions a policy is evaluated under ({"mdp": {"rotor_delay": true}}); unknown
+// fields and invalid values throw ConfigError as training_config_from_json does.
+TrainingConfig with_overrides(const TrainingConfig& config, const nlohmann::json& overrides);
+
 // Throws ConfigError if the values cannot make a run (e.g. a zero batch size).
 void validate(const TrainingConfig& config);
 

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/cli/commands.hpp"
+#include "core/cli/json_input.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/policy_export.hpp"
@@ -18,10 +19,13 @@ std::unique_ptr<Td3> open_checkpoint(const std::string& where) {
   return load_checkpoint(std::filesystem::is_directory(p) ? (p / "checkpoint").string() : where);
 }
 
-void run_eval(const std::string& checkpoint, int episodes, uint64_t seed, bool as_json) {
+void run_eval(const std::string& checkpoint, int episodes, uint64_t seed, bool as_json, const std::string& overrides) {
   const auto td3 = open_checkpoint(checkpoint);
-  const EvaluationResult e = evaluate_policy(td3->actor(), td3->model(), td3->mdp(), episodes, seed);
-  const HoverResult h = hover_test(td3->actor(), td3->model(), td3->mdp(), episodes, seed + 1);
+  // --eval-overrides: the same JSON as `rotorlab train --eval-overrides`.
+  const auto o = overrides.empty() ? nlohmann::json::object() : read_json_file(overrides);
+  const EvaluationSetting s = evaluation_setting(training_config_of(*td3), o);
+  const EvaluationResult e = evaluate_policy(td3->actor(), s.model, s.mdp, episodes, seed);
+  const HoverResult h = hover_test(td3->actor(), s.model, s.mdp, episodes, seed + 1);
   if (as_json) {
     std::cout << nlohmann::json{{"step", td3->step()},
                                 {"episodes", episodes},
@@ -50,11 +54,13 @@ void add_eval_command(CLI::App& app) {
   static int episodes = 256;
   static uint64_t seed = 12345;
   static bool as_json = false;
+  static std::string overrides;
   cmd->add_option("--checkpoint", checkpoint, "Run directory or checkpoint file")->required();
   cmd->add_option("--episodes", episodes, "Episodes")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", seed, "Evaluation seed");
   cmd->add_flag("--json", as_json, "Print one JSON object");
-  cmd->callback([] { run_eval(checkpoint, episodes, seed, as_json); });
+  cmd->add_option("--eval-overrides", overrides, "JSON overrides of the MDP/model to fly under (as train's)");
+  cmd->callback([] { run_eval(checkpoint, episodes, seed, as_json, overrides); });
 }
 
 void add_export_command(CLI::App& app) {

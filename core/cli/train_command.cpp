@@ -1,6 +1,7 @@
 // `rotorlab train`: one training run into a directory that holds everything about it:
 //   config.json   the full configuration (model, MDP, TD3, seed)
-//   run.json      how the command evaluates and checkpoints, kept for --resume
+//   run.json      how the command evaluates (schedule, and the conditions: overrides of
+//                 the training MDP/model) and checkpoints, kept for --resume
 //   metrics.csv   one row per evaluation
 //   checkpoint    the resumable state, written atomically (periodically, at the end,
 //                 and on Ctrl-C)
@@ -19,6 +20,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/cli/commands.hpp"
+#include "core/cli/json_input.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/policy_export.hpp"
@@ -34,7 +36,8 @@ void on_interrupt(int) { interrupted = true; }
 struct TrainOptions {
   uint64_t seed = 1;
   int64_t steps = 300001;
-  std::string out, config, resume;
+  std::string out, config, resume, eval_overrides_file;
+  nlohmann::json eval_overrides = nlohmann::json::object();
   int64_t eval_interval = 10000;
   int eval_episodes = 256;
   int64_t checkpoint_interval = 100000;
@@ -71,6 +74,7 @@ double trim_metrics(const fs::path& path, int64_t step) {
 void save_schedule(const TrainOptions& o, const fs::path& dir) {
   const nlohmann::json j = {{"eval_interval", o.eval_interval},
                             {"eval_episodes", o.eval_episodes},
+                            {"eval_overrides", o.eval_overrides},
                             {"checkpoint_interval", o.checkpoint_interval}};
   write_file_atomically((dir / "run.json").string(), j.dump(2) + "\n");
 }
@@ -83,6 +87,7 @@ void load_schedule(TrainOptions& o, const fs::path& dir) {
     o.eval_interval = j.at("eval_interval").get<int64_t>();
     o.eval_episodes = j.at("eval_episodes").get<int>();
     o.checkpoint_interval = j.at("checkpoint_interval").get<int64_t>();
+    o.eval_overrides = j.value("eval_overrides", nlohmann::json::object());  // absent in older runs
   } catch (const nlohmann::json::exception& e) {
     throw CommandError("cannot resume: " + (dir / "run.json").string() + " is damaged: " + e.what());
   }
@@ -111,8 +116,9 @@ void run_train(TrainOptions o) {
     if (!fs::exists(dir / "checkpoint")) throw CommandError("nothing to resume: " + (dir / "checkpoint").string() + " does not exist");
     td3 = load_checkpoint((dir / "checkpoint").string());
     load_schedule(o, dir);
-    if (o.steps_given || o.seed_given || !o.config.empty() || !o.out.empty())
-      throw CommandError("--resume continues the run as configured; --steps, --seed, --config and --out cannot change it");
+    if (o.steps_given || o.seed_given || !o.config.empty() || !o.out.empty() || !o.eval_overrides_file.empty())
+      throw CommandError(
+          "--resume continues the run as configured; --steps, --seed, --config, --eval-overrides and --out cannot change it");
     wall_offset = trim_metrics(dir / "metrics.csv", td3->step());
     std::fprintf(stderr, "resuming %s at step %lld of %lld\n", dir.c_str(), static_cast<long long>(td3->step()),
                  static_cast<long long>(td3->config().total_steps));
@@ -127,6 +133,8 @@ void run_train(TrainOptions o) {
     if (o.steps_given || o.config.empty()) config.td3.total_steps = o.steps;
     if (o.single_thread) config.td3.parallel_critics = false;
     validate(config);
+    if (!o.eval_overrides_file.empty()) o.eval_overrides = read_json_file(o.eval_overrides_file);
+    evaluation_setting(config, o.eval_overrides);  // reject bad overrides before anything is written
     fs::create_directories(dir);
     write_file_atomically((dir / "config.json").string(), training_config_to_json(config).dump(2) + "\n");
     write_file_atomically((dir / "metrics.csv").string(), kMetricsHeader);
@@ -141,6 +149,7 @@ void run_train(TrainOptions o) {
   const int64_t start_step = td3->step(), total = td3->config().total_steps;
   std::string last_eval = "-";
   std::ofstream metrics(dir / "metrics.csv", std::ios::app);
+  const EvaluationSetting eval = evaluation_setting(training_config_of(*td3), o.eval_overrides);
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
   while (!td3->finished()) {
@@ -149,7 +158,7 @@ void run_train(TrainOptions o) {
     td3->run(std::min<int64_t>(2000, next_eval - td3->step()));
     const int64_t step = td3->step();
     if (step % o.eval_interval == 0 || td3->finished()) {
-      const EvaluationResult e = evaluate_policy(td3->actor(), td3->model(), td3->mdp(), o.eval_episodes,
+      const EvaluationResult e = evaluate_policy(td3->actor(), eval.model, eval.mdp, o.eval_episodes,
                                                  td3->seed() * 1000003u + static_cast<uint64_t>(step));
       const RewardWeights& w = td3->curriculum().weights();
       char row[512];
@@ -199,6 +208,8 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--eval-interval", o.eval_interval, "Steps between evaluations")->check(CLI::PositiveNumber);
   cmd->add_option("--eval-episodes", o.eval_episodes, "Episodes per evaluation")->check(CLI::PositiveNumber);
   cmd->add_option("--checkpoint-interval", o.checkpoint_interval, "Steps between checkpoints")->check(CLI::PositiveNumber);
+  cmd->add_option("--eval-overrides", o.eval_overrides_file,
+                  "JSON overrides of the MDP/model the evaluations fly under, e.g. {\"mdp\": {\"rotor_delay\": true}}");
   cmd->add_flag("--single-thread", o.single_thread, "Update the twin critics one after the other");
   cmd->callback([] { run_train(o); });
 }

@@ -4,12 +4,24 @@
 // weights, one batched forward pass per step; and the hover test: level start at the
 // origin (velocities, noise and disturbances still sampled), 20 s of flight.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 
 #include "core/mdp_config.hpp"
 #include "core/nn/mlp.hpp"
 #include "core/quadrotor_model.hpp"
+#include "core/training_config.hpp"
 
 namespace rotorlab {
+
+// The airframe and MDP a trained policy is evaluated under: its training configuration
+// with `overrides` applied ({"mdp": {...}, "model": {...}}), e.g. the physical effects an
+// ablation left out of training put back, as the paper's flights have them. The policy's
+// observation must stay the same (no change to mdp.action_history). Throws ConfigError.
+struct EvaluationSetting {
+  QuadrotorModel model;
+  MdpConfig mdp;
+};
+EvaluationSetting evaluation_setting(const TrainingConfig& trained, const nlohmann::json& overrides);
 
 struct EvaluationResult {
   int episodes = 0;

@@ -38,6 +38,8 @@ SweepDefinition load_sweep_dir(const fs::path& sweep_dir) {
   return load_sweep_file(sweep_file(sweep_dir).string());
 }
 
+fs::path evaluation_overrides_file(const fs::path& sweep_dir) { return sweep_dir / "evaluation_overrides.json"; }
+
 fs::path configuration_file(const fs::path& sweep_dir, const SweepConfiguration& c) {
   return sweep_dir / "runs" / c.name / "training_config.json";
 }

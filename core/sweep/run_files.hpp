@@ -2,6 +2,7 @@
 // Where a sweep keeps its files, and what one run's files say about it. Everything lives
 // in the sweep's output folder, shared by the local runner and every Slurm task:
 //   DIR/sweep.json                       the definition (normalised), fixed at the first run
+//   DIR/evaluation_overrides.json        what evaluations fly under (when the sweep says)
 //   DIR/runs/NAME/training_config.json   the configuration's TrainingConfig (seed per run)
 //   DIR/runs/NAME/seed_S/                one run: the `rotorlab train` directory, plus
 //     result.json    written last and atomically: this run is complete
@@ -29,6 +30,7 @@ std::filesystem::path sweep_file(const std::filesystem::path& sweep_dir);
 void init_sweep_dir(const std::filesystem::path& sweep_dir, const SweepDefinition& sweep);
 // The sweep a folder holds; throws SweepError when it holds none.
 SweepDefinition load_sweep_dir(const std::filesystem::path& sweep_dir);
+std::filesystem::path evaluation_overrides_file(const std::filesystem::path& sweep_dir);
 std::filesystem::path configuration_file(const std::filesystem::path& sweep_dir, const SweepConfiguration& c);
 RunFiles run_files(const std::filesystem::path& sweep_dir, const SweepDefinition& sweep, size_t run);
 std::string run_name(const SweepDefinition& sweep, size_t run);  // "no_curriculum/seed_3"

@@ -72,14 +72,20 @@ std::vector<std::string> train_command(const fs::path& sweep_dir, const SweepDef
   const SweepConfiguration& c = sweep.configuration_of(run);
   const fs::path config = configuration_file(sweep_dir, c);
   write_file_atomically(config.string(), training_config_to_json(c.config).dump(2) + "\n");
-  return {rotorlab,         "train",
-          "--out",          f.dir.string(),
-          "--config",       config.string(),
-          "--seed",         std::to_string(sweep.seed_of(run)),
-          "--steps",        std::to_string(sweep.steps),
-          "--eval-interval", std::to_string(sweep.eval_interval),
-          "--eval-episodes", std::to_string(sweep.eval_episodes),
-          "--checkpoint-interval", std::to_string(sweep.checkpoint_interval)};
+  std::vector<std::string> argv = {rotorlab,         "train",
+                                   "--out",          f.dir.string(),
+                                   "--config",       config.string(),
+                                   "--seed",         std::to_string(sweep.seed_of(run)),
+                                   "--steps",        std::to_string(sweep.steps),
+                                   "--eval-interval", std::to_string(sweep.eval_interval),
+                                   "--eval-episodes", std::to_string(sweep.eval_episodes),
+                                   "--checkpoint-interval", std::to_string(sweep.checkpoint_interval)};
+  if (!sweep.evaluation_overrides.empty()) {
+    const fs::path overrides = evaluation_overrides_file(sweep_dir);
+    write_file_atomically(overrides.string(), sweep.evaluation_overrides.dump(2) + "\n");
+    argv.insert(argv.end(), {"--eval-overrides", overrides.string()});
+  }
+  return argv;
 }
 
 RunResult hover(const SweepDefinition& sweep, const RunFiles& f) {
@@ -87,7 +93,8 @@ RunResult hover(const SweepDefinition& sweep, const RunFiles& f) {
   if (td3->step() != sweep.steps)
     throw std::runtime_error("the checkpoint is at step " + std::to_string(td3->step()) + ", not " +
                              std::to_string(sweep.steps));
-  const HoverResult h = hover_test(td3->actor(), td3->model(), td3->mdp(), sweep.hover_episodes, kHoverSeed);
+  const EvaluationSetting e = evaluation_setting(training_config_of(*td3), sweep.evaluation_overrides);
+  const HoverResult h = hover_test(td3->actor(), e.model, e.mdp, sweep.hover_episodes, kHoverSeed);
   return {sweep.steps, sweep.hover_episodes, kHoverSeed, h.survival, h.position_error_m};
 }
 

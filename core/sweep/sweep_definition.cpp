@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/json_lines.hpp"
+#include "core/rl/evaluation.hpp"
 
 namespace rotorlab {
 namespace {
@@ -176,6 +177,12 @@ void read_configurations(const Reader& r, const json& j, SweepDefinition& sweep)
     out.overrides = c.contains("overrides") ? c["overrides"] : json::object();
     if (!out.overrides.is_object()) r.fail(p + "/overrides", "overrides must be an object, got " + out.overrides.dump());
     out.config = resolve(r, sweep, out.overrides, p + "/overrides", out.name);
+    try {
+      evaluation_setting(out.config, sweep.evaluation_overrides);
+    } catch (const ConfigError& e) {
+      r.fail(e.field.empty() ? "/evaluation_overrides" : Reader::field_pointer("/evaluation_overrides", e.field),
+             "evaluation_overrides for configuration \"" + out.name + "\": " + e.what());
+    }
     sweep.configurations.push_back(std::move(out));
   }
 }
@@ -196,7 +203,8 @@ SweepDefinition parse_sweep(const std::string& text, const std::string& source) 
   }
   const Reader r(text, source);
   r.check_known(j, "", {"description", "steps", "seeds", "checkpoints", "eval_interval", "eval_episodes",
-                        "hover_episodes", "checkpoint_interval", "keep_checkpoints", "base", "configurations"});
+                        "hover_episodes", "checkpoint_interval", "keep_checkpoints", "base", "evaluation_overrides",
+                        "configurations"});
   SweepDefinition sweep;
   sweep.description = r.string(j, "", "description", "");
   if (!j.contains("steps")) r.fail("", "\"steps\" is missing: the training steps of every run");
@@ -215,6 +223,7 @@ SweepDefinition parse_sweep(const std::string& text, const std::string& source) 
     sweep.base = j["base"];
     if (!sweep.base.is_object()) r.fail("/base", "base must be an object of training overrides, got " + sweep.base.dump());
   }
+  if (j.contains("evaluation_overrides")) sweep.evaluation_overrides = j["evaluation_overrides"];
   read_configurations(r, j, sweep);
   return sweep;
 }
@@ -241,6 +250,7 @@ json sweep_to_json(const SweepDefinition& s) {
           {"checkpoint_interval", s.checkpoint_interval},
           {"keep_checkpoints", s.keep_checkpoints},
           {"base", s.base},
+          {"evaluation_overrides", s.evaluation_overrides},
           {"configurations", configurations}};
 }
 

@@ -16,6 +16,10 @@
 //     "keep_checkpoints": true,              optional; false deletes a finished run's
 //                                            checkpoint (about 210 bytes per step)
 //     "base": {"td3": {...}},                optional, overrides shared by all
+//     "evaluation_overrides": {"mdp": {...}}, optional: what the evaluations and the hover
+//                                            test fly under, on top of each configuration
+//                                            (e.g. rotor delay on for the policy that was
+//                                            trained without, as in the paper's flights)
 //     "configurations": [
 //       {"name": "no_curriculum", "label": "Curriculum", "overrides": {"mdp": {"curriculum": false}}}
 //     ]
@@ -52,6 +56,7 @@ struct SweepDefinition {
   int64_t checkpoint_interval = 100000;
   bool keep_checkpoints = true;
   nlohmann::json base = nlohmann::json::object();
+  nlohmann::json evaluation_overrides = nlohmann::json::object();
   std::vector<SweepConfiguration> configurations;
 
   // Runs are numbered configuration-major: run i is configuration i / seeds.size() with

@@ -83,7 +83,8 @@ TEST(SweepFile, SweepMistakesNameTheLine) {
   };
   EXPECT_EQ(replaced("\"eval_interval\"", "\"eval_intervall\""),
             "bad.json:5: unknown field \"eval_intervall\" (known: base, checkpoint_interval, checkpoints, configurations, "
-            "description, eval_episodes, eval_interval, hover_episodes, keep_checkpoints, seeds, steps)");
+            "description, eval_episodes, eval_interval, evaluation_overrides, hover_episodes, keep_checkpoints, seeds, "
+            "steps)");
   EXPECT_EQ(replaced("[1000, 5000]", "[1000,\n 1250]"),
             "bad.json:5: checkpoint 1250 is not a multiple of eval_interval 500, so no evaluation happens there");
   EXPECT_EQ(replaced("[1000, 5000]", "[1000, 6000]"), "bad.json:4: checkpoint 6000 is after the end of training (steps 5000)");
@@ -97,6 +98,17 @@ TEST(SweepFile, SweepMistakesNameTheLine) {
             "bad.json:3: seeds must be a list [1, 2, ...] or {\"first\": 1, \"count\": 10}, got \"many\"");
   EXPECT_EQ(replaced("\"steps\": 5000,", "\"steps\": -5,"), "bad.json:2: steps must be a positive integer, got -5");
   EXPECT_EQ(replaced("\"steps\": 5000,", ""), "bad.json:1: \"steps\" is missing: the training steps of every run");
+}
+
+TEST(SweepFile, EvaluationOverridesAreCheckedForEveryConfiguration) {
+  std::string text = kValid;
+  text.replace(text.find("  \"base\""), 2, "  \"evaluation_overrides\": {\"mdp\": {\"action_history\": 0}},\n  ");
+  EXPECT_EQ(error_of(text),
+            "bad.json:6: evaluation_overrides for configuration \"baseline\": config field \"mdp.action_history\": the "
+            "evaluation must keep the policy's observation (32 actions of history)");
+  text = kValid;
+  text.replace(text.find("  \"base\""), 2, "  \"evaluation_overrides\": {\"mdp\": {\"rotor_delay\": true}},\n  ");
+  EXPECT_EQ(error_of(text), "");
 }
 
 TEST(SweepFile, TheCommandRejectsAMalformedFileWithLineAndReason) {
