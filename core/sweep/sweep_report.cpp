@@ -86,6 +86,7 @@ SweepReport build_report(const fs::path& sweep_dir, const SweepDefinition& sweep
   report.checkpoints = sweep.checkpoints;
   report.seeds = sweep.seeds.size();
   report.episode_steps = sweep.configurations.front().config.mdp.episode_steps;
+  if (!sweep.evaluation_overrides.empty()) report.evaluated_under = sweep.evaluation_overrides.dump();
   for (size_t c = 0; c < sweep.configurations.size(); ++c) {
     std::vector<SeedRun> runs;
     for (size_t s = 0; s < sweep.seeds.size(); ++s) {
@@ -133,6 +134,9 @@ std::string report_markdown(const SweepReport& r) {
            "start at the origin; survival is the fraction of flights that stay inside the position limit, error the "
            "mean distance from the origin over the last 10 s of the surviving flights (∞: none survived); both per "
            "seed, then mean / median / minimum over seeds.\n";
+  if (!r.evaluated_under.empty())
+    table += "\nEvaluations and hover tests fly with `" + r.evaluated_under +
+             "` applied on top of each configuration's training settings.\n";
   return table;
 }
 

@@ -36,6 +36,7 @@ struct SweepReport {
   std::vector<int64_t> checkpoints;
   size_t seeds = 0;  // per configuration in the definition
   int episode_steps = 0;
+  std::string evaluated_under;  // the sweep's evaluation overrides as JSON, empty if none
   std::vector<ConfigurationSummary> configurations;
 };
 
