@@ -35,16 +35,6 @@ struct RunOptions {
   SlurmOptions slurm_options;
 };
 
-// SweepError is bad input like any other: the message, exit code 1.
-template <class F>
-auto input_errors_as_command_errors(F&& f) {
-  try {
-    return f();
-  } catch (const SweepError& e) {
-    throw CommandError(e.what());
-  }
-}
-
 // What `sweep run` must still start: not complete, not running, not queued in Slurm.
 std::vector<size_t> runs_to_start(const std::vector<RunStatus>& status) {
   std::vector<size_t> runs;
@@ -85,11 +75,10 @@ int wait_for_slurm(const fs::path& dir, const SweepDefinition& sweep) {
 }
 
 void run_sweep(const RunOptions& o) {
-  const SweepDefinition sweep = input_errors_as_command_errors([&] {
-    const SweepDefinition s = load_sweep_file(o.file);
-    init_sweep_dir(o.out, s);
-    return s;
-  });
+  // A SweepError (bad file, a folder holding another sweep) ends the command like any
+  // bad input: main prints it and exits with 1.
+  const SweepDefinition sweep = load_sweep_file(o.file);
+  init_sweep_dir(o.out, sweep);
   const fs::path dir = fs::absolute(o.out);
   const std::string rotorlab = this_executable();
   if (!o.slurm) {
@@ -109,7 +98,7 @@ void run_sweep(const RunOptions& o) {
   if (runs.empty()) {
     std::printf("nothing to submit: %zu done, %zu running, %zu queued\n", c.done, c.running, c.pending);
   } else {
-    const std::string job = input_errors_as_command_errors([&] { return submit_array(dir, runs, o.slurm_options, rotorlab); });
+    const std::string job = submit_array(dir, runs, o.slurm_options, rotorlab);
     std::printf("submitted %zu run(s) as Slurm job array %s (tasks %s); %zu already done\n", runs.size(), job.c_str(),
                 array_spec(runs).c_str(), c.done);
   }
@@ -120,7 +109,7 @@ void run_sweep(const RunOptions& o) {
 
 void show_status(const std::string& where) {
   const fs::path dir = fs::absolute(where);
-  const SweepDefinition sweep = input_errors_as_command_errors([&] { return load_sweep_dir(dir); });
+  const SweepDefinition sweep = load_sweep_dir(dir);
   const auto status = sweep_status(dir, sweep, queue_or_warn(dir));
   const SweepCounts c = count_runs(status, sweep);
   const auto queued = std::count_if(status.begin(), status.end(), [](const RunStatus& s) { return s.queued; });
@@ -141,7 +130,7 @@ void show_status(const std::string& where) {
 
 void write_report(const std::string& where, std::string markdown, std::string figure) {
   const fs::path dir = fs::absolute(where);
-  const SweepDefinition sweep = input_errors_as_command_errors([&] { return load_sweep_dir(dir); });
+  const SweepDefinition sweep = load_sweep_dir(dir);
   const SweepReport report = build_report(dir, sweep);
   if (markdown.empty()) markdown = (dir / "report.md").string();
   if (figure.empty()) figure = (dir / "learning_curves.svg").string();
@@ -153,7 +142,7 @@ void write_report(const std::string& where, std::string markdown, std::string fi
 
 void run_task(const std::string& where, size_t index) {
   const fs::path dir = fs::absolute(where);
-  const SweepDefinition sweep = input_errors_as_command_errors([&] { return load_sweep_dir(dir); });
+  const SweepDefinition sweep = load_sweep_dir(dir);
   if (index >= sweep.run_count())
     throw CommandError("--index " + std::to_string(index) + " is out of range: the sweep has " +
                        std::to_string(sweep.run_count()) + " runs (0 to " + std::to_string(sweep.run_count() - 1) + ")");
