@@ -122,7 +122,7 @@ struct Writer {
 };
 
 [[noreturn]] void fail(const std::string& field, const std::string& what) {
-  throw ConfigError("config field \"" + field + "\": " + what);
+  throw ConfigError("config field \"" + field + "\": " + what, field);
 }
 
 struct Reader {
@@ -201,6 +201,13 @@ TrainingConfig training_config_from_json(const json& j) {
   if (j.contains("td3")) Reader::read(j["td3"], "td3", c.td3);
   validate(c);
   return c;
+}
+
+TrainingConfig with_overrides(const TrainingConfig& config, const json& overrides) {
+  if (!overrides.is_object()) throw ConfigError("overrides must be an object, got " + overrides.dump());
+  json merged = training_config_to_json(config);
+  merged.merge_patch(overrides);
+  return training_config_from_json(merged);
 }
 
 void validate(const TrainingConfig& c) {

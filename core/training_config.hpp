@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/mdp_config.hpp"
 #include "core/quadrotor_model.hpp"
@@ -21,7 +22,11 @@ struct TrainingConfig {
 };
 
 struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& what, std::string field = {})
+      : std::runtime_error(what), field(std::move(field)) {}
+  // The offending field as a dotted path ("mdp.action_history"), empty when the error is
+  // not about one field; lets a caller point into its own file (the sweep file's lines).
+  std::string field;
 };
 
 // Every field is written. Reading starts from the defaults and overrides what the JSON
@@ -31,6 +36,11 @@ struct ConfigError : std::runtime_error {
 nlohmann::json training_config_to_json(const TrainingConfig& config);
 TrainingConfig training_config_from_json(const nlohmann::json& json);
 TrainingConfig load_training_config_file(const std::string& path);
+
+// The configuration with `overrides` (JSON of the same form) applied on top, e.g. the
+// conditions a policy is evaluated under ({"mdp": {"rotor_delay": true}}); unknown
+// fields and invalid values throw ConfigError as training_config_from_json does.
+TrainingConfig with_overrides(const TrainingConfig& config, const nlohmann::json& overrides);
 
 // Throws ConfigError if the values cannot make a run (e.g. a zero batch size).
 void validate(const TrainingConfig& config);
