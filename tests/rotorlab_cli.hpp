@@ -1,6 +1,6 @@
 #pragma once
-// Runs the built rotorlab binary for the command-line tests: exit code, and standard
-// output and error together.
+// Runs the built rotorlab binary for the command-line tests: exit code (128 + the signal
+// for a killed process), and standard output and error together.
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -17,7 +17,8 @@ inline int run(const std::string& args, std::string* output = nullptr) {
   size_t n;
   while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
   if (output) *output = out;
-  return WEXITSTATUS(pclose(pipe));
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 }  // namespace rotorlab_cli_test
