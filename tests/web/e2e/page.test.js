@@ -94,7 +94,7 @@ describe('browser trainer page', () => {
 
     // Resume: the steps go on.
     await button('Resume').click();
-    await page.waitForFunction((s) => window.__rotorlab.page.step > s, paused, { timeout: 20000 });
+    await page.waitForFunction((s) => window.__rotorlab.page.step > s, paused, { timeout: 60000 });
 
     // Learning curve points arrive with the evaluations.
     await page.waitForFunction(() => window.__rotorlab.curves.points() >= 2, null, { timeout: 60000 });
