@@ -10,7 +10,7 @@ else()
   set(name rotorlab)
 endif()
 
-add_executable(rotorlab_wasm session.cpp evaluation_job.cpp exports.cpp)
+add_executable(rotorlab_wasm session.cpp exports.cpp)
 target_link_libraries(rotorlab_wasm PRIVATE rotorlab_core)
 set_target_properties(rotorlab_wasm PROPERTIES
   OUTPUT_NAME ${name}

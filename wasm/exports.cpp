@@ -19,10 +19,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "wasm/evaluation_job.hpp"
+#include "core/rl/evaluation.hpp"
 #include "wasm/session.hpp"
 
-using rotorlab::web::EvaluationJob;
+using rotorlab::PolicyEvaluation;
 using rotorlab::web::TrainerSession;
 
 namespace {
@@ -103,18 +103,18 @@ EMSCRIPTEN_KEEPALIVE const char* rl_evaluate(TrainerSession* s, int episodes, do
   return guarded([&] { return evaluation_json(s->evaluate(episodes, static_cast<uint64_t>(seed))); }, nullptr);
 }
 
-EMSCRIPTEN_KEEPALIVE EvaluationJob* rl_eval_start(TrainerSession* s, int episodes, double seed) {
+EMSCRIPTEN_KEEPALIVE PolicyEvaluation* rl_eval_start(TrainerSession* s, int episodes, double seed) {
   return guarded(
       [&] {
         if (episodes < 1 || episodes > 4096) throw std::invalid_argument("evaluation episodes must be 1 to 4096");
         const auto& t = s->trainer();
-        return new EvaluationJob(t.actor(), t.model(), t.mdp(), episodes, static_cast<uint64_t>(seed));
+        return new PolicyEvaluation(t.actor(), t.model(), t.mdp(), episodes, static_cast<uint64_t>(seed));
       },
       nullptr);
 }
-EMSCRIPTEN_KEEPALIVE int rl_eval_advance(EvaluationJob* job, int steps) { return job->advance(steps) ? 1 : 0; }
-EMSCRIPTEN_KEEPALIVE const char* rl_eval_result(EvaluationJob* job) { return evaluation_json(job->result()); }
-EMSCRIPTEN_KEEPALIVE void rl_eval_destroy(EvaluationJob* job) { delete job; }
+EMSCRIPTEN_KEEPALIVE int rl_eval_advance(PolicyEvaluation* job, int steps) { return job->advance(steps) ? 1 : 0; }
+EMSCRIPTEN_KEEPALIVE const char* rl_eval_result(PolicyEvaluation* job) { return evaluation_json(job->result()); }
+EMSCRIPTEN_KEEPALIVE void rl_eval_destroy(PolicyEvaluation* job) { delete job; }
 
 EMSCRIPTEN_KEEPALIVE const char* rl_timing(TrainerSession* s) {
   const auto& t = s->trainer().timing();

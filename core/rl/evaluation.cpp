@@ -20,62 +20,90 @@ EvaluationSetting evaluation_setting(const TrainingConfig& trained, const nlohma
                       "mdp.action_history");
   return {c.model, c.mdp};
 }
-namespace {
+// `episodes` environments flown by the deterministic policy until each has ended once.
+struct PolicyFlight {
+  BatchEnvironment batch;
+  nn::MlpWorkspace<float> workspace;
+  Eigen::MatrixXf input;
+  std::vector<float> actions;
+  std::vector<uint8_t> alive;  // not ended before the current step
+  int episodes, remaining, t = 0;
 
-// Flies `episodes` environments until each has ended once (or `steps` have passed) and
-// calls per_step(batch, alive) after every step, alive[i] still true for episodes that
-// have not ended before this step.
-template <class PerStep>
-void fly(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
-         uint64_t seed, int steps, PerStep&& per_step) {
-  BatchEnvironment batch(model, mdp, episodes, seed, 7);
-  const int dim = mdp.actor_observation_dim(), width = batch.width();
-  nn::MlpWorkspace<float> workspace(actor, width);
-  Eigen::MatrixXf input(dim, width);
-  std::vector<float> actions(4 * static_cast<size_t>(width));
-  std::vector<uint8_t> alive(width, 1);
-  int remaining = episodes;
-  for (int t = 0; t < steps && remaining > 0; ++t) {
-    // The batch stores observations feature-major; the network takes one column each.
-    input = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        batch.observation(), dim, width);
-    Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(actions.data(), 4, width) =
-        actor.forward(input, workspace);
-    batch.step(actions.data(), mdp.reward_weights.target);
-    per_step(batch, alive);
-    for (int i = 0; i < episodes; ++i)
-      if (alive[i] && (batch.terminated()[i] || batch.truncated()[i])) {
-        alive[i] = 0;
-        --remaining;
-      }
+  PolicyFlight(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int n, uint64_t seed)
+      : batch(model, mdp, n, seed, 7),
+        workspace(actor, batch.width()),
+        input(mdp.actor_observation_dim(), batch.width()),
+        actions(4 * static_cast<size_t>(batch.width())),
+        alive(static_cast<size_t>(batch.width()), 1),
+        episodes(n),
+        remaining(n) {}
+
+  // Up to `steps` more steps (at most `limit` in all), calling per_step(batch, alive)
+  // after each, alive[i] still true for episodes that had not ended before that step.
+  template <class PerStep>
+  void fly(const nn::Mlp<float>& actor, const MdpConfig& mdp, int steps, int limit, PerStep&& per_step) {
+    using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const int dim = mdp.actor_observation_dim(), width = batch.width();
+    for (int k = 0; k < steps && t < limit && remaining > 0; ++k, ++t) {
+      // The batch stores observations feature-major; the network takes one column each.
+      input = Eigen::Map<const RowMajor>(batch.observation(), dim, width);
+      Eigen::Map<RowMajor>(actions.data(), 4, width) = actor.forward(input, workspace);
+      batch.step(actions.data(), mdp.reward_weights.target);
+      per_step(batch, alive);
+      for (int i = 0; i < episodes; ++i)
+        if (alive[i] && (batch.terminated()[i] || batch.truncated()[i])) {
+          alive[i] = 0;
+          --remaining;
+        }
+    }
   }
-}
+};
 
-}  // namespace
+PolicyEvaluation::PolicyEvaluation(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
+                                   int episodes, uint64_t seed)
+    : actor_(actor),
+      mdp_(mdp),
+      flight_(std::make_unique<PolicyFlight>(actor_, model, mdp, episodes, seed)),
+      length_(static_cast<size_t>(episodes), 0),
+      total_(static_cast<size_t>(episodes), 0) {}
 
-EvaluationResult evaluate_policy(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
-                                 int episodes, uint64_t seed) {
-  std::vector<double> length(episodes, 0), total(episodes, 0);
-  fly(actor, model, mdp, episodes, seed, mdp.episode_steps, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive) {
-    for (int i = 0; i < episodes; ++i)
+PolicyEvaluation::~PolicyEvaluation() = default;
+
+bool PolicyEvaluation::done() const { return flight_->remaining == 0 || flight_->t >= mdp_.episode_steps; }
+
+bool PolicyEvaluation::advance(int steps) {
+  flight_->fly(actor_, mdp_, steps, mdp_.episode_steps, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive) {
+    for (int i = 0; i < flight_->episodes; ++i)
       if (alive[i]) {
-        length[i] += 1;
-        total[i] += b.reward()[i];
+        length_[i] += 1;
+        total_[i] += b.reward()[i];
       }
   });
+  return done();
+}
+
+EvaluationResult PolicyEvaluation::result() const {
+  const int n = flight_->episodes;
   EvaluationResult r;
-  r.episodes = episodes;
-  for (int i = 0; i < episodes; ++i) {
-    r.length_mean += length[i] / episodes;
-    r.return_mean += total[i] / episodes;
+  r.episodes = n;
+  for (int i = 0; i < n; ++i) {
+    r.length_mean += length_[i] / n;
+    r.return_mean += total_[i] / n;
   }
-  for (int i = 0; i < episodes; ++i) {
-    r.length_std += (length[i] - r.length_mean) * (length[i] - r.length_mean) / episodes;
-    r.return_std += (total[i] - r.return_mean) * (total[i] - r.return_mean) / episodes;
+  for (int i = 0; i < n; ++i) {
+    r.length_std += (length_[i] - r.length_mean) * (length_[i] - r.length_mean) / n;
+    r.return_std += (total_[i] - r.return_mean) * (total_[i] - r.return_mean) / n;
   }
   r.length_std = std::sqrt(r.length_std);
   r.return_std = std::sqrt(r.return_std);
   return r;
+}
+
+EvaluationResult evaluate_policy(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
+                                 int episodes, uint64_t seed) {
+  PolicyEvaluation evaluation(actor, model, mdp, episodes, seed);
+  evaluation.advance(mdp.episode_steps);
+  return evaluation.result();
 }
 
 HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
@@ -86,7 +114,8 @@ HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model,
   std::vector<double> error(episodes, 0), samples(episodes, 0);
   std::vector<uint8_t> crashed(episodes, 0);
   int t = 0;
-  fly(actor, model, hover, episodes, seed, steps, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive) {
+  PolicyFlight flight(actor, model, hover, episodes, seed);
+  flight.fly(actor, hover, steps, steps, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive) {
     ++t;
     for (int i = 0; i < episodes; ++i) {
       if (!alive[i]) continue;

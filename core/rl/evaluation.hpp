@@ -4,6 +4,7 @@
 // weights, one batched forward pass per step; and the hover test: level start at the
 // origin (velocities, noise and disturbances still sampled), 20 s of flight.
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "core/mdp_config.hpp"
@@ -33,6 +34,29 @@ struct HoverResult {
   int episodes = 0;
   double survival = 0;          // fraction that stays inside the position box for the whole flight
   double position_error_m = 0;  // mean |p| over the last half of the flight, survivors only
+};
+
+struct PolicyFlight;  // evaluation.cpp: the batch the policy flies
+
+// evaluate_policy in pieces: advance(n) flies n more steps of the same batch, so a caller
+// with a time budget (the browser's worker) can interleave it with training; the result
+// equals evaluate_policy's number for number. It owns a copy of the actor, so training
+// may go on while this snapshot is evaluated.
+class PolicyEvaluation {
+ public:
+  PolicyEvaluation(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
+                   uint64_t seed);
+  ~PolicyEvaluation();
+  // Flies up to `steps` more steps; true once every episode has ended.
+  bool advance(int steps);
+  bool done() const;
+  EvaluationResult result() const;
+
+ private:
+  nn::Mlp<float> actor_;
+  MdpConfig mdp_;
+  std::unique_ptr<PolicyFlight> flight_;
+  std::vector<double> length_, total_;
 };
 
 EvaluationResult evaluate_policy(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
