@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "tests/nn_test_support.hpp"
+
 namespace rotorlab::nn {
 namespace {
 
@@ -14,13 +16,7 @@ constexpr Activation kAll[] = {Activation::identity, Activation::tanh, Activatio
 template <typename Scalar>
 using Matrix = typename DenseLayer<Scalar>::Matrix;
 
-template <typename Scalar>
-Matrix<Scalar> random_matrix(Index rows, Index cols, double scale, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  Matrix<Scalar> m(rows, cols);
-  for (Index i = 0; i < m.size(); ++i) m.data()[i] = Scalar(u(rng));
-  return m;
-}
+using test::random_matrix;
 
 // sum(r .* f(W x + b)): a scalar loss whose d/d(out) is r.
 template <typename Scalar>

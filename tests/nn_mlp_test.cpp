@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "tests/nn_test_support.hpp"
+
 namespace rotorlab::nn {
 namespace {
 
@@ -15,13 +17,7 @@ using Eigen::Index;
 template <typename Scalar>
 using Matrix = typename Mlp<Scalar>::Matrix;
 
-template <typename Scalar>
-Matrix<Scalar> random_matrix(Index rows, Index cols, double scale, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  Matrix<Scalar> m(rows, cols);
-  for (Index i = 0; i < m.size(); ++i) m.data()[i] = Scalar(u(rng));
-  return m;
-}
+using test::random_matrix;
 
 template <typename Scalar>
 Mlp<Scalar> random_mlp(const std::vector<int>& sizes, Activation hidden, Activation output,
