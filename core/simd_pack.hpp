@@ -28,7 +28,6 @@ struct Pack {
     return r;
   }
   void store(float* p) const { std::memcpy(p, &v, sizeof v); }
-  float operator[](int i) const { return v[i]; }
 
   friend Pack operator+(Pack a, Pack b) { return wrap(a.v + b.v); }
   friend Pack operator-(Pack a, Pack b) { return wrap(a.v - b.v); }
@@ -58,7 +57,6 @@ inline Pack clamp_to(Pack x, Pack low, Pack high) { return min(max(x, low), high
 
 // Writes a value to memory: one float, or a pack to 16 consecutive floats.
 inline void put(float* p, float x) { *p = x; }
-inline void put(double* p, double x) { *p = x; }
 inline void put(float* p, const Pack& x) { x.store(p); }
 
 }  // namespace rotorlab
