@@ -91,6 +91,7 @@ void visit(Td3Config& c, V&& v) {
   v("actor_warmup", c.actor_warmup);
   v("total_steps", c.total_steps);
   v("parallel_critics", c.parallel_critics);
+  v("deploy_polyak_actor", c.deploy_polyak_actor);
 }
 
 // The structs that have a field list above (and become nested JSON objects).

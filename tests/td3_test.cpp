@@ -88,8 +88,9 @@ TEST(Checkpoint, ResumesBitForBit) {
   EXPECT_EQ(resumed->step(), 3500);
   resumed->run(2500);
   EXPECT_EQ(parameters(resumed->actor()), parameters(straight.actor()));
-  const auto e1 = evaluate_policy(straight.actor(), straight.model(), straight.mdp(), 32, 5);
-  const auto e2 = evaluate_policy(resumed->actor(), resumed->model(), resumed->mdp(), 32, 5);
+  EXPECT_EQ(parameters(resumed->actor_target()), parameters(straight.actor_target()));
+  const auto e1 = evaluate_policy(straight.policy(), straight.model(), straight.mdp(), 32, 5);
+  const auto e2 = evaluate_policy(resumed->policy(), resumed->model(), resumed->mdp(), 32, 5);
   EXPECT_EQ(e1.length_mean, e2.length_mean);
   EXPECT_EQ(e1.return_mean, e2.return_mean);
   std::remove(path.c_str());
@@ -109,6 +110,30 @@ TEST(Checkpoint, KeepsConfiguration) {
   EXPECT_EQ(loaded->seed(), 11u);
   EXPECT_EQ(loaded->config().total_steps, 3000);
   EXPECT_EQ(parameters(loaded->actor()), parameters(td3.actor()));
+  EXPECT_TRUE(loaded->config().deploy_polyak_actor);
+}
+
+TEST(Td3, DeploysThePolyakAverageOfTheActorUnlessToldNot) {
+  // The deployed policy is the target actor (Polyak average); the online actor is what
+  // explores and trains. The choice changes what is flown, not how training goes.
+  Td3Config c = small_config();
+  c.total_steps = 3000;
+  Td3 polyak(crazyflie_model(), MdpConfig{}, c, 6);
+  c.deploy_polyak_actor = false;
+  Td3 online(crazyflie_model(), MdpConfig{}, c, 6);
+  polyak.run(3000);
+  online.run(3000);
+  EXPECT_EQ(parameters(polyak.actor()), parameters(online.actor()));
+  EXPECT_EQ(parameters(polyak.policy()), parameters(polyak.actor_target()));
+  EXPECT_NE(parameters(polyak.policy()), parameters(polyak.actor()));
+  EXPECT_EQ(parameters(online.policy()), parameters(online.actor()));
+  // act() flies the deployed network.
+  const int dim = polyak.mdp().actor_observation_dim();
+  float from_act[4];
+  polyak.act(polyak.observation().data(), 1, from_act);
+  nn::MlpWorkspace<float> ws(polyak.policy(), 1);
+  const auto direct = polyak.policy().forward(Eigen::Map<const Eigen::MatrixXf>(polyak.observation().data(), dim, 1), ws);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(from_act[i], direct(i, 0));
 }
 
 TEST(Checkpoint, RejectsTruncatedCorruptedAndForeignFiles) {
@@ -184,9 +209,9 @@ TEST(Td3, ShortRunLearnsToStayUpLonger) {
   c.total_steps = 150000;
   const MdpConfig mdp;
   Td3 td3(crazyflie_model(), mdp, c, 1);
-  const double before = evaluate_policy(td3.actor(), td3.model(), mdp, 128, 3).length_mean;
+  const double before = evaluate_policy(td3.policy(), td3.model(), mdp, 128, 3).length_mean;
   td3.run(150000);
-  const double after = evaluate_policy(td3.actor(), td3.model(), mdp, 128, 3).length_mean;
+  const double after = evaluate_policy(td3.policy(), td3.model(), mdp, 128, 3).length_mean;
   std::printf("episode length: %.1f untrained, %.1f after 150k steps\n", before, after);
   EXPECT_GT(after, 1.5 * before);
 }

@@ -108,7 +108,7 @@ EMSCRIPTEN_KEEPALIVE PolicyEvaluation* rl_eval_start(TrainerSession* s, int epis
       [&] {
         if (episodes < 1 || episodes > 4096) throw std::invalid_argument("evaluation episodes must be 1 to 4096");
         const auto& t = s->trainer();
-        return new PolicyEvaluation(t.actor(), t.model(), t.mdp(), episodes, static_cast<uint64_t>(seed));
+        return new PolicyEvaluation(t.policy(), t.model(), t.mdp(), episodes, static_cast<uint64_t>(seed));
       },
       nullptr);
 }

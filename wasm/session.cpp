@@ -51,7 +51,7 @@ std::unique_ptr<TrainerSession> TrainerSession::from_checkpoint(const std::strin
 std::string TrainerSession::config_json() const { return training_config_to_json(training_config_of(*td3_)).dump(); }
 
 EvaluationResult TrainerSession::evaluate(int episodes, uint64_t seed) const {
-  return evaluate_policy(td3_->actor(), td3_->model(), td3_->mdp(), episodes, seed);
+  return evaluate_policy(td3_->policy(), td3_->model(), td3_->mdp(), episodes, seed);
 }
 
 Rollout TrainerSession::rollout_sampled(int drones, int steps, uint64_t seed) const {
@@ -98,7 +98,7 @@ Rollout TrainerSession::rollout(const std::vector<EpisodeStart>& starts, int ste
 
 FigureEightFlight TrainerSession::figure_eight(const FigureEightOptions& o) const {
   const LissajousTrajectory trajectory(o.period, o.cycles, o.scale);
-  PolicyController policy(td3_->actor(), td3_->mdp().actor_observation_dim(), training_clip(td3_->mdp()));
+  PolicyController policy(td3_->policy(), td3_->mdp().actor_observation_dim(), training_clip(td3_->mdp()));
   TrackingConditions conditions;
   conditions.seed = o.seed;
   const TrackingResult flown = track(td3_->model(), td3_->mdp(), trajectory, policy, conditions);

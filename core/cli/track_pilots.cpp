@@ -22,7 +22,7 @@ Pilot policy_pilot(const std::string& run_directory) {
   const auto file = std::filesystem::is_directory(dir) ? dir / "checkpoint" : dir;
   if (!std::filesystem::exists(file)) throw CommandError("no trained run at " + run_directory + " (" + file.string() + " is missing)");
   const auto td3 = load_checkpoint(file.string());
-  return {"policy", run_directory, td3->model(), td3->mdp(), std::make_shared<nn::Mlp<float>>(td3->actor()), nullptr};
+  return {"policy", run_directory, td3->model(), td3->mdp(), std::make_shared<nn::Mlp<float>>(td3->policy()), nullptr};
 }
 
 Pilot parse_pilot(const std::string& spec, const std::string& gains_file) {

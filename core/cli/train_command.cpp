@@ -158,7 +158,7 @@ void run_train(TrainOptions o) {
     td3->run(std::min<int64_t>(2000, next_eval - td3->step()));
     const int64_t step = td3->step();
     if (step % o.eval_interval == 0 || td3->finished()) {
-      const EvaluationResult e = evaluate_policy(td3->actor(), eval.model, eval.mdp, o.eval_episodes,
+      const EvaluationResult e = evaluate_policy(td3->policy(), eval.model, eval.mdp, o.eval_episodes,
                                                  td3->seed() * 1000003u + static_cast<uint64_t>(step));
       const RewardWeights& w = td3->curriculum().weights();
       char row[512];

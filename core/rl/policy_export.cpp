@@ -15,7 +15,7 @@ PolicyHeaderInfo policy_header_info(const Td3& td3) {
   info.steps = td3.step();
   info.model_preset = td3.model().name;
   info.activation = td3.config().activation == nn::Activation::tanh ? PolicyActivation::tanh : PolicyActivation::fast_tanh;
-  const nn::Mlp<float>& actor = td3.actor();
+  const nn::Mlp<float>& actor = td3.policy();
   for (int l = 0; l < actor.layer_count(); ++l) {
     const auto& layer = actor.layer(l);
     PolicyHeaderLayer out;

@@ -203,7 +203,7 @@ void Td3::reset_episode() {
 
 void Td3::act(const float* observations, int n, float* actions) const {
   const Eigen::Map<const Eigen::MatrixXf> input(observations, mdp_.actor_observation_dim(), n);
-  Eigen::Map<Eigen::MatrixXf>(actions, 4, n) = actor_.forward(input, act_workspace_);
+  Eigen::Map<Eigen::MatrixXf>(actions, 4, n) = policy().forward(input, act_workspace_);
 }
 
 int64_t Td3::run(int64_t n) {
@@ -214,9 +214,11 @@ int64_t Td3::run(int64_t n) {
     if (episode_over_) reset_episode();
     const int episode_step = env_.steps();
 
-    // Explore: a = clamp(pi(s) + N(0, sigma), -1, 1).
+    // Explore with the online actor: a = clamp(pi(s) + N(0, sigma), -1, 1).
     float action[4];
-    act(observation_.data(), 1, action);
+    const Eigen::Map<const Eigen::MatrixXf> input(observation_.data(), mdp_.actor_observation_dim(), 1);
+    Eigen::Map<Eigen::Vector4f> explored(action);
+    explored = actor_.forward(input, act_workspace_).col(0);
     for (float& a : action) a = std::clamp(a + exploration_sigma_ * exploration_rng_.normal(), -1.0f, 1.0f);
     auto t1 = Clock::now();
     timing_.action_inference += std::chrono::duration<double>(t1 - t0).count();

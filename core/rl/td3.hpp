@@ -40,6 +40,10 @@ struct Td3Config {
   int64_t actor_warmup = 30000;
   int64_t total_steps = 300001;  // also the replay capacity in transitions
   bool parallel_critics = true;  // update the twin critics on two threads
+  // The trained policy (evaluated, exported, flown) is the Polyak average of the actor
+  // that TD3 keeps as its target actor, an average over its last ~1/(1 - polyak) updates;
+  // false: the online actor, as the reference deploys it. Training is the same either way.
+  bool deploy_polyak_actor = true;
 
   // The supplementary parameter sheet's values where they differ from the configuration.
   static Td3Config parameter_sheet() {
@@ -66,7 +70,10 @@ class Td3 {
   bool finished() const { return step_ >= config_.total_steps; }
   int64_t step() const { return step_; }
 
+  // The trained policy (see Td3Config::deploy_polyak_actor) and the networks behind it.
+  const nn::Mlp<float>& policy() const { return config_.deploy_polyak_actor ? actor_target_ : actor_; }
   const nn::Mlp<float>& actor() const { return actor_; }
+  const nn::Mlp<float>& actor_target() const { return actor_target_; }
   const MdpConfig& mdp() const { return mdp_; }
   const Td3Config& config() const { return config_; }
   const QuadrotorModel& model() const { return env_.model(); }
@@ -77,7 +84,7 @@ class Td3 {
   const Td3Timing& timing() const { return timing_; }
   // The actor's current observation (e.g. as the exported header's test input).
   const std::vector<float>& observation() const { return observation_; }
-  // Deterministic policy on a batch of observations (actor dim x n, column-major).
+  // The trained policy, deterministic, on a batch of observations (actor dim x n, column-major).
   void act(const float* observations, int n, float* actions) const;
 
   // Every piece of mutable state, for checkpoints: visit(data, bytes) is called in a fixed

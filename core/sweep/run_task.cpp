@@ -94,7 +94,7 @@ RunResult hover(const SweepDefinition& sweep, const RunFiles& f) {
     throw std::runtime_error("the checkpoint is at step " + std::to_string(td3->step()) + ", not " +
                              std::to_string(sweep.steps));
   const EvaluationSetting e = evaluation_setting(training_config_of(*td3), sweep.evaluation_overrides);
-  const HoverResult h = hover_test(td3->actor(), e.model, e.mdp, sweep.hover_episodes, kHoverSeed);
+  const HoverResult h = hover_test(td3->policy(), e.model, e.mdp, sweep.hover_episodes, kHoverSeed);
   return {sweep.steps, sweep.hover_episodes, kHoverSeed, h.survival, h.position_error_m};
 }
 

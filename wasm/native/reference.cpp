@@ -49,7 +49,7 @@ int main(int argc, char** argv) try {
       session.run(interval - session.step() % interval);
       const auto e0 = Clock::now();
       // The chunked evaluation, as the worker runs it (the test checks it matches).
-      rotorlab::PolicyEvaluation job(session.trainer().actor(), session.trainer().model(), session.trainer().mdp(),
+      rotorlab::PolicyEvaluation job(session.trainer().policy(), session.trainer().model(), session.trainer().mdp(),
                                        episodes, seed);
       while (!job.advance(50)) {
       }
