@@ -1,6 +1,8 @@
 // Evaluation in pieces (what the browser's worker runs) gives evaluate_policy's numbers.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/rl/evaluation.hpp"
 
 using namespace rotorlab;
@@ -29,4 +31,39 @@ TEST(PolicyEvaluation, InPiecesEqualsWhole) {
   EXPECT_EQ(r.return_std, whole.return_std);
   EXPECT_GT(whole.length_mean, 1.0);
   EXPECT_LT(whole.length_mean, mdp.episode_steps);
+}
+
+namespace {
+
+// An actor that ignores its input and commands `rpm` on every rotor.
+nn::Mlp<float> constant_actor(const MdpConfig& mdp, const QuadrotorModel& model, double rpm) {
+  nn::Mlp<float> actor({mdp.actor_observation_dim(), 4, 4}, nn::Activation::tanh, nn::Activation::tanh);
+  actor.layer(0).weight.setZero();
+  actor.layer(0).bias.setZero();
+  actor.layer(1).weight.setZero();
+  actor.layer(1).bias.setConstant(static_cast<float>(std::atanh(model.action_for_rpm(rpm))));
+  return actor;
+}
+
+}  // namespace
+
+TEST(HoverTest, ExactHoverThrustStaysAtTheOriginAndMoreClimbsOut) {
+  // Without rotor delay, disturbances, noise or initial velocities, commanding the hover
+  // speed (m g = 4 K2 w^2) holds the start for a 4 s test (open loop, float rounding makes
+  // it drift slowly after that); 1 % more thrust climbs out of the box and crashes.
+  const QuadrotorModel model = crazyflie_model();
+  MdpConfig mdp;
+  mdp.rotor_delay = false;
+  mdp.disturbances = false;
+  mdp.observation_noise = false;
+  mdp.initial_linear_velocity = 0;
+  mdp.initial_angular_velocity = 0;
+  const double hover_rpm = std::sqrt(model.mass * -model.gravity.z() / (4 * model.thrust_curve[2]));
+  const HoverResult still = hover_test(constant_actor(mdp, model, hover_rpm), model, mdp, 8, 1, 400);
+  EXPECT_EQ(still.survival, 1.0);
+  EXPECT_LT(still.position_error_m, 0.01);
+  EXPECT_LE(still.position_error_xy_m, still.position_error_m);
+  const HoverResult climbing = hover_test(constant_actor(mdp, model, 1.01 * hover_rpm), model, mdp, 8, 1, 400);
+  EXPECT_EQ(climbing.survival, 0.0);
+  EXPECT_TRUE(std::isinf(climbing.position_error_m));
 }

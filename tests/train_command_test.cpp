@@ -127,7 +127,7 @@ TEST(EvalCommand, PrintsJsonKeysAndRejectsBadCheckpoint) {
   std::string out;
   ASSERT_EQ(run("eval --checkpoint " + (base / "run").string() + " --episodes 16 --json", &out), 0) << out;
   for (const char* key : {"episode_length_mean", "episode_length_std", "return_mean", "hover_survival",
-                          "hover_position_error_m"})
+                          "hover_position_error_m", "hover_position_error_xy_m"})
     EXPECT_NE(out.find(key), std::string::npos) << key;
   std::ofstream(base / "garbage") << "not a checkpoint";
   EXPECT_NE(run("eval --checkpoint " + (base / "garbage").string(), &out), 0);

@@ -34,7 +34,8 @@ void run_eval(const std::string& checkpoint, int episodes, uint64_t seed, bool a
                                 {"return_mean", e.return_mean},
                                 {"return_std", e.return_std},
                                 {"hover_survival", h.survival},
-                                {"hover_position_error_m", h.position_error_m}}
+                                {"hover_position_error_m", h.position_error_m},
+                                {"hover_position_error_xy_m", h.position_error_xy_m}}
                      .dump()
               << "\n";
     return;
@@ -42,8 +43,8 @@ void run_eval(const std::string& checkpoint, int episodes, uint64_t seed, bool a
   std::printf("policy after %lld steps, %d episodes\n", static_cast<long long>(td3->step()), episodes);
   std::printf("  episode length  %.1f +- %.1f of %d\n", e.length_mean, e.length_std, td3->mdp().episode_steps);
   std::printf("  return          %.1f +- %.1f\n", e.return_mean, e.return_std);
-  std::printf("  hover 20 s      %.1f %% survive, mean position error %.3f m (last 10 s)\n", 100 * h.survival,
-              h.position_error_m);
+  std::printf("  hover 20 s      %.1f %% survive, mean position error %.3f m, %.3f m in xy (last 10 s)\n",
+              100 * h.survival, h.position_error_m, h.position_error_xy_m);
 }
 
 }  // namespace

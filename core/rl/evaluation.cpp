@@ -111,7 +111,7 @@ HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model,
   MdpConfig hover = mdp;
   hover.guidance = 1;  // every start level at the origin
   hover.episode_steps = steps;
-  std::vector<double> error(episodes, 0), samples(episodes, 0);
+  std::vector<double> error(episodes, 0), error_xy(episodes, 0), samples(episodes, 0);
   std::vector<uint8_t> crashed(episodes, 0);
   int t = 0;
   PolicyFlight flight(actor, model, hover, episodes, seed);
@@ -125,6 +125,7 @@ HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model,
         const auto s = b.state(i);
         const float* p = s.position();
         error[i] += std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        error_xy[i] += std::sqrt(p[0] * p[0] + p[1] * p[1]);
         samples[i] += 1;
       }
     }
@@ -136,9 +137,11 @@ HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model,
     if (!crashed[i]) {
       ++survivors;
       r.position_error_m += error[i] / std::max(samples[i], 1.0);
+      r.position_error_xy_m += error_xy[i] / std::max(samples[i], 1.0);
     }
   r.survival = static_cast<double>(survivors) / episodes;
   r.position_error_m = survivors ? r.position_error_m / survivors : INFINITY;
+  r.position_error_xy_m = survivors ? r.position_error_xy_m / survivors : INFINITY;
   return r;
 }
 

@@ -34,6 +34,7 @@ struct HoverResult {
   int episodes = 0;
   double survival = 0;          // fraction that stays inside the position box for the whole flight
   double position_error_m = 0;  // mean |p| over the last half of the flight, survivors only
+  double position_error_xy_m = 0;  // the same in the horizontal plane (the paper's flight metric)
 };
 
 struct PolicyFlight;  // evaluation.cpp: the batch the policy flies
