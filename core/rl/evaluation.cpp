@@ -124,8 +124,9 @@ HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model,
       if (t > steps / 2 && !b.terminated()[i] && !b.truncated()[i]) {
         const auto s = b.state(i);
         const float* p = s.position();
-        error[i] += std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-        error_xy[i] += std::sqrt(p[0] * p[0] + p[1] * p[1]);
+        const float xy2 = p[0] * p[0] + p[1] * p[1];
+        error[i] += std::sqrt(xy2 + p[2] * p[2]);
+        error_xy[i] += std::sqrt(xy2);
         samples[i] += 1;
       }
     }
