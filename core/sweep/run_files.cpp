@@ -63,6 +63,9 @@ RunFiles run_files(const fs::path& sweep_dir, const SweepDefinition& sweep, size
 
 namespace {
 
+// JSON has no infinity: null says "no survivor to measure".
+json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(); }
+
 std::optional<json> read_json(const fs::path& path) {
   std::ifstream in(path);
   if (!in) return std::nullopt;
@@ -80,8 +83,8 @@ void write_result(const fs::path& path, const RunResult& r) {
                   {"hover_episodes", r.hover_episodes},
                   {"hover_seed", r.hover_seed},
                   {"hover_survival", r.hover_survival},
-                  // JSON has no infinity: null says "no survivor to measure".
-                  {"hover_position_error_m", std::isfinite(r.hover_position_error_m) ? json(r.hover_position_error_m) : json()}};
+                  {"hover_position_error_m", finite_or_null(r.hover_position_error_m)},
+                  {"hover_position_error_xy_m", finite_or_null(r.hover_position_error_xy_m)}};
   write_file_atomically(path.string(), j.dump(2) + "\n");
 }
 
@@ -96,6 +99,9 @@ std::optional<RunResult> read_result(const fs::path& path) {
     r.hover_survival = j->at("hover_survival").get<double>();
     const json& e = j->at("hover_position_error_m");
     r.hover_position_error_m = e.is_null() ? INFINITY : e.get<double>();
+    // Optional, so that the runs of a sweep started by an older rotorlab stay complete.
+    const auto xy = j->find("hover_position_error_xy_m");
+    r.hover_position_error_xy_m = xy == j->end() ? NAN : xy->is_null() ? INFINITY : xy->get<double>();
     return r;
   } catch (const json::exception&) {
     return std::nullopt;

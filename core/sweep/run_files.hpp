@@ -42,7 +42,9 @@ struct RunResult {
   int hover_episodes = 0;
   uint64_t hover_seed = 0;
   double hover_survival = 0;
-  double hover_position_error_m = 0;  // infinite when no episode survived
+  double hover_position_error_m = 0;     // infinite when no episode survived
+  double hover_position_error_xy_m = 0;  // the same in the xy-plane (the paper's flight column); NaN in
+                                         // results written before it was recorded
 };
 void write_result(const std::filesystem::path& path, const RunResult& result);
 // Empty when the file is missing or unreadable (a run is complete only with a result).

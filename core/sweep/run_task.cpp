@@ -95,7 +95,7 @@ RunResult hover(const SweepDefinition& sweep, const RunFiles& f) {
                              std::to_string(sweep.steps));
   const EvaluationSetting e = evaluation_setting(training_config_of(*td3), sweep.evaluation_overrides);
   const HoverResult h = hover_test(td3->policy(), e.model, e.mdp, sweep.hover_episodes, kHoverSeed);
-  return {sweep.steps, sweep.hover_episodes, kHoverSeed, h.survival, h.position_error_m};
+  return {sweep.steps, sweep.hover_episodes, kHoverSeed, h.survival, h.position_error_m, h.position_error_xy_m};
 }
 
 TaskOutcome attempt(const fs::path& sweep_dir, const SweepDefinition& sweep, size_t run, const RunFiles& f,
@@ -118,9 +118,9 @@ TaskOutcome attempt(const fs::path& sweep_dir, const SweepDefinition& sweep, siz
   const RunResult result = hover(sweep, f);
   write_result(f.result, result);
   if (!sweep.keep_checkpoints) fs::remove(f.checkpoint);
-  char summary[128];
-  std::snprintf(summary, sizeof summary, "complete; hover survival %.1f %%, position error %.3f m",
-                100 * result.hover_survival, result.hover_position_error_m);
+  char summary[160];
+  std::snprintf(summary, sizeof summary, "complete; hover survival %.1f %%, position error %.3f m (xy %.3f m)",
+                100 * result.hover_survival, result.hover_position_error_m, result.hover_position_error_xy_m);
   log(name, summary);
   return TaskOutcome::complete;
 }

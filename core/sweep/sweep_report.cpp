@@ -52,10 +52,15 @@ ConfigurationSummary summarise(const SweepConfiguration& c, const std::vector<Se
     s.length_at.push_back(it == s.curve.end() ? NAN : it->length_mean);
     s.return_at.push_back(it == s.curve.end() ? NAN : it->return_mean);
   }
-  std::vector<double> survival, error;
-  for (const auto& r : runs) survival.push_back(r.result.hover_survival), error.push_back(r.result.hover_position_error_m);
+  std::vector<double> survival, error, error_xy;
+  for (const auto& r : runs) {
+    survival.push_back(r.result.hover_survival);
+    error.push_back(r.result.hover_position_error_m);
+    error_xy.push_back(r.result.hover_position_error_xy_m);
+  }
   s.hover_survival = seed_statistics(survival);
   s.hover_error_m = seed_statistics(error);
+  s.hover_error_xy_m = seed_statistics(error_xy);
   return s;
 }
 
@@ -108,8 +113,8 @@ std::string report_markdown(const SweepReport& r) {
     header += " N " + at + " | R " + at + " |";
     rule += "---:|---:|";
   }
-  header += " Hover survival (mean / median / min) | Hover error m (mean / median / min) |\n";
-  rule += "---:|---:|\n";
+  header += " Hover survival (mean / median / min) | Hover error m (mean / median / min) | xy |\n";
+  rule += "---:|---:|---:|\n";
   std::string table = header + rule;
   for (const auto& c : r.configurations) {
     std::string row = "| " + c.label + " | " + std::to_string(c.seeds_complete) + "/" + std::to_string(r.seeds) + " |";
@@ -119,21 +124,21 @@ std::string report_markdown(const SweepReport& r) {
     row += h.count ? " " + format("%.0f %%", 100 * h.mean) + " / " + format("%.0f %%", 100 * h.median) + " / " +
                          format("%.0f %%", 100 * h.min) + " |"
                    : " – |";
-    const auto& e = c.hover_error_m;
-    if (e.count == 0) row += c.seeds_complete ? " ∞ |" : " – |";
-    else {
-      row += " " + format("%.3f", e.mean) + " / " + format("%.3f", e.median) + " / " + format("%.3f", e.min);
-      if (e.count < c.seeds_complete) row += " (" + std::to_string(e.count) + " seeds with survivors)";
-      row += " |";
-    }
-    table += row + "\n";
+    // ∞: no seed had a survivor; –: nothing to show (no run yet, or results from before the xy column).
+    const auto error_cell = [&](const SeedStatistics& e) -> std::string {
+      if (e.count == 0) return c.seeds_complete && c.hover_error_m.count == 0 ? " ∞ |" : " – |";
+      std::string cell = " " + format("%.3f", e.mean) + " / " + format("%.3f", e.median) + " / " + format("%.3f", e.min);
+      if (e.count < c.seeds_complete) cell += " (" + std::to_string(e.count) + " seeds with survivors)";
+      return cell + " |";
+    };
+    table += row + error_cell(c.hover_error_m) + error_cell(c.hover_error_xy_m) + "\n";
   }
   table += "\nN: episode length in steps (of " + std::to_string(r.episode_steps) +
            "), R: return; both from the evaluation at that step (deterministic policy, training initial "
            "distribution, target reward weights), mean over seeds. Hover: the final policy flies 20 s from a level "
            "start at the origin; survival is the fraction of flights that stay inside the position limit, error the "
-           "mean distance from the origin over the last 10 s of the surviving flights (∞: none survived); both per "
-           "seed, then mean / median / minimum over seeds.\n";
+           "mean distance from the origin over the last 10 s of the surviving flights (∞: none survived), xy the same "
+           "in the xy-plane (the paper's real-flight column); per seed, then mean / median / minimum over seeds.\n";
   if (!r.evaluated_under.empty())
     table += "\nEvaluations and hover tests fly with `" + r.evaluated_under +
              "` applied on top of each configuration's training settings.\n";

@@ -28,7 +28,7 @@ struct ConfigurationSummary {
   std::string label;
   size_t seeds_complete = 0;
   std::vector<double> length_at, return_at;  // per checkpoint, mean over seeds (NaN: no run)
-  SeedStatistics hover_survival, hover_error_m;
+  SeedStatistics hover_survival, hover_error_m, hover_error_xy_m;
   std::vector<CurvePoint> curve;             // steps every complete seed evaluated
 };
 

@@ -7,8 +7,12 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <thread>
+#include <vector>
 
 #include "core/sweep/run_files.hpp"
 #include "sweep_test_support.hpp"
@@ -25,6 +29,18 @@ std::vector<std::string> row_of(const std::string& table, const std::string& lab
   std::vector<std::string> out;
   for (std::string cell; std::getline(cells, cell, '|');) out.push_back(cell.substr(1, cell.size() - 2));
   return out;
+}
+
+// The report's hover-error cell for two seeds: mean / median / min of the finite ones.
+std::string error_cell(double a, double b) {
+  std::vector<double> v;
+  for (double x : {a, b})
+    if (std::isfinite(x)) v.push_back(x);
+  if (v.empty()) return "∞";
+  char s[96];
+  const double mean = v.size() == 2 ? (a + b) / 2 : v[0], minimum = *std::min_element(v.begin(), v.end());
+  std::snprintf(s, sizeof s, "%.3f / %.3f / %.3f%s", mean, mean, minimum, v.size() == 2 ? "" : " (1 seeds with survivors)");
+  return s;
 }
 
 std::string one_decimal(double v) {
@@ -68,13 +84,19 @@ TEST(SweepLocal, RunsEveryRunAndReportsWhatTheyWrote) {
     ASSERT_EQ(a.size(), 10u);
     ASSERT_EQ(b.size(), 10u);
     const auto row = row_of(table, label);
-    ASSERT_EQ(row.size(), 8u) << table;
+    ASSERT_EQ(row.size(), 9u) << table;
     EXPECT_EQ(row[1], "2/2");
     EXPECT_EQ(row[2], one_decimal((a[4].length_mean + b[4].length_mean) / 2));  // step 10000
     EXPECT_EQ(row[3], one_decimal((a[4].return_mean + b[4].return_mean) / 2));
     EXPECT_EQ(row[4], one_decimal((a[9].length_mean + b[9].length_mean) / 2));  // step 20000
     EXPECT_EQ(row[5], one_decimal((a[9].return_mean + b[9].return_mean) / 2));
-    EXPECT_TRUE(rotorlab::read_result(run_dir(dir, name, 1) / "result.json").has_value());
+    // Hover errors: 3-D and xy, mean / median / min over the two seeds' results.
+    const auto r1 = rotorlab::read_result(run_dir(dir, name, 1) / "result.json");
+    const auto r2 = rotorlab::read_result(run_dir(dir, name, 2) / "result.json");
+    ASSERT_TRUE(r1.has_value() && r2.has_value());
+    EXPECT_EQ(row[7], error_cell(r1->hover_position_error_m, r2->hover_position_error_m)) << table;
+    EXPECT_EQ(row[8], error_cell(r1->hover_position_error_xy_m, r2->hover_position_error_xy_m)) << table;
+    EXPECT_LE(r1->hover_position_error_xy_m, r1->hover_position_error_m);
   }
   const std::string svg = read_file(dir / "learning_curves.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
