@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "tests/rotorlab_cli.hpp"
 
@@ -74,6 +75,39 @@ TEST(TrackCommand, TablePrintsAllControllersAndPeriods) {
     EXPECT_NE(text.find("<polyline"), std::string::npos) << svg;
     EXPECT_NE(text.find("geometric, T ="), std::string::npos) << svg;
   }
+}
+
+// The cells of the table row that starts with `label` (without the label).
+std::vector<std::string> row_cells(const std::string& table, const std::string& label) {
+  std::vector<std::string> cells;
+  const size_t at = table.find("| " + label + " |");
+  if (at == std::string::npos) return cells;
+  std::istringstream row(table.substr(at + label.size() + 4, table.find('\n', at) - at - label.size() - 4));
+  for (std::string cell; std::getline(row, cell, '|');)
+    if (cell.size() > 2) cells.push_back(cell.substr(1, cell.size() - 2));
+  return cells;
+}
+
+TEST(TrackCommand, BestRunIsTheOneWithTheLowestErrorAtTheMiddlePeriod) {
+  const fs::path dir = fresh_dir("track_best");
+  std::ofstream(dir / "small.json") << R"({"td3": {"critic_warmup": 1000, "actor_warmup": 2000, "batch_size": 64}})";
+  std::string out, runs;
+  for (const char* seed : {"1", "2", "3"}) {
+    const std::string run_dir = (dir / (std::string("run") + seed)).string();
+    ASSERT_EQ(run("train --steps 3000 --eval-interval 3000 --eval-episodes 4 --seed " + std::string(seed) +
+                      " --config " + (dir / "small.json").string() + " --out " + run_dir, &out), 0) << out;
+    runs += " " + run_dir;
+  }
+  // Untrained policies drift off: with no crash distance they keep finite, different errors.
+  ASSERT_EQ(run("track --table --cycles 1 --settle 0.2 --periods 3,2,1 --crash-distance 1e9 --policy" + runs, &out), 0)
+      << out;
+  const auto best = row_cells(out, "Ours, best run at 2 s"), minimum = row_cells(out, "Ours, minimum of 3 runs"),
+             median = row_cells(out, "Ours, median of 3 runs");
+  ASSERT_EQ(best.size(), 6u) << out;
+  ASSERT_EQ(minimum.size(), 6u) << out;
+  EXPECT_EQ(best[2], minimum[2]) << out;  // the 2 s RMSE with z is the runs' minimum
+  EXPECT_NE(best[2], median[2]) << out;   // and the three runs differ
+  EXPECT_NE(out.find("Ours, best run at 2 s: " + (dir / "run").string()), std::string::npos) << out;
 }
 
 TEST(TrackCommand, BadInputIsNamed) {

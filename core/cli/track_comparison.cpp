@@ -65,6 +65,16 @@ RunStatistics run_statistics(std::vector<double> e) {
   return s;
 }
 
+double selection_period(const Comparison& c) { return c.periods[c.periods.size() / 2]; }
+
+std::optional<size_t> best_run(const Comparison& c) {
+  const size_t k = c.periods.size() / 2;
+  std::optional<size_t> best;
+  for (size_t i = 0; i < c.pilots.size(); ++i)
+    if (c.pilots[i].actor && (!best || c.results[i][k].rmse_m < c.results[*best][k].rmse_m)) best = i;
+  return best;
+}
+
 Comparison run_comparison(std::vector<Pilot> pilots, const std::vector<double>& periods, int cycles, int seeds,
                           const ClipOptions& clip, const TrackingConditions& conditions) {
   Comparison c;
@@ -83,22 +93,24 @@ std::string comparison_markdown(const Comparison& c) {
   std::ostringstream out;
   int policies = 0;
   for (const Pilot& p : c.pilots) policies += p.actor != nullptr;
-  out << "Figure eight, " << c.cycles << " cycles, " << c.seeds << " seed" << (c.seeds > 1 ? "s" : "")
+  out << "Figure eight, " << c.cycles << " cycle" << (c.cycles > 1 ? "s" : "") << ", " << c.seeds << " seed" << (c.seeds > 1 ? "s" : "")
       << " per controller (simulation; e: RMSE with z, e_xy: without z, m; ∞: crashed)\n\n";
   header(out, c.periods);
-  std::string crashes;
-  for (size_t i = 0; i < c.pilots.size(); ++i) {
-    if (c.pilots[i].actor) continue;
-    out << "| " << display_name(c.pilots[i].name) << " |";
+  std::string notes;  // crashes, and which run is the best
+  // One pilot's row: its flights' errors per period.
+  const auto pilot_row = [&](const std::string& label, size_t i) {
+    out << "| " << label << " |";
     for (size_t k = 0; k < c.periods.size(); ++k) {
       const FlightSummary& f = c.results[i][k];
       out << " " << cell(f.rmse_m) << " | " << cell(f.rmse_xy_m) << " |";
       if (f.crashes)
-        crashes += display_name(c.pilots[i].name) + " at " + period_name(c.periods[k]) + ": " +
-                   std::to_string(f.crashes) + "/" + std::to_string(f.flights.size()) + " flights crashed\n";
+        notes += label + " at " + period_name(c.periods[k]) + ": " + std::to_string(f.crashes) + "/" +
+                 std::to_string(f.flights.size()) + " flights crashed\n";
     }
     out << "\n";
-  }
+  };
+  for (size_t i = 0; i < c.pilots.size(); ++i)
+    if (!c.pilots[i].actor) pilot_row(display_name(c.pilots[i].name), i);
   if (policies > 0) {
     std::vector<RunStatistics> with_z, without_z;
     for (size_t k = 0; k < c.periods.size(); ++k) {
@@ -113,8 +125,8 @@ std::string comparison_markdown(const Comparison& c) {
       with_z.push_back(run_statistics(e));
       without_z.push_back(run_statistics(exy));
       if (crashed_runs)
-        crashes += "Ours at " + period_name(c.periods[k]) + ": " + std::to_string(crashed_runs) + "/" +
-                   std::to_string(policies) + " runs crashed\n";
+        notes += "Ours at " + period_name(c.periods[k]) + ": " + std::to_string(crashed_runs) + "/" +
+                 std::to_string(policies) + " runs crashed\n";
     }
     const char* labels[] = {"mean", "median", "minimum"};
     for (int row = 0; row < 3; ++row) {
@@ -127,8 +139,14 @@ std::string comparison_markdown(const Comparison& c) {
       }
       out << "\n";
     }
+    if (policies > 1) {
+      const size_t best = *best_run(c);
+      const std::string label = "Ours, best run at " + period_name(selection_period(c));
+      pilot_row(label, best);
+      notes += label + ": " + c.pilots[best].source + "\n";
+    }
   }
-  if (!crashes.empty()) out << "\n" << crashes;
+  if (!notes.empty()) out << "\n" << notes;
   if (c.periods == kPaperPeriods) {
     out << "\nThe paper's real-flight numbers (its controller-comparison table, reference §5):\n\n";
     header(out, c.periods);
