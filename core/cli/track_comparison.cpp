@@ -93,8 +93,8 @@ std::string comparison_markdown(const Comparison& c) {
   std::ostringstream out;
   int policies = 0;
   for (const Pilot& p : c.pilots) policies += p.actor != nullptr;
-  out << "Figure eight, " << c.cycles << " cycle" << (c.cycles > 1 ? "s" : "") << ", " << c.seeds << " seed" << (c.seeds > 1 ? "s" : "")
-      << " per controller (simulation; e: RMSE with z, e_xy: without z, m; ∞: crashed)\n\n";
+  out << "Figure eight, " << c.cycles << " cycle" << (c.cycles > 1 ? "s" : "") << ", " << c.seeds << " seed"
+      << (c.seeds > 1 ? "s" : "") << " per controller (simulation; e: RMSE with z, e_xy: without z, m; ∞: crashed)\n\n";
   header(out, c.periods);
   std::string notes;  // crashes, and which run is the best
   // One pilot's row: its flights' errors per period.
