@@ -86,6 +86,24 @@ TEST(Termination, PositionBoxAndTruncation) {
   EXPECT_FALSE(r.terminated);
 }
 
+TEST(Termination, VelocityLimitEndsAFreeFallWhenItIsReached) {
+  // Rotors off without delay: free fall from rest, v_z = -g t, exact under RK4. With a
+  // 2 m/s limit the episode ends on the first step past t = 2 / g = 0.204 s, i.e. the
+  // 21st, long before the 0.6 m box (the drone has fallen 0.22 m by then).
+  MdpConfig c = noiseless();
+  c.rotor_delay = false;
+  c.linear_velocity_limit = 2.0f;
+  Environment env(crazyflie_model(), c);
+  env.reset(level_start());
+  const float off[4] = {-1, -1, -1, -1};
+  int steps = 0;
+  for (bool terminated = false; !terminated && steps < 100; ++steps)
+    terminated = env.step(off, c.reward_weights.target).terminated;
+  EXPECT_EQ(steps, 21);
+  EXPECT_NEAR(env.state().linear_velocity()[2], -9.81f * 0.21f, 1e-4);
+  EXPECT_NEAR(env.state().position()[2], -0.5f * 9.81f * 0.21f * 0.21f, 1e-4);
+}
+
 TEST(Termination, NonFiniteStateIsTerminal) {
   QuadrotorState<float> s{};
   s.set(s.orientation(), {1, 0, 0, 0});
