@@ -88,6 +88,7 @@ std::vector<std::string> row_cells(const std::string& table, const std::string& 
   return cells;
 }
 
+// Among runs that keep control everywhere (here all, with no tube), the lowest middle-period RMSE.
 TEST(TrackCommand, BestRunIsTheOneWithTheLowestErrorAtTheMiddlePeriod) {
   const fs::path dir = fresh_dir("track_best");
   std::ofstream(dir / "small.json") << R"({"td3": {"critic_warmup": 1000, "actor_warmup": 2000, "batch_size": 64}})";
@@ -108,6 +109,10 @@ TEST(TrackCommand, BestRunIsTheOneWithTheLowestErrorAtTheMiddlePeriod) {
   EXPECT_EQ(best[2], minimum[2]) << out;  // the 2 s RMSE with z is the runs' minimum
   EXPECT_NE(best[2], median[2]) << out;   // and the three runs differ
   EXPECT_NE(out.find("Ours, best run at 2 s: " + (dir / "run").string()), std::string::npos) << out;
+  // With the 2 m tube every untrained run crashes: the best is then chosen among all of them.
+  ASSERT_EQ(run("track --table --cycles 1 --settle 0.2 --periods 3,2,1 --policy" + runs, &out), 0) << out;
+  EXPECT_EQ(row_cells(out, "Ours, best run at 2 s").size(), 6u) << out;
+  EXPECT_NE(out.find("Ours, best run at 2 s at 2 s: 1/1 flights crashed"), std::string::npos) << out;
 }
 
 TEST(TrackCommand, BadInputIsNamed) {

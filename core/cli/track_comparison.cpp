@@ -69,9 +69,17 @@ double selection_period(const Comparison& c) { return c.periods[c.periods.size()
 
 std::optional<size_t> best_run(const Comparison& c) {
   const size_t k = c.periods.size() / 2;
+  const auto kept_control = [&](size_t i) {
+    for (const FlightSummary& f : c.results[i])
+      if (f.crashes) return false;
+    return true;
+  };
   std::optional<size_t> best;
-  for (size_t i = 0; i < c.pilots.size(); ++i)
-    if (c.pilots[i].actor && (!best || c.results[i][k].rmse_m < c.results[*best][k].rmse_m)) best = i;
+  for (bool any = false; !best && !any; any = true)  // runs that crashed somewhere only if no run kept control
+    for (size_t i = 0; i < c.pilots.size(); ++i)
+      if (c.pilots[i].actor && (any || kept_control(i)) &&
+          (!best || c.results[i][k].rmse_m < c.results[*best][k].rmse_m))
+        best = i;
   return best;
 }
 

@@ -25,9 +25,11 @@ Comparison run_comparison(std::vector<Pilot> pilots, const std::vector<double>& 
 // 5.5 s, for its 15 / 5.5 / 3.5 s).
 double selection_period(const Comparison& comparison);
 
-// The policy the paper would fly: the run with the lowest RMSE (with z) at the selection
-// period (the paper chose its tracking policy by tracking error among its seeds, and its
-// table's figures are that one policy's). The pilot's index, or none without policies.
+// The policy the paper would fly: among the runs that kept control in every flight at
+// every period (all runs if none did), the one with the lowest RMSE (with z) at the
+// selection period (the paper chose its tracking policy by tracking error among its
+// seeds, and its table's figures are that one policy's, flown at every speed). The
+// pilot's index, or none without policies.
 std::optional<size_t> best_run(const Comparison& comparison);
 
 // The table in Markdown, one row per classical controller and, for the policies, the
