@@ -74,13 +74,16 @@ std::optional<size_t> best_run(const Comparison& c) {
       if (f.crashes) return false;
     return true;
   };
-  std::optional<size_t> best;
-  for (bool any = false; !best && !any; any = true)  // runs that crashed somewhere only if no run kept control
+  const auto lowest = [&](bool only_kept_control) {
+    std::optional<size_t> best;
     for (size_t i = 0; i < c.pilots.size(); ++i)
-      if (c.pilots[i].actor && (any || kept_control(i)) &&
+      if (c.pilots[i].actor && (!only_kept_control || kept_control(i)) &&
           (!best || c.results[i][k].rmse_m < c.results[*best][k].rmse_m))
         best = i;
-  return best;
+    return best;
+  };
+  const std::optional<size_t> best = lowest(true);
+  return best ? best : lowest(false);
 }
 
 Comparison run_comparison(std::vector<Pilot> pilots, const std::vector<double>& periods, int cycles, int seeds,
