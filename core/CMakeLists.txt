@@ -1,21 +1,23 @@
 # The core: simulator, MDP, networks and TD3. One library shared by the command line,
 # the tests, the benchmarks and the WebAssembly build.
 file(GLOB ROTORLAB_CORE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/util/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/nn/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mdp/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rl/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cpp)
 add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES})
 target_include_directories(rotorlab_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rotorlab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 
-# The single environment's RK4 (quadrotor_dynamics.cpp, where its float instance lives)
+# The single environment's RK4 (sim/quadrotor_dynamics.cpp, where its float instance lives)
 # works on 17-value arrays: GCC's auto-vectoriser turns the whole-state loops into vector
 # stores that the scalar derivative code then reads back element by element, stalling
 # store forwarding (measured: 2x slower steps). The batch does not need the
 # auto-vectoriser (it uses explicit packs), the single step is better without it.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/quadrotor_dynamics.cpp ${CMAKE_CURRENT_SOURCE_DIR}/environment.cpp
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sim/quadrotor_dynamics.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mdp/environment.cpp
     PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
 endif()

@@ -29,7 +29,7 @@ target_link_libraries(rotorlab_firmware_portable PUBLIC m)
 # The header writer is compiled in directly rather than through rotorlab_core, so the firmware
 # checks build even while the rest of the core is being worked on.
 set(ROTORLAB_FIRMWARE_REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_executable(rotorlab_firmware_make_test_data tools/make_test_data.cpp ${ROTORLAB_FIRMWARE_REPO_ROOT}/core/policy_header.cpp)
+add_executable(rotorlab_firmware_make_test_data tools/make_test_data.cpp ${ROTORLAB_FIRMWARE_REPO_ROOT}/core/nn/policy_header.cpp)
 target_include_directories(rotorlab_firmware_make_test_data PRIVATE ${ROTORLAB_FIRMWARE_REPO_ROOT})
 target_link_libraries(rotorlab_firmware_make_test_data PRIVATE rotorlab_firmware_portable)
 

@@ -10,6 +10,11 @@ target_compile_definitions(rotorlab_tests PRIVATE
   ROTORLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
 gtest_discover_tests(rotorlab_tests DISCOVERY_TIMEOUT 60)
 
+# The layers (README, "Architecture"): no include runs from a lower layer to a higher one.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_layers.py ${CMAKE_SOURCE_DIR})
+add_test(NAME include_layers_catch_a_back_edge COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_layers.py --self-test)
+
 if(ROTORLAB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB ROTORLAB_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)

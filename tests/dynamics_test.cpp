@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "core/quadrotor_dynamics.hpp"
+#include "core/sim/quadrotor_dynamics.hpp"
 
 using namespace rotorlab;
 

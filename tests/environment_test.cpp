@@ -5,11 +5,11 @@
 #include <cmath>
 #include <vector>
 
-#include "core/batch_environment.hpp"
-#include "core/curriculum.hpp"
-#include "core/environment.hpp"
-#include "core/observation.hpp"
-#include "core/reward.hpp"
+#include "core/mdp/batch_environment.hpp"
+#include "core/mdp/curriculum.hpp"
+#include "core/mdp/environment.hpp"
+#include "core/mdp/observation.hpp"
+#include "core/mdp/reward.hpp"
 
 using namespace rotorlab;
 

@@ -1,7 +1,7 @@
 // Line numbers of JSON values by pointer, for error messages that point into a file.
 #include <gtest/gtest.h>
 
-#include "core/json_lines.hpp"
+#include "core/util/json_lines.hpp"
 
 using rotorlab::JsonLines;
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "core/quadrotor_model_json.hpp"
+#include "core/sim/quadrotor_model_json.hpp"
 
 using namespace rotorlab;
 using nlohmann::json;

@@ -3,7 +3,7 @@
 // These tests write a header, compile it with the system's cc and c++ into a tiny program,
 // run it and compare against a reference forward pass written here, independently of the
 // writer's own.
-#include "core/policy_header.hpp"
+#include "core/nn/policy_header.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,9 +4,9 @@
 
 #include <vector>
 
-#include "core/environment.hpp"
-#include "core/observation.hpp"
-#include "core/reward.hpp"
+#include "core/mdp/environment.hpp"
+#include "core/mdp/observation.hpp"
+#include "core/mdp/reward.hpp"
 #include "core/rl/replay_buffer.hpp"
 
 using namespace rotorlab;

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "core/training_config.hpp"
+#include "core/rl/training_config.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <random>
 #include <unistd.h>
 
-#include "core/quadrotor_model.hpp"
+#include "core/sim/quadrotor_model.hpp"
 
 using nlohmann::json;
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "core/reward.hpp"
+#include "core/mdp/reward.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/policy_export.hpp"

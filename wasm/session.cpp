@@ -7,8 +7,8 @@
 #include "core/control/policy_controller.hpp"
 #include "core/control/tracking.hpp"
 #include "core/control/trajectory.hpp"
-#include "core/environment.hpp"
-#include "core/observation.hpp"
+#include "core/mdp/environment.hpp"
+#include "core/mdp/observation.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/policy_export.hpp"
 

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "core/initial_state.hpp"
+#include "core/mdp/initial_state.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/td3.hpp"
-#include "core/training_config.hpp"
+#include "core/rl/training_config.hpp"
 
 namespace rotorlab::web {
 

@@ -8,9 +8,9 @@
 #include <thread>
 #include <vector>
 
-#include "core/batch_environment.hpp"
 #include "core/cli/commands.hpp"
-#include "core/environment.hpp"
+#include "core/mdp/batch_environment.hpp"
+#include "core/mdp/environment.hpp"
 #include "core/rl/td3.hpp"
 
 #include <sys/resource.h>

@@ -3,12 +3,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "core/atomic_file.hpp"
 #include "core/cli/commands.hpp"
 #include "core/cli/json_input.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/policy_export.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab::cli {
 namespace {

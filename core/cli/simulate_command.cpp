@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/cli/commands.hpp"
-#include "core/quadrotor_dynamics.hpp"
-#include "core/quadrotor_model_json.hpp"
+#include "core/sim/quadrotor_dynamics.hpp"
+#include "core/sim/quadrotor_model_json.hpp"
 
 namespace rotorlab::cli {
 namespace {

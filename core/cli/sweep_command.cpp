@@ -12,7 +12,6 @@
 #include <fstream>
 #include <thread>
 
-#include "core/atomic_file.hpp"
 #include "core/cli/commands.hpp"
 #include "core/sweep/child_process.hpp"
 #include "core/sweep/local_runner.hpp"
@@ -22,6 +21,7 @@
 #include "core/sweep/slurm.hpp"
 #include "core/sweep/sweep_progress.hpp"
 #include "core/sweep/sweep_report.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab::cli {
 namespace {

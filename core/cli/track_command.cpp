@@ -7,12 +7,12 @@
 #include <iostream>
 #include <sstream>
 
-#include "core/atomic_file.hpp"
 #include "core/cli/commands.hpp"
 #include "core/cli/track_comparison.hpp"
 #include "core/cli/track_plot.hpp"
 #include "core/control/classical_controllers.hpp"
 #include "core/control/waypoint_file.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab::cli {
 namespace {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "core/atomic_file.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab::cli {
 namespace {

@@ -18,12 +18,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/atomic_file.hpp"
 #include "core/cli/commands.hpp"
 #include "core/cli/json_input.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/policy_export.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab::cli {
 namespace {

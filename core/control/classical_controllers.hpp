@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/control/controller.hpp"
-#include "core/quadrotor_model.hpp"
+#include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
 

@@ -5,7 +5,7 @@
 // classical controllers so they differ only in how they choose the wrench.
 #include <Eigen/Core>
 
-#include "core/quadrotor_model.hpp"
+#include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
 

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 
 #include "core/control/controller.hpp"
-#include "core/mdp_config.hpp"
+#include "core/mdp/mdp_config.hpp"
 #include "core/nn/mlp.hpp"
 
 namespace rotorlab {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/environment.hpp"
+#include "core/mdp/environment.hpp"
 
 namespace rotorlab {
 

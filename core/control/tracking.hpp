@@ -13,8 +13,8 @@
 
 #include "core/control/controller.hpp"
 #include "core/control/trajectory.hpp"
-#include "core/mdp_config.hpp"
-#include "core/quadrotor_model.hpp"
+#include "core/mdp/mdp_config.hpp"
+#include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
 

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "core/atomic_file.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab {
 namespace {

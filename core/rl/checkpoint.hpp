@@ -11,7 +11,7 @@
 #include <string>
 
 #include "core/rl/td3.hpp"
-#include "core/training_config.hpp"
+#include "core/rl/training_config.hpp"
 
 namespace rotorlab {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/batch_environment.hpp"
+#include "core/mdp/batch_environment.hpp"
 
 namespace rotorlab {
 

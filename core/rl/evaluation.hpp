@@ -7,10 +7,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "core/mdp_config.hpp"
+#include "core/mdp/mdp_config.hpp"
 #include "core/nn/mlp.hpp"
-#include "core/quadrotor_model.hpp"
-#include "core/training_config.hpp"
+#include "core/rl/training_config.hpp"
+#include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
 

@@ -4,7 +4,7 @@
 // observation and its own forward pass.
 #include <string>
 
-#include "core/policy_header.hpp"
+#include "core/nn/policy_header.hpp"
 #include "core/rl/td3.hpp"
 
 namespace rotorlab {

@@ -4,8 +4,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "core/observation.hpp"
-#include "core/reward.hpp"
+#include "core/mdp/observation.hpp"
+#include "core/mdp/reward.hpp"
 
 namespace rotorlab {
 

@@ -16,8 +16,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/mdp_config.hpp"
-#include "core/random.hpp"
+#include "core/mdp/mdp_config.hpp"
+#include "core/util/random.hpp"
 
 namespace rotorlab {
 

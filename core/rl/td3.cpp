@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/observation.hpp"
+#include "core/mdp/observation.hpp"
 
 namespace rotorlab {
 namespace {

@@ -11,8 +11,8 @@
 #include <memory>
 #include <vector>
 
-#include "core/curriculum.hpp"
-#include "core/environment.hpp"
+#include "core/mdp/curriculum.hpp"
+#include "core/mdp/environment.hpp"
 #include "core/nn/adam.hpp"
 #include "core/nn/mlp.hpp"
 #include "core/rl/replay_buffer.hpp"

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/atomic_file.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab {
 

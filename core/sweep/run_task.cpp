@@ -10,12 +10,12 @@
 #include <ctime>
 #include <stdexcept>
 
-#include "core/atomic_file.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/sweep/child_process.hpp"
 #include "core/sweep/run_files.hpp"
 #include "core/sweep/run_lock.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab {
 

@@ -5,8 +5,8 @@
 #include <set>
 #include <sstream>
 
-#include "core/atomic_file.hpp"
 #include "core/sweep/child_process.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab {
 

@@ -4,8 +4,8 @@
 #include <set>
 #include <sstream>
 
-#include "core/json_lines.hpp"
 #include "core/rl/evaluation.hpp"
+#include "core/util/json_lines.hpp"
 
 namespace rotorlab {
 namespace {

@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "core/training_config.hpp"
+#include "core/rl/training_config.hpp"
 
 namespace rotorlab {
 

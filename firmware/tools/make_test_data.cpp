@@ -8,7 +8,7 @@
 // The input sequence is a synthetic flight (no simulator is linked here) that walks the
 // controller through every mode: warm-up from the ground, policy, clipping, trigger timeout,
 // in-air hand-over and a NaN fault. A later software-in-the-loop recording can replace it.
-#include "core/policy_header.hpp"
+#include "core/nn/policy_header.hpp"
 
 extern "C" {
 #include "rotorlab_controller.h"

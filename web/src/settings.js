@@ -1,5 +1,5 @@
 // The run settings the page offers, their defaults (the paper's) and how they become the
-// trainer's TrainingConfig JSON (core/training_config.hpp). Pure functions: tested in Jest.
+// trainer's TrainingConfig JSON (core/rl/training_config.hpp). Pure functions: tested in Jest.
 
 // The ablation switches of the core's MdpConfig, in the order the page lists them.
 export const ABLATIONS = Object.freeze([

@@ -44,12 +44,12 @@ extern "C" {
 #include <string>
 #include <vector>
 
-#include "core/environment.hpp"
-#include "core/initial_state.hpp"
-#include "core/quadrotor_dynamics.hpp"
-#include "core/quadrotor_model.hpp"
-#include "core/random.hpp"
-#include "core/training_config.hpp"
+#include "core/mdp/environment.hpp"
+#include "core/mdp/initial_state.hpp"
+#include "core/rl/training_config.hpp"
+#include "core/sim/quadrotor_dynamics.hpp"
+#include "core/sim/quadrotor_model.hpp"
+#include "core/util/random.hpp"
 
 #ifndef ROTORLAB_SIL_RUN_DIR
 #error "ROTORLAB_SIL_RUN_DIR must name the training run directory (policy.h, config.json)"

@@ -8,9 +8,9 @@
 #include <string>
 #include <utility>
 
-#include "core/mdp_config.hpp"
-#include "core/quadrotor_model.hpp"
+#include "core/mdp/mdp_config.hpp"
 #include "core/rl/td3.hpp"
+#include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
 

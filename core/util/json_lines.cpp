@@ -1,4 +1,4 @@
-#include "core/json_lines.hpp"
+#include "core/util/json_lines.hpp"
 
 #include <algorithm>
 #include <cstring>

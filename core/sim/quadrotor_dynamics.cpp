@@ -1,4 +1,4 @@
-#include "core/quadrotor_dynamics.hpp"
+#include "core/sim/quadrotor_dynamics.hpp"
 
 namespace rotorlab {
 

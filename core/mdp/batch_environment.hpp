@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/initial_state.hpp"
-#include "core/mdp_config.hpp"
-#include "core/quadrotor_dynamics.hpp"
-#include "core/random.hpp"
+#include "core/mdp/initial_state.hpp"
+#include "core/mdp/mdp_config.hpp"
+#include "core/sim/quadrotor_dynamics.hpp"
+#include "core/util/random.hpp"
 
 namespace rotorlab {
 

@@ -1,4 +1,4 @@
-#include "core/random.hpp"
+#include "core/util/random.hpp"
 
 #include <algorithm>
 #include <cmath>

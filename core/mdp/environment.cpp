@@ -1,10 +1,10 @@
-#include "core/environment.hpp"
+#include "core/mdp/environment.hpp"
 
 #include <algorithm>
 #include <cstring>
 
-#include "core/observation.hpp"
-#include "core/reward.hpp"
+#include "core/mdp/observation.hpp"
+#include "core/mdp/reward.hpp"
 
 namespace rotorlab {
 

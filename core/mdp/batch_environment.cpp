@@ -1,11 +1,11 @@
-#include "core/batch_environment.hpp"
+#include "core/mdp/batch_environment.hpp"
 
 #include <algorithm>
 #include <cstring>
 
-#include "core/observation.hpp"
-#include "core/reward.hpp"
-#include "core/simd_pack.hpp"
+#include "core/mdp/observation.hpp"
+#include "core/mdp/reward.hpp"
+#include "core/sim/simd_pack.hpp"
 
 namespace rotorlab {
 

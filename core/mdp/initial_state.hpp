@@ -1,9 +1,9 @@
 #pragma once
 // The initial-state distribution and per-episode disturbances (reference §2).
-#include "core/mdp_config.hpp"
-#include "core/quadrotor_model.hpp"
-#include "core/quadrotor_state.hpp"
-#include "core/random.hpp"
+#include "core/mdp/mdp_config.hpp"
+#include "core/sim/quadrotor_model.hpp"
+#include "core/sim/quadrotor_state.hpp"
+#include "core/util/random.hpp"
 
 namespace rotorlab {
 

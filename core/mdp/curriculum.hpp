@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 
-#include "core/mdp_config.hpp"
+#include "core/mdp/mdp_config.hpp"
 
 namespace rotorlab {
 

@@ -7,9 +7,9 @@
 #include <Eigen/LU>
 #include <cmath>
 
-#include "core/quadrotor_model.hpp"
-#include "core/quadrotor_state.hpp"
-#include "core/simd_pack.hpp"
+#include "core/sim/quadrotor_model.hpp"
+#include "core/sim/quadrotor_state.hpp"
+#include "core/sim/simd_pack.hpp"
 
 namespace rotorlab {
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstddef>
 
-#include "core/mdp_config.hpp"
-#include "core/quadrotor_state.hpp"
-#include "core/simd_pack.hpp"
+#include "core/mdp/mdp_config.hpp"
+#include "core/sim/quadrotor_state.hpp"
+#include "core/sim/simd_pack.hpp"
 
 namespace rotorlab {
 

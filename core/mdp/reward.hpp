@@ -4,7 +4,7 @@
 //   cost = Cp |p|^2 + Cq (1 - q_w^2) + Cv |v|^2 + Cw |w|^2 + Ca |a - baseline|^2.
 // q_w^2 is taken as an argument so that the replay buffer can recompute rewards from a
 // stored rotation matrix: q_w^2 = (1 + trace R) / 4.
-#include "core/mdp_config.hpp"
+#include "core/mdp/mdp_config.hpp"
 
 namespace rotorlab {
 

@@ -1,4 +1,4 @@
-#include "core/quadrotor_model.hpp"
+#include "core/sim/quadrotor_model.hpp"
 
 #include <cmath>
 #include <stdexcept>

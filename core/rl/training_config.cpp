@@ -1,10 +1,10 @@
-#include "core/training_config.hpp"
+#include "core/rl/training_config.hpp"
 
 #include <cmath>
 #include <fstream>
 #include <set>
 
-#include "core/quadrotor_model_json.hpp"
+#include "core/sim/quadrotor_model_json.hpp"
 
 namespace rotorlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/initial_state.hpp"
+#include "core/mdp/initial_state.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "core/policy_header.hpp"
+#include "core/nn/policy_header.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "core/quadrotor_model_json.hpp"
+#include "core/sim/quadrotor_model_json.hpp"
 
 #include <Eigen/Cholesky>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/atomic_file.hpp"
+#include "core/util/atomic_file.hpp"
 
 namespace rotorlab {
 namespace {

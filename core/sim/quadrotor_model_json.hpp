@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/quadrotor_model.hpp"
+#include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
 
