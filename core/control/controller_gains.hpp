@@ -1,6 +1,6 @@
 #pragma once
 // The classical controllers' gains as plain data, one struct per controller, defaults
-// tuned for the Crazyflie model of reference §1 (method: README, "Tracking"). Gains are
+// tuned for the Crazyflie model of reference §1 (method: README, `rotorlab track`). Gains are
 // per unit mass and inertia (accelerations, not forces and torques) so they say how
 // fast each loop is meant to be. Each struct lists its fields once in visit(), which is
 // what JSON loading and saving walk (controller_gains_json.hpp).
