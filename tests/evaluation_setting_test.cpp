@@ -2,7 +2,7 @@
 // different observation.
 #include <gtest/gtest.h>
 
-#include "core/rl/evaluation.hpp"
+#include "core/rl/training_config.hpp"
 
 using namespace rotorlab;
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/rl/evaluation.hpp"
+#include "core/util/random.hpp"
 
 using namespace rotorlab;
 

@@ -16,12 +16,13 @@ using namespace rotorlab;
 namespace {
 
 // A small, fast configuration: the whole algorithm, shorter schedules.
-Td3Config small_config() {
-  Td3Config c;
-  c.total_steps = 6000;
-  c.critic_warmup = 1000;
-  c.actor_warmup = 2000;
-  c.batch_size = 64;
+TrainingConfig small_config(uint64_t seed) {
+  TrainingConfig c;
+  c.td3.total_steps = 6000;
+  c.td3.critic_warmup = 1000;
+  c.td3.actor_warmup = 2000;
+  c.td3.batch_size = 64;
+  c.seed = seed;
   return c;
 }
 
@@ -43,25 +44,25 @@ std::string error_loading(const std::string& bytes) {
 }  // namespace
 
 TEST(Td3, SameSeedSameRunParallelOrNot) {
-  Td3Config c = small_config();
-  Td3 a(crazyflie_model(), MdpConfig{}, c, 7), b(crazyflie_model(), MdpConfig{}, c, 7);
-  c.parallel_critics = false;
-  Td3 serial(crazyflie_model(), MdpConfig{}, c, 7);
+  TrainingConfig c = small_config(7);
+  Td3 a(c), b(c);
+  c.td3.parallel_critics = false;
+  Td3 serial(c);
   a.run(6000);
   b.run(6000);
   serial.run(6000);
   EXPECT_EQ(parameters(a.actor()), parameters(b.actor()));
   EXPECT_EQ(parameters(a.actor()), parameters(serial.actor()));
-  Td3 other(crazyflie_model(), MdpConfig{}, small_config(), 8);
+  Td3 other(small_config(8));
   other.run(6000);
   EXPECT_NE(parameters(a.actor()), parameters(other.actor()));
 }
 
 TEST(Td3, CurriculumAdvancesAndRewardsAreRecalculated) {
-  Td3Config c = small_config();
-  MdpConfig mdp;
-  mdp.reward_weights.interval = 2000;
-  Td3 td3(crazyflie_model(), mdp, c, 1);
+  TrainingConfig c = small_config(1);
+  c.mdp.reward_weights.interval = 2000;
+  const MdpConfig& mdp = c.mdp;
+  Td3 td3(c);
   td3.run(1999);
   EXPECT_EQ(td3.curriculum().weights(), mdp.reward_weights.initial);
   td3.run(1);
@@ -76,11 +77,11 @@ TEST(Td3, CurriculumAdvancesAndRewardsAreRecalculated) {
 }
 
 TEST(Checkpoint, ResumesBitForBit) {
-  const Td3Config c = small_config();
-  Td3 straight(crazyflie_model(), MdpConfig{}, c, 3);
+  const TrainingConfig c = small_config(3);
+  Td3 straight(c);
   straight.run(6000);
 
-  Td3 first(crazyflie_model(), MdpConfig{}, c, 3);
+  Td3 first(c);
   first.run(3500);  // mid-episode, buffer half full, critics training, actor not long
   const std::string path = testing::TempDir() + "/checkpoint_" + std::to_string(::getpid());
   save_checkpoint(first, path);
@@ -97,30 +98,29 @@ TEST(Checkpoint, ResumesBitForBit) {
 }
 
 TEST(Checkpoint, KeepsConfiguration) {
-  Td3Config c = small_config();
-  c.total_steps = 3000;
-  MdpConfig mdp;
-  mdp.action_history = 8;
-  mdp.rotor_delay = false;
-  Td3 td3(crazyflie_model(), mdp, c, 11);
+  TrainingConfig c = small_config(11);
+  c.td3.total_steps = 3000;
+  c.mdp.action_history = 8;
+  c.mdp.rotor_delay = false;
+  Td3 td3(c);
   td3.run(1200);
   const auto loaded = checkpoint_from_bytes(checkpoint_bytes(td3));
   EXPECT_EQ(loaded->mdp().action_history, 8);
   EXPECT_FALSE(loaded->mdp().rotor_delay);
   EXPECT_EQ(loaded->seed(), 11u);
-  EXPECT_EQ(loaded->config().total_steps, 3000);
+  EXPECT_EQ(loaded->config().td3.total_steps, 3000);
   EXPECT_EQ(parameters(loaded->actor()), parameters(td3.actor()));
-  EXPECT_TRUE(loaded->config().deploy_polyak_actor);
+  EXPECT_TRUE(loaded->config().td3.deploy_polyak_actor);
 }
 
 TEST(Td3, DeploysThePolyakAverageOfTheActorUnlessToldNot) {
   // The deployed policy is the target actor (Polyak average); the online actor is what
   // explores and trains. The choice changes what is flown, not how training goes.
-  Td3Config c = small_config();
-  c.total_steps = 3000;
-  Td3 polyak(crazyflie_model(), MdpConfig{}, c, 6);
-  c.deploy_polyak_actor = false;
-  Td3 online(crazyflie_model(), MdpConfig{}, c, 6);
+  TrainingConfig c = small_config(6);
+  c.td3.total_steps = 3000;
+  Td3 polyak(c);
+  c.td3.deploy_polyak_actor = false;
+  Td3 online(c);
   polyak.run(3000);
   online.run(3000);
   EXPECT_EQ(parameters(polyak.actor()), parameters(online.actor()));
@@ -137,9 +137,9 @@ TEST(Td3, DeploysThePolyakAverageOfTheActorUnlessToldNot) {
 }
 
 TEST(Checkpoint, RejectsTruncatedCorruptedAndForeignFiles) {
-  Td3Config c = small_config();
-  c.total_steps = 2000;
-  Td3 td3(crazyflie_model(), MdpConfig{}, c, 1);
+  TrainingConfig c = small_config(1);
+  c.td3.total_steps = 2000;
+  Td3 td3(c);
   td3.run(500);
   const std::string bytes = checkpoint_bytes(td3);
   EXPECT_NE(error_loading(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
@@ -161,8 +161,7 @@ TEST(Checkpoint, RejectsTruncatedCorruptedAndForeignFiles) {
 }
 
 TEST(PolicyExport, HeaderCompilesAsC99AndReproducesTheTrainer) {
-  Td3Config c = small_config();
-  Td3 td3(crazyflie_model(), MdpConfig{}, c, 2);
+  Td3 td3(small_config(2));
   td3.run(3000);
   const std::string dir = testing::TempDir() + "/export_" + std::to_string(::getpid());
   std::system(("mkdir -p " + dir).c_str());
@@ -205,10 +204,10 @@ TEST(Td3, ShortRunLearnsToStayUpLonger) {
   // on the untrained policy (about 40 steps: it falls out of the box). Deterministic
   // for a given build but not across compilers and vector units (71-121 steps seen at
   // 150k), hence the margin; a broken gradient, target or buffer stays near 40.
-  Td3Config c;
-  c.total_steps = 150000;
-  const MdpConfig mdp;
-  Td3 td3(crazyflie_model(), mdp, c, 1);
+  TrainingConfig c;
+  c.td3.total_steps = 150000;
+  const MdpConfig& mdp = c.mdp;
+  Td3 td3(c);
   const double before = evaluate_policy(td3.policy(), td3.model(), mdp, 128, 3).length_mean;
   td3.run(150000);
   const double after = evaluate_policy(td3.policy(), td3.model(), mdp, 128, 3).length_mean;

@@ -37,8 +37,7 @@ bool finite_state(const QuadrotorState<float>& s) {
 }  // namespace
 
 TrainerSession::TrainerSession(const std::string& config_json, bool threads) {
-  const TrainingConfig c = parse_config(config_json, threads);
-  td3_ = std::make_unique<Td3>(c.model, c.mdp, c.td3, c.seed);
+  td3_ = std::make_unique<Td3>(parse_config(config_json, threads));
 }
 
 TrainerSession::TrainerSession(std::unique_ptr<Td3> td3) : td3_(std::move(td3)) {}
@@ -48,7 +47,7 @@ std::unique_ptr<TrainerSession> TrainerSession::from_checkpoint(const std::strin
   return std::unique_ptr<TrainerSession>(new TrainerSession(std::move(td3)));
 }
 
-std::string TrainerSession::config_json() const { return training_config_to_json(training_config_of(*td3_)).dump(); }
+std::string TrainerSession::config_json() const { return training_config_to_json(td3_->config()).dump(); }
 
 EvaluationResult TrainerSession::evaluate(int episodes, uint64_t seed) const {
   return evaluate_policy(td3_->policy(), td3_->model(), td3_->mdp(), episodes, seed);

@@ -58,7 +58,7 @@ class TrainerSession {
 
   int64_t run(int64_t steps) { return td3_->run(steps); }
   int64_t step() const { return td3_->step(); }
-  int64_t total_steps() const { return td3_->config().total_steps; }
+  int64_t total_steps() const { return td3_->config().td3.total_steps; }
   bool finished() const { return td3_->finished(); }
   uint64_t seed() const { return td3_->seed(); }
   const Td3& trainer() const { return *td3_; }

@@ -114,10 +114,11 @@ void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
   std::vector<double> seconds;
   std::vector<Td3Timing> timings;
   for (int r = 0; r < repeats; ++r) {
-    Td3Config config;
-    config.total_steps = steps;
-    config.parallel_critics = !single_thread;
-    Td3 td3(crazyflie_model(), MdpConfig{}, config, static_cast<uint64_t>(r + 1));
+    TrainingConfig config;
+    config.td3.total_steps = steps;
+    config.td3.parallel_critics = !single_thread;
+    config.seed = static_cast<uint64_t>(r + 1);
+    Td3 td3(config);
     const auto start = std::chrono::steady_clock::now();
     td3.run(steps);
     seconds.push_back(seconds_since(start));
@@ -173,7 +174,7 @@ void add_bench_command(CLI::App& app) {
 
   auto* train = bench->add_subcommand("train", "One training run (paper configuration, no evaluation): time, memory, breakdown");
   static int train_repeats = 3;
-  static int64_t train_steps = 300001;
+  static int64_t train_steps = Td3Config{}.total_steps;
   static bool train_json = false, single_thread = false;
   train->add_option("--repeats", train_repeats, "Runs; the median is reported")->check(CLI::PositiveNumber);
   train->add_option("--steps", train_steps, "Environment steps per run")->check(CLI::PositiveNumber);

@@ -23,7 +23,7 @@ void run_eval(const std::string& checkpoint, int episodes, uint64_t seed, bool a
   const auto td3 = open_checkpoint(checkpoint);
   // --eval-overrides: the same JSON as `rotorlab train --eval-overrides`.
   const auto o = overrides.empty() ? nlohmann::json::object() : read_json_file(overrides);
-  const EvaluationSetting s = evaluation_setting(training_config_of(*td3), o);
+  const EvaluationSetting s = evaluation_setting(td3->config(), o);
   const EvaluationResult e = evaluate_policy(td3->policy(), s.model, s.mdp, episodes, seed);
   const HoverResult h = hover_test(td3->policy(), s.model, s.mdp, episodes, seed + 1);
   if (as_json) {

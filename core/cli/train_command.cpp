@@ -35,7 +35,7 @@ void on_interrupt(int) { interrupted = true; }
 
 struct TrainOptions {
   uint64_t seed = 1;
-  int64_t steps = 300001;
+  int64_t steps = Td3Config{}.total_steps;
   std::string out, config, resume, eval_overrides_file;
   nlohmann::json eval_overrides = nlohmann::json::object();
   int64_t eval_interval = 10000;
@@ -121,7 +121,7 @@ void run_train(TrainOptions o) {
           "--resume continues the run as configured; --steps, --seed, --config, --eval-overrides and --out cannot change it");
     wall_offset = trim_metrics(dir / "metrics.csv", td3->step());
     std::fprintf(stderr, "resuming %s at step %lld of %lld\n", dir.c_str(), static_cast<long long>(td3->step()),
-                 static_cast<long long>(td3->config().total_steps));
+                 static_cast<long long>(td3->config().td3.total_steps));
   } else {
     if (o.out.empty()) throw CommandError("--out DIR is required (or --resume DIR)");
     dir = o.out;
@@ -139,17 +139,17 @@ void run_train(TrainOptions o) {
     write_file_atomically((dir / "config.json").string(), training_config_to_json(config).dump(2) + "\n");
     write_file_atomically((dir / "metrics.csv").string(), kMetricsHeader);
     save_schedule(o, dir);
-    td3 = std::make_unique<Td3>(config.model, config.mdp, config.td3, config.seed);
+    td3 = std::make_unique<Td3>(config);
   }
 
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const bool terminal = ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
-  const int64_t start_step = td3->step(), total = td3->config().total_steps;
+  const int64_t start_step = td3->step(), total = td3->config().td3.total_steps;
   std::string last_eval = "-";
   std::ofstream metrics(dir / "metrics.csv", std::ios::app);
-  const EvaluationSetting eval = evaluation_setting(training_config_of(*td3), o.eval_overrides);
+  const EvaluationSetting eval = evaluation_setting(td3->config(), o.eval_overrides);
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
   while (!td3->finished()) {

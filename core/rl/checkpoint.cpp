@@ -43,17 +43,8 @@ void append_pod(std::string& out, const T& value) {
 
 }  // namespace
 
-TrainingConfig training_config_of(const Td3& td3) {
-  TrainingConfig c;
-  c.model = td3.model();
-  c.mdp = td3.mdp();
-  c.td3 = td3.config();
-  c.seed = td3.seed();
-  return c;
-}
-
 std::string checkpoint_bytes(Td3& td3) {
-  const std::string config = training_config_to_json(training_config_of(td3)).dump();
+  const std::string config = training_config_to_json(td3.config()).dump();
   const uint64_t state = state_size(td3);
   std::string out;
   out.reserve(kMagicSize + 4 + 8 + config.size() + 8 + state + 4);
@@ -111,7 +102,7 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes) {
   } catch (const std::exception& e) {
     throw CheckpointError(std::string("checkpoint configuration is invalid: ") + e.what());
   }
-  auto td3 = std::make_unique<Td3>(config.model, config.mdp, config.td3, config.seed);
+  auto td3 = std::make_unique<Td3>(config);
   if (state_size(*td3) != state)
     throw CheckpointError("checkpoint state (" + std::to_string(state) + " bytes) does not match its configuration (" +
                           std::to_string(state_size(*td3)) + " bytes expected)");

@@ -21,9 +21,6 @@ struct CheckpointError : std::runtime_error {
 
 constexpr uint32_t kCheckpointVersion = 1;
 
-// The configuration a Td3 was built from (model, MDP, hyperparameters, seed).
-TrainingConfig training_config_of(const Td3& td3);
-
 void save_checkpoint(Td3& td3, const std::string& path);
 std::unique_ptr<Td3> load_checkpoint(const std::string& path);
 

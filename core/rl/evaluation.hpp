@@ -5,24 +5,13 @@
 // origin (velocities, noise and disturbances still sampled), 20 s of flight.
 #include <cstdint>
 #include <memory>
-#include <nlohmann/json.hpp>
+#include <vector>
 
 #include "core/mdp/mdp_config.hpp"
 #include "core/nn/mlp.hpp"
-#include "core/rl/training_config.hpp"
 #include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
-
-// The airframe and MDP a trained policy is evaluated under: its training configuration
-// with `overrides` applied ({"mdp": {...}, "model": {...}}), e.g. the physical effects an
-// ablation left out of training put back, as the paper's flights have them. The policy's
-// observation must stay the same (no change to mdp.action_history). Throws ConfigError.
-struct EvaluationSetting {
-  QuadrotorModel model;
-  MdpConfig mdp;
-};
-EvaluationSetting evaluation_setting(const TrainingConfig& trained, const nlohmann::json& overrides);
 
 struct EvaluationResult {
   int episodes = 0;

@@ -46,8 +46,8 @@ struct Td3::CriticWorker {
 
   CriticWorker(Td3* t, int i, uint64_t seed)
       : td3(t), index(i), rng(seed, 10 + static_cast<uint64_t>(i)) {
-    const int b = t->config_.batch_size;
-    const int actor_dim = t->mdp_.actor_observation_dim();
+    const int b = t->config_.td3.batch_size;
+    const int actor_dim = t->config_.mdp.actor_observation_dim();
     actor_target_ws = nn::MlpWorkspace<float>(t->actor_target_, b);
     target_ws = nn::MlpWorkspace<float>(t->critic_targets_[0], b);
     critic_ws = nn::MlpWorkspace<float>(t->critics_[i], b);
@@ -66,8 +66,8 @@ struct Td3::CriticWorker {
   // The critic's view of record j: privileged values, or the actor's observation.
   void critic_observation(int64_t j, float* out) {
     const ReplayBuffer& buffer = td3->buffer_;
-    const int dim = td3->mdp_.critic_observation_dim();
-    if (td3->mdp_.asymmetric_critic)
+    const int dim = td3->config_.mdp.critic_observation_dim();
+    if (td3->config_.mdp.asymmetric_critic)
       std::memcpy(out, buffer.privileged(j), static_cast<size_t>(dim) * sizeof(float));
     else
       buffer.actor_observation(j, out);
@@ -76,10 +76,10 @@ struct Td3::CriticWorker {
   static void run(void* self) { static_cast<CriticWorker*>(self)->update(); }
 
   void update() {
-    const Td3Config& c = td3->config_;
+    const Td3Config& c = td3->config_.td3;
     const ReplayBuffer& buffer = td3->buffer_;
     const int b = c.batch_size;
-    const int obs_dim = td3->mdp_.critic_observation_dim();
+    const int obs_dim = td3->config_.mdp.critic_observation_dim();
     // Batch: (s, a) for the critic, s' for the target policy and target critics.
     for (int k = 0; k < b; ++k) {
       const int64_t j = buffer.sample(rng);
@@ -123,9 +123,9 @@ struct Td3::ActorHalf {
   ActorHalf(Td3* t, int first_column, int columns) : td3(t), first(first_column), count(columns) {
     actor_ws = nn::MlpWorkspace<float>(t->actor_, columns);
     critic_ws = nn::MlpWorkspace<float>(t->critics_[0], columns);
-    observation.resize(t->mdp_.actor_observation_dim(), columns);
+    observation.resize(t->config_.mdp.actor_observation_dim(), columns);
     critic_input.resize(t->critic_input_dim_, columns);
-    d_q = Eigen::MatrixXf::Constant(1, columns, -1.0f / static_cast<float>(t->config_.batch_size));
+    d_q = Eigen::MatrixXf::Constant(1, columns, -1.0f / static_cast<float>(t->config_.td3.batch_size));
     d_action.resize(4, columns);
     gradient = nn::MlpGradient<float>(t->actor_);
   }
@@ -134,11 +134,11 @@ struct Td3::ActorHalf {
 
   void compute() {
     const ReplayBuffer& buffer = td3->buffer_;
-    const int obs_dim = td3->mdp_.critic_observation_dim();
+    const int obs_dim = td3->config_.mdp.critic_observation_dim();
     for (int k = 0; k < count; ++k) {
       const int64_t j = td3->actor_indices_[first + k];
       buffer.actor_observation(j, observation.col(k).data());
-      const float* critic_view = td3->mdp_.asymmetric_critic ? buffer.privileged(j) : observation.col(k).data();
+      const float* critic_view = td3->config_.mdp.asymmetric_critic ? buffer.privileged(j) : observation.col(k).data();
       std::memcpy(critic_input.col(k).data(), critic_view, static_cast<size_t>(obs_dim) * sizeof(float));
     }
     // Back through the critic to its action inputs, then through the actor.
@@ -149,34 +149,34 @@ struct Td3::ActorHalf {
   }
 };
 
-Td3::Td3(const QuadrotorModel& model, const MdpConfig& mdp, const Td3Config& config, uint64_t seed)
-    : mdp_(mdp),
-      config_(config),
-      seed_(seed),
-      critic_input_dim_(mdp.critic_observation_dim() + MdpConfig::action_dim()),
-      env_(model, mdp),
-      curriculum_(mdp),
+Td3::Td3(const TrainingConfig& config)
+    : config_(config),
+      critic_input_dim_(config.mdp.critic_observation_dim() + MdpConfig::action_dim()),
+      env_(config.model, config.mdp),
+      curriculum_(config.mdp),
       // Room for every transition plus one final state per episode (episodes of at least
       // four steps on average); beyond that the ring overwrites the oldest records.
-      buffer_(mdp, config.total_steps + config.total_steps / 4 + 2, privileged_dim(mdp)),
-      env_rng_(seed, 0),
-      exploration_rng_(seed, 1),
-      actor_batch_rng_(seed, 2),
-      worker_(config.parallel_critics),
-      exploration_sigma_(config.exploration_noise) {
-  Rng init_rng(seed, 3);
-  const int h = config.hidden_units;
-  actor_ = make_network(mdp.actor_observation_dim(), h, 4, config.activation, config.activation, init_rng);
+      buffer_(config.mdp, config.td3.total_steps + config.td3.total_steps / 4 + 2, privileged_dim(config.mdp)),
+      env_rng_(config.seed, 0),
+      exploration_rng_(config.seed, 1),
+      actor_batch_rng_(config.seed, 2),
+      worker_(config.td3.parallel_critics),
+      exploration_sigma_(config.td3.exploration_noise) {
+  const MdpConfig& mdp = config.mdp;
+  const Td3Config& hyper = config.td3;
+  Rng init_rng(config.seed, 3);
+  const int h = hyper.hidden_units;
+  actor_ = make_network(mdp.actor_observation_dim(), h, 4, hyper.activation, hyper.activation, init_rng);
   for (int i = 0; i < 2; ++i)
-    critics_[i] = make_network(critic_input_dim_, h, 1, config.activation, nn::Activation::identity, init_rng);
+    critics_[i] = make_network(critic_input_dim_, h, 1, hyper.activation, nn::Activation::identity, init_rng);
   actor_target_ = actor_;
   critic_targets_[0] = critics_[0];
   critic_targets_[1] = critics_[1];
-  actor_optimizer_ = nn::Adam<float>(actor_, config.actor_optimizer);
-  for (int i = 0; i < 2; ++i) critic_optimizers_[i] = nn::Adam<float>(critics_[i], config.critic_optimizer);
-  for (int i = 0; i < 2; ++i) critic_workers_[i] = std::make_unique<CriticWorker>(this, i, seed);
+  actor_optimizer_ = nn::Adam<float>(actor_, hyper.actor_optimizer);
+  for (int i = 0; i < 2; ++i) critic_optimizers_[i] = nn::Adam<float>(critics_[i], hyper.critic_optimizer);
+  for (int i = 0; i < 2; ++i) critic_workers_[i] = std::make_unique<CriticWorker>(this, i, config.seed);
 
-  const int b = config.batch_size;
+  const int b = hyper.batch_size;
   act_workspace_ = nn::MlpWorkspace<float>(actor_, std::max(b, 256));
   actor_halves_[0] = std::make_unique<ActorHalf>(this, 0, b / 2);
   actor_halves_[1] = std::make_unique<ActorHalf>(this, b / 2, b - b / 2);
@@ -191,7 +191,7 @@ void Td3::observe() {
   // The actor's noisy observation, and the privileged values of the same instant.
   env_.observe(observation_.data(), nullptr, env_rng_);
   write_state_observation(env_.state(), privileged_.data(), 1);
-  write_privileged_tail(env_.state(), env_.disturbance(), mdp_, static_cast<float>(env_.model().rpm_min),
+  write_privileged_tail(env_.state(), env_.disturbance(), config_.mdp, static_cast<float>(env_.model().rpm_min),
                         static_cast<float>(env_.model().rpm_max), privileged_.data() + kStateObservationDim, 1);
 }
 
@@ -202,12 +202,12 @@ void Td3::reset_episode() {
 }
 
 void Td3::act(const float* observations, int n, float* actions) const {
-  const Eigen::Map<const Eigen::MatrixXf> input(observations, mdp_.actor_observation_dim(), n);
+  const Eigen::Map<const Eigen::MatrixXf> input(observations, config_.mdp.actor_observation_dim(), n);
   Eigen::Map<Eigen::MatrixXf>(actions, 4, n) = policy().forward(input, act_workspace_);
 }
 
 int64_t Td3::run(int64_t n) {
-  const int64_t end = std::min(step_ + n, config_.total_steps);
+  const int64_t end = std::min(step_ + n, config_.td3.total_steps);
   const int64_t start = step_;
   while (step_ < end) {
     auto t0 = Clock::now();
@@ -216,7 +216,7 @@ int64_t Td3::run(int64_t n) {
 
     // Explore with the online actor: a = clamp(pi(s) + N(0, sigma), -1, 1).
     float action[4];
-    const Eigen::Map<const Eigen::MatrixXf> input(observation_.data(), mdp_.actor_observation_dim(), 1);
+    const Eigen::Map<const Eigen::MatrixXf> input(observation_.data(), config_.mdp.actor_observation_dim(), 1);
     Eigen::Map<Eigen::Vector4f> explored(action);
     explored = actor_.forward(input, act_workspace_).col(0);
     for (float& a : action) a = std::clamp(a + exploration_sigma_ * exploration_rng_.normal(), -1.0f, 1.0f);
@@ -238,15 +238,15 @@ int64_t Td3::run(int64_t n) {
     if (curriculum_.due(step_)) {
       auto t = Clock::now();
       curriculum_.advance();
-      if (mdp_.reward_recalculation) buffer_.recalculate_rewards(curriculum_.weights());
+      if (config_.mdp.reward_recalculation) buffer_.recalculate_rewards(curriculum_.weights());
       timing_.bookkeeping += since(t);
     }
-    if (mdp_.exploration_noise_decay && step_ >= config_.exploration_decay_start &&
-        (step_ - config_.exploration_decay_start) % config_.exploration_decay_interval == 0)
-      exploration_sigma_ *= config_.exploration_decay;
+    if (config_.mdp.exploration_noise_decay && step_ >= config_.td3.exploration_decay_start &&
+        (step_ - config_.td3.exploration_decay_start) % config_.td3.exploration_decay_interval == 0)
+      exploration_sigma_ *= config_.td3.exploration_decay;
 
-    if (step_ >= config_.critic_warmup && step_ % config_.critic_interval == 0) update_critics();
-    if (step_ >= config_.actor_warmup && step_ % config_.actor_interval == 0) update_actor();
+    if (step_ >= config_.td3.critic_warmup && step_ % config_.td3.critic_interval == 0) update_critics();
+    if (step_ >= config_.td3.actor_warmup && step_ % config_.td3.actor_interval == 0) update_actor();
   }
   return step_ - start;
 }
@@ -256,7 +256,7 @@ void Td3::update_critics() {
   worker_.start(&CriticWorker::run, critic_workers_[1].get());
   critic_workers_[0]->update();
   worker_.wait();
-  for (int i = 0; i < 2; ++i) nn::polyak_update(critic_targets_[i], critics_[i], config_.polyak);
+  for (int i = 0; i < 2; ++i) nn::polyak_update(critic_targets_[i], critics_[i], config_.td3.polyak);
   timing_.critic_updates += since(t);
 }
 
@@ -272,7 +272,7 @@ void Td3::update_actor() {
     gradient.layers[l].bias += actor_halves_[1]->gradient.layers[l].bias;
   }
   actor_optimizer_.step(actor_, gradient);
-  nn::polyak_update(actor_target_, actor_, config_.polyak);
+  nn::polyak_update(actor_target_, actor_, config_.td3.polyak);
   timing_.actor_updates += since(t);
 }
 

@@ -211,6 +211,19 @@ TrainingConfig with_overrides(const TrainingConfig& config, const json& override
   return training_config_from_json(merged);
 }
 
+EvaluationSetting evaluation_setting(const TrainingConfig& trained, const json& overrides) {
+  if (!overrides.is_object()) throw ConfigError("evaluation overrides must be an object, got " + overrides.dump());
+  for (const auto& item : overrides.items())
+    if (item.key() != "mdp" && item.key() != "model")
+      throw ConfigError("evaluation overrides change only \"mdp\" and \"model\", not \"" + item.key() + "\"", item.key());
+  const TrainingConfig c = with_overrides(trained, overrides);
+  if (c.mdp.actor_observation_dim() != trained.mdp.actor_observation_dim())
+    throw ConfigError("config field \"mdp.action_history\": the evaluation must keep the policy's observation (" +
+                          std::to_string(trained.mdp.action_history) + " actions of history)",
+                      "mdp.action_history");
+  return {c.model, c.mdp};
+}
+
 void validate(const TrainingConfig& c) {
   const auto positive = [](const char* field, double x) {
     if (!(x > 0)) fail(field, "must be positive, got " + std::to_string(x));

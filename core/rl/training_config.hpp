@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "core/mdp/mdp_config.hpp"
-#include "core/rl/td3.hpp"
+#include "core/rl/td3_config.hpp"
 #include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
@@ -41,6 +41,16 @@ TrainingConfig load_training_config_file(const std::string& path);
 // conditions a policy is evaluated under ({"mdp": {"rotor_delay": true}}); unknown
 // fields and invalid values throw ConfigError as training_config_from_json does.
 TrainingConfig with_overrides(const TrainingConfig& config, const nlohmann::json& overrides);
+
+// The airframe and MDP a trained policy is evaluated under: its training configuration
+// with `overrides` applied ({"mdp": {...}, "model": {...}}), e.g. the physical effects an
+// ablation left out of training put back, as the paper's flights have them. The policy's
+// observation must stay the same (no change to mdp.action_history). Throws ConfigError.
+struct EvaluationSetting {
+  QuadrotorModel model;
+  MdpConfig mdp;
+};
+EvaluationSetting evaluation_setting(const TrainingConfig& trained, const nlohmann::json& overrides);
 
 // Throws ConfigError if the values cannot make a run (e.g. a zero batch size).
 void validate(const TrainingConfig& config);

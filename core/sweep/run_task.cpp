@@ -93,7 +93,7 @@ RunResult hover(const SweepDefinition& sweep, const RunFiles& f) {
   if (td3->step() != sweep.steps)
     throw std::runtime_error("the checkpoint is at step " + std::to_string(td3->step()) + ", not " +
                              std::to_string(sweep.steps));
-  const EvaluationSetting e = evaluation_setting(training_config_of(*td3), sweep.evaluation_overrides);
+  const EvaluationSetting e = evaluation_setting(td3->config(), sweep.evaluation_overrides);
   const HoverResult h = hover_test(td3->policy(), e.model, e.mdp, sweep.hover_episodes, kHoverSeed);
   return {sweep.steps, sweep.hover_episodes, kHoverSeed, h.survival, h.position_error_m, h.position_error_xy_m};
 }

@@ -4,7 +4,6 @@
 #include <set>
 #include <sstream>
 
-#include "core/rl/evaluation.hpp"
 #include "core/util/json_lines.hpp"
 
 namespace rotorlab {

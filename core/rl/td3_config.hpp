@@ -1,0 +1,50 @@
+#pragma once
+// Every TD3 hyperparameter in one struct (reference §3); defaults are the reference
+// training configuration, Td3Config::parameter_sheet() the supplementary sheet's values
+// where they differ. Plain data: the trainer is td3.hpp.
+#include <cstdint>
+
+#include "core/nn/activation.hpp"
+#include "core/nn/adam.hpp"
+
+namespace rotorlab {
+
+struct Td3Config {
+  int hidden_units = 64;  // two hidden layers for actor and critics
+  nn::Activation activation = nn::Activation::fast_tanh;  // or exact tanh
+  nn::AdamConfig actor_optimizer{};   // lr 1e-3, betas 0.9/0.999, eps 1e-8, wd 1e-4
+  nn::AdamConfig critic_optimizer{};
+  int batch_size = 256;
+  float gamma = 0.99f;
+  float polyak = 0.995f;
+  int critic_interval = 10;  // env steps between critic updates (sheet: 20)
+  int actor_interval = 20;   // policy delay
+  float target_noise = 0.2f;  // target policy smoothing (sheet: 0.5)
+  float target_noise_clip = 0.5f;
+  float exploration_noise = 0.1f;  // (sheet: 0.5)
+  float exploration_decay = 0.9f;  // applied every decay interval from decay start
+  int64_t exploration_decay_start = 500000;
+  int64_t exploration_decay_interval = 100000;
+  int64_t critic_warmup = 15000;
+  int64_t actor_warmup = 30000;
+  // The reference training configuration's step count (reference §3, "total": 300001,
+  // one past the paper's 300k), also the replay capacity in transitions. The paper's
+  // numbers and the README's are for 300000 (`rotorlab train --steps 300000`).
+  int64_t total_steps = 300001;
+  bool parallel_critics = true;  // update the twin critics on two threads
+  // The trained policy (evaluated, exported, flown) is the Polyak average of the actor
+  // that TD3 keeps as its target actor, an average over its last ~1/(1 - polyak) updates;
+  // false: the online actor, as the reference deploys it. Training is the same either way.
+  bool deploy_polyak_actor = true;
+
+  // The supplementary parameter sheet's values where they differ from the configuration.
+  static Td3Config parameter_sheet() {
+    Td3Config c;
+    c.critic_interval = 20;
+    c.target_noise = 0.5f;
+    c.exploration_noise = 0.5f;
+    return c;
+  }
+};
+
+}  // namespace rotorlab
