@@ -1,0 +1,133 @@
+// Every field of the training configuration survives JSON: a field the reader or
+// writer forgot would silently reset to its default on `--resume`, in a checkpoint and
+// in a sweep.
+#include <gtest/gtest.h>
+
+#include "core/rl/training_config.hpp"
+
+namespace rotorlab {
+namespace {
+
+// Each field with a valid value other than its default. The lists name the fields
+// themselves (not through the JSON visitor), so a field missing there fails below.
+#define ROTORLAB_MDP_FIELDS(X)                                                      \
+  X(observation_noise, false)                                                       \
+  X(disturbances, false)                                                            \
+  X(asymmetric_critic, false)                                                       \
+  X(action_history, 7)                                                              \
+  X(curriculum, false)                                                              \
+  X(rotor_delay, false)                                                             \
+  X(reward_recalculation, false)                                                    \
+  X(exploration_noise_decay, false)                                                 \
+  X(guidance, 0.3f)                                                                 \
+  X(initial_position, 0.25f)                                                        \
+  X(initial_max_angle, 1.25f)                                                       \
+  X(initial_linear_velocity, 1.5f)                                                  \
+  X(initial_angular_velocity, 2.5f)                                                 \
+  X(noise_position, 0.003f)                                                         \
+  X(noise_orientation, 0.004f)                                                      \
+  X(noise_linear_velocity, 0.005f)                                                  \
+  X(noise_angular_velocity, 0.006f)                                                 \
+  X(disturbance_distribution, DisturbanceDistribution::uniform)                     \
+  X(disturbance_force, 0.07f)                                                       \
+  X(disturbance_torque, 0.0003f)                                                    \
+  X(position_limit, 0.9f)                                                           \
+  X(linear_velocity_limit, 2.0f)                                                    \
+  X(angular_velocity_limit, 30.0f)                                                  \
+  X(episode_steps, 321)                                                             \
+  X(reward_scale, 0.75f)                                                            \
+  X(reward_constant, 1.5f)                                                          \
+  X(action_baseline, 0.25f)                                                         \
+  X(reward_weights.initial, (RewardWeights{1.5f, 2.5f, 0.5f, 0.25f, 0.125f}))       \
+  X(reward_weights.target, (RewardWeights{30.0f, 6.0f, 2.0f, 0.5f, 3.0f}))          \
+  X(reward_weights.factor, (RewardWeights{1.1f, 1.3f, 1.5f, 1.7f, 1.9f}))           \
+  X(reward_weights.interval, 50000)
+
+#define ROTORLAB_TD3_FIELDS(X)                     \
+  X(hidden_units, 48)                              \
+  X(activation, nn::Activation::tanh)              \
+  X(actor_optimizer.learning_rate, 3e-4)           \
+  X(actor_optimizer.beta1, 0.8)                    \
+  X(actor_optimizer.beta2, 0.99)                   \
+  X(actor_optimizer.epsilon, 1e-6)                 \
+  X(actor_optimizer.weight_decay, 2e-4)            \
+  X(critic_optimizer.learning_rate, 5e-4)          \
+  X(critic_optimizer.beta1, 0.85)                  \
+  X(critic_optimizer.beta2, 0.995)                 \
+  X(critic_optimizer.epsilon, 1e-7)                \
+  X(critic_optimizer.weight_decay, 3e-4)           \
+  X(batch_size, 128)                               \
+  X(gamma, 0.97f)                                  \
+  X(polyak, 0.99f)                                 \
+  X(critic_interval, 5)                            \
+  X(actor_interval, 15)                            \
+  X(target_noise, 0.3f)                            \
+  X(target_noise_clip, 0.4f)                       \
+  X(exploration_noise, 0.6f)                       \
+  X(exploration_decay, 0.8f)                       \
+  X(exploration_decay_start, 123456)               \
+  X(exploration_decay_interval, 7890)              \
+  X(critic_warmup, 1111)                           \
+  X(actor_warmup, 2222)                            \
+  X(total_steps, 98765)                            \
+  X(parallel_critics, false)                       \
+  X(deploy_polyak_actor, false)
+
+TrainingConfig every_field_changed() {
+  TrainingConfig c;
+  c.seed = 424242;
+  c.model.mass = 0.031;
+  c.model.name = "heavier";
+#define ROTORLAB_SET(field, value) c.mdp.field = value;
+  ROTORLAB_MDP_FIELDS(ROTORLAB_SET)
+#undef ROTORLAB_SET
+#define ROTORLAB_SET(field, value) c.td3.field = value;
+  ROTORLAB_TD3_FIELDS(ROTORLAB_SET)
+#undef ROTORLAB_SET
+  return c;
+}
+
+TEST(TrainingConfig, EveryFieldSurvivesJson) {
+  const TrainingConfig defaults, c = every_field_changed();
+  const TrainingConfig back = training_config_from_json(nlohmann::json::parse(training_config_to_json(c).dump()));
+  EXPECT_EQ(back.seed, c.seed);
+  EXPECT_EQ(back.model.mass, c.model.mass);
+  EXPECT_EQ(back.model.name, c.model.name);
+#define ROTORLAB_CHECK(field, value)                                    \
+  EXPECT_FALSE(defaults.mdp.field == c.mdp.field) << "mdp." #field " is its default here"; \
+  EXPECT_TRUE(back.mdp.field == c.mdp.field) << "mdp." #field " did not survive JSON";
+  ROTORLAB_MDP_FIELDS(ROTORLAB_CHECK)
+#undef ROTORLAB_CHECK
+#define ROTORLAB_CHECK(field, value)                                    \
+  EXPECT_FALSE(defaults.td3.field == c.td3.field) << "td3." #field " is its default here"; \
+  EXPECT_TRUE(back.td3.field == c.td3.field) << "td3." #field " did not survive JSON";
+  ROTORLAB_TD3_FIELDS(ROTORLAB_CHECK)
+#undef ROTORLAB_CHECK
+}
+
+TEST(TrainingConfig, WritesEveryFieldItReads) {
+  // The JSON holds one value per listed field (plus the whole model and the seed), so a
+  // field the writer has but the lists above lack is caught too.
+  const nlohmann::json j = training_config_to_json(TrainingConfig{});
+  const auto leaves = [](const nlohmann::json& object) {
+    int n = 0;
+    for (const auto& item : object.items()) n += item.value().is_object() ? 0 : 1;
+    return n;
+  };
+  int mdp = 0, td3 = 0;
+#define ROTORLAB_COUNT(field, value) ++mdp;
+  ROTORLAB_MDP_FIELDS(ROTORLAB_COUNT)
+#undef ROTORLAB_COUNT
+#define ROTORLAB_COUNT(field, value) ++td3;
+  ROTORLAB_TD3_FIELDS(ROTORLAB_COUNT)
+#undef ROTORLAB_COUNT
+  // Nested objects: reward_weights has initial/target/factor (5 weights each) and interval;
+  // each optimiser has 5 values.
+  const auto& w = j["mdp"]["reward_weights"];
+  EXPECT_EQ(leaves(j["mdp"]) + 3 + leaves(w), mdp);
+  EXPECT_EQ(leaves(w["initial"]), 5);
+  EXPECT_EQ(leaves(j["td3"]) + leaves(j["td3"]["actor_optimizer"]) + leaves(j["td3"]["critic_optimizer"]), td3);
+}
+
+}  // namespace
+}  // namespace rotorlab
