@@ -169,7 +169,7 @@ TEST(InitialState, DisturbancesOffAndUniformOption) {
 TEST(Observation, LayoutOfActorAndCritic) {
   const MdpConfig c = noiseless();
   EXPECT_EQ(c.actor_observation_dim(), 146);
-  EXPECT_EQ(c.critic_observation_dim(), 28);
+  EXPECT_EQ(c.critic_observation_dim(), 28);  // the paper's privileged observation
   Environment env(crazyflie_model(), c);
   EpisodeStart e = level_start(0.1f, 0.2f, 0.3f);
   // 90 degrees about z: R = [[0,-1,0],[1,0,0],[0,0,1]].
@@ -180,7 +180,7 @@ TEST(Observation, LayoutOfActorAndCritic) {
   e.disturbance.force = {0.01f, 0.02f, 0.03f};
   e.disturbance.torque = {1e-5f, 2e-5f, 3e-5f};
   env.reset(e);
-  std::vector<float> actor(146), critic(28);
+  std::vector<float> actor(c.actor_observation_dim()), critic(c.critic_observation_dim());
   Rng rng(0);
   env.observe(actor.data(), critic.data(), rng);
   const float expected[18] = {0.1f, 0.2f, 0.3f, 0, -1, 0, 1, 0, 0, 0, 0, 1, 1, 2, 3, 4, 5, 6};
@@ -212,7 +212,7 @@ TEST(Observation, NoiseHasReferenceStandardDeviation) {
   env.reset(level_start());
   const int n = 40000;
   std::vector<double> sum2(18, 0.0);
-  std::vector<float> actor(146), critic(28), clean(18);
+  std::vector<float> actor(c.actor_observation_dim()), critic(c.critic_observation_dim()), clean(18);
   write_state_observation(env.state(), clean.data(), 1);
   Rng rng(11);
   for (int t = 0; t < n; ++t) {
@@ -235,7 +235,7 @@ TEST(Observation, SymmetricCriticSeesActorObservation) {
   Environment env(crazyflie_model(), c);
   Rng rng(2);
   env.reset(rng);
-  std::vector<float> actor(146), critic(146);
+  std::vector<float> actor(c.actor_observation_dim()), critic(c.critic_observation_dim());
   env.observe(actor.data(), critic.data(), rng);
   EXPECT_EQ(actor, critic);
 }

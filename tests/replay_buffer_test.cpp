@@ -15,6 +15,7 @@ namespace {
 
 struct Recorded {
   std::vector<std::vector<float>> observations;  // actor observation of each record
+  std::vector<std::vector<float>> critic;        // the environment's critic observation of each record
   std::vector<std::vector<float>> states;        // noise-free 18 values of each record
 };
 
@@ -24,25 +25,29 @@ Recorded fill(ReplayBuffer& buffer, const MdpConfig& c, int steps, const RewardW
   Environment env(crazyflie_model(), c);
   Rng rng(seed), actions(seed + 1);
   Recorded rec;
-  std::vector<float> obs(c.actor_observation_dim()), privileged(28);
+  std::vector<float> obs(c.actor_observation_dim()), critic(c.critic_observation_dim()),
+      privileged(c.privileged_observation_dim());
+  const auto record = [&] {
+    env.observe(obs.data(), critic.data(), rng);
+    env.write_privileged(privileged.data());  // the noise-free values the buffer stores
+    rec.observations.push_back(obs);
+    rec.critic.push_back(critic);
+    rec.states.emplace_back(privileged.begin(), privileged.begin() + 18);
+  };
   bool over = true;
   for (int t = 0; t < steps; ++t) {
     if (over) {
       env.reset(rng);
       over = false;
     }
-    env.observe(obs.data(), privileged.data(), rng);  // privileged: the noise-free critic view
-    rec.observations.push_back(obs);
-    rec.states.emplace_back(privileged.begin(), privileged.begin() + 18);
+    record();
     const int episode_step = env.steps();
     float a[4];
     for (float& x : a) x = actions.uniform(-1.0f, 1.0f);
     const StepResult r = env.step(a, w);
     buffer.add_transition(obs.data(), privileged.data(), a, r.reward, episode_step);
     if (r.terminated || r.truncated) {
-      env.observe(obs.data(), privileged.data(), rng);
-      rec.observations.push_back(obs);
-      rec.states.emplace_back(privileged.begin(), privileged.begin() + 18);
+      record();
       buffer.add_final(obs.data(), privileged.data(), r.terminated ? RecordKind::terminated : RecordKind::truncated,
                        env.steps());
       over = true;
@@ -56,7 +61,7 @@ Recorded fill(ReplayBuffer& buffer, const MdpConfig& c, int steps, const RewardW
 TEST(ReplayBuffer, RebuiltObservationsEqualTheEnvironments) {
   MdpConfig c;
   c.action_history = 32;
-  ReplayBuffer buffer(c, 5000, 28);
+  ReplayBuffer buffer(c, 5000);
   const Recorded rec = fill(buffer, c, 3000, c.reward_weights.initial, 1);
   ASSERT_EQ(static_cast<size_t>(buffer.size()), rec.observations.size());
   EXPECT_EQ(buffer.transitions(), 3000);
@@ -67,10 +72,25 @@ TEST(ReplayBuffer, RebuiltObservationsEqualTheEnvironments) {
   }
 }
 
+TEST(ReplayBuffer, CriticSeesWhatTheEnvironmentShowsIt) {
+  // Asymmetric: the stored privileged values; symmetric: the rebuilt actor observation.
+  for (const bool asymmetric : {true, false}) {
+    MdpConfig c;
+    c.asymmetric_critic = asymmetric;
+    ReplayBuffer buffer(c, 3000);
+    const Recorded rec = fill(buffer, c, 2000, c.reward_weights.initial, 4);
+    std::vector<float> critic(c.critic_observation_dim());
+    for (int64_t i = 0; i < buffer.size(); ++i) {
+      buffer.critic_observation(i, critic.data());
+      ASSERT_EQ(critic, rec.critic[i]) << "record " << i << (asymmetric ? " (asymmetric)" : " (symmetric)");
+    }
+  }
+}
+
 TEST(ReplayBuffer, RebuildsAcrossTheRingsEnd) {
   MdpConfig c;
   c.action_history = 5;
-  ReplayBuffer buffer(c, 301, 28);  // wraps several times
+  ReplayBuffer buffer(c, 301);  // wraps several times
   const Recorded rec = fill(buffer, c, 1000, c.reward_weights.initial, 2);
   std::vector<float> rebuilt(c.actor_observation_dim());
   Rng rng(0);
@@ -87,7 +107,7 @@ TEST(ReplayBuffer, RebuildsAcrossTheRingsEnd) {
 
 TEST(ReplayBuffer, RewardRecalculationEqualsRecomputingFromScratch) {
   const MdpConfig c;
-  ReplayBuffer buffer(c, 4000, 28);
+  ReplayBuffer buffer(c, 4000);
   const Recorded rec = fill(buffer, c, 2000, c.reward_weights.initial, 3);
   const RewardWeights w = c.reward_weights.target;
   buffer.recalculate_rewards(w);
@@ -106,7 +126,7 @@ TEST(ReplayBuffer, RecalculatedRewardsEqualTheEnvironmentsWithNewWeights) {
   // Replaying the same episodes with the new weights from the start gives the same rewards.
   MdpConfig c;
   c.observation_noise = false;  // the replay must not depend on the noise stream
-  ReplayBuffer a(c, 3000, 28), b(c, 3000, 28);
+  ReplayBuffer a(c, 3000), b(c, 3000);
   fill(a, c, 1500, c.reward_weights.initial, 4);
   fill(b, c, 1500, c.reward_weights.target, 4);
   a.recalculate_rewards(c.reward_weights.target);
@@ -118,7 +138,7 @@ TEST(ReplayBuffer, RecalculatedRewardsEqualTheEnvironmentsWithNewWeights) {
 
 TEST(ReplayBuffer, SamplesUniformlyAmongTransitions) {
   const MdpConfig c;
-  ReplayBuffer buffer(c, 2000, 28);
+  ReplayBuffer buffer(c, 2000);
   fill(buffer, c, 1000, c.reward_weights.initial, 5);
   std::vector<int> hits(buffer.size(), 0);
   Rng rng(9);

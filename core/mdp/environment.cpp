@@ -45,13 +45,16 @@ void Environment::observe(float* actor, float* critic, Rng& rng) const {
   const int n = config_.action_history;
   if (n > 0) std::memcpy(actor + kStateObservationDim, action_history(), static_cast<size_t>(n) * 4 * sizeof(float));
   if (!critic) return;
-  if (!config_.asymmetric_critic) {
-    std::memcpy(critic, actor, static_cast<size_t>(actor_observation_dim()) * sizeof(float));
-    return;
-  }
-  write_state_observation(state_, critic, 1);
-  write_privileged_tail(state_, disturbance_, config_, constants_.rpm_min, constants_.rpm_max,
-                        critic + kStateObservationDim, 1);
+  float privileged[kPrivilegedObservationMaxDim];
+  write_privileged(privileged);
+  write_critic_observation(
+      config_, privileged,
+      [&](float* out) { std::memcpy(out, actor, static_cast<size_t>(actor_observation_dim()) * sizeof(float)); },
+      critic);
+}
+
+void Environment::write_privileged(float* out) const {
+  write_privileged_observation(state_, disturbance_, config_, constants_.rpm_min, constants_.rpm_max, out);
 }
 
 StepResult Environment::step(const float action[4], const RewardWeights& weights) {

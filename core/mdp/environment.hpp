@@ -34,8 +34,12 @@ class Environment {
   void reset(const EpisodeStart& start);
 
   // Actor observation (noisy when configured) and, if `critic` is not null, the critic's
-  // observation of the same instant (the same noisy vector when not asymmetric).
+  // observation of the same instant (write_critic_observation: the same noisy vector
+  // when not asymmetric).
   void observe(float* actor, float* critic, Rng& rng) const;
+  // The privileged values of this instant (MdpConfig::privileged_observation_dim()),
+  // whatever the critic sees: what the replay buffer stores.
+  void write_privileged(float* out) const;
 
   // Applies the action (clamped to [-1, 1]); the reward is computed from the state
   // before the step with the given weights.

@@ -69,10 +69,13 @@ struct MdpConfig {
   CurriculumConfig reward_weights;
 
   int actor_observation_dim() const { return 18 + 4 * action_history; }
-  // Privileged: the actor's 18 state values noise-free, disturbance force and torque,
-  // and (with rotor delay) the normalised rotor speeds; or the actor's own observation.
+  // The privileged values: the actor's 18 state values noise-free, disturbance force
+  // and torque, and (with rotor delay) the normalised rotor speeds (the paper's 28).
+  int privileged_observation_dim() const { return 18 + 6 + (rotor_delay ? 4 : 0); }
+  // What the critic sees (observation.hpp, write_critic_observation): the privileged
+  // values with the asymmetric critic, else the actor's own observation.
   int critic_observation_dim() const {
-    return asymmetric_critic ? 18 + 6 + (rotor_delay ? 4 : 0) : actor_observation_dim();
+    return asymmetric_critic ? privileged_observation_dim() : actor_observation_dim();
   }
   static constexpr int action_dim() { return 4; }
 };

@@ -5,6 +5,7 @@
 // feature-major (stride = batch width), which is how the networks read a batch.
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 #include "core/mdp/mdp_config.hpp"
 #include "core/sim/quadrotor_state.hpp"
@@ -33,17 +34,34 @@ inline float observation_noise_std(const MdpConfig& c, int i) {
                                                                            : c.noise_angular_velocity;
 }
 
-// The privileged tail of the asymmetric critic's observation after the 18 state values:
-// disturbance force and torque, then (with rotor delay) rotor speeds normalised to [-1, 1].
+// The privileged values, MdpConfig::privileged_observation_dim() of them: the 18 state
+// values noise-free, disturbance force and torque, then (with rotor delay) rotor speeds
+// normalised to [-1, 1]. The replay buffer stores them whatever the critic sees, so
+// rewards can be recomputed from the true state.
+constexpr int kPrivilegedObservationMaxDim = kStateObservationDim + 10;
 template <typename T>
-inline void write_privileged_tail(const QuadrotorState<T>& s, const Disturbance<T>& d, const MdpConfig& c,
-                                  T rpm_min, T rpm_max, T* out, std::ptrdiff_t stride) {
+inline void write_privileged_observation(const QuadrotorState<T>& s, const Disturbance<T>& d, const MdpConfig& c,
+                                         T rpm_min, T rpm_max, T* out) {
+  write_state_observation(s, out, 1);
+  T* tail = out + kStateObservationDim;
   for (int i = 0; i < 3; ++i) {
-    out[i * stride] = d.force[i];
-    out[(3 + i) * stride] = d.torque[i];
+    tail[i] = d.force[i];
+    tail[3 + i] = d.torque[i];
   }
   if (c.rotor_delay)
-    for (int i = 0; i < 4; ++i) out[(6 + i) * stride] = (s.rpm()[i] - rpm_min) / (rpm_max - rpm_min) * 2 - 1;
+    for (int i = 0; i < 4; ++i) tail[6 + i] = (s.rpm()[i] - rpm_min) / (rpm_max - rpm_min) * 2 - 1;
+}
+
+// What the critic sees, MdpConfig::critic_observation_dim() values, decided here only:
+// the privileged values with the asymmetric critic, else the actor's observation, which
+// `actor_observation(out)` writes (called only then: the replay buffer rebuilds it).
+template <class ActorObservation>
+inline void write_critic_observation(const MdpConfig& c, const float* privileged,
+                                     ActorObservation&& actor_observation, float* out) {
+  if (c.asymmetric_critic)
+    std::memcpy(out, privileged, static_cast<size_t>(c.critic_observation_dim()) * sizeof(float));
+  else
+    actor_observation(out);
 }
 
 // The termination test of reference §2: out of the position box, or a velocity limit,

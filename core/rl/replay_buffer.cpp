@@ -9,14 +9,12 @@
 
 namespace rotorlab {
 
-ReplayBuffer::ReplayBuffer(const MdpConfig& config, int64_t capacity, int privileged_dim)
-    : config_(config), capacity_(capacity), privileged_dim_(privileged_dim) {
+ReplayBuffer::ReplayBuffer(const MdpConfig& config, int64_t capacity)
+    : config_(config), capacity_(capacity), privileged_dim_(config.privileged_observation_dim()) {
   if (capacity < 2) throw std::invalid_argument("replay buffer capacity must be at least 2");
-  if (privileged_dim < kStateObservationDim)
-    throw std::invalid_argument("replay buffer needs the 18 noise-free state values");
   const auto n = static_cast<size_t>(capacity);
   actor_state_.assign(n * kStateObservationDim, 0.0f);
-  privileged_.assign(n * static_cast<size_t>(privileged_dim), 0.0f);
+  privileged_.assign(n * static_cast<size_t>(privileged_dim_), 0.0f);
   actions_.assign(n * 4, 0.0f);
   rewards_.assign(n, 0.0f);
   episode_steps_.assign(n, 0);
@@ -93,6 +91,10 @@ void ReplayBuffer::actor_observation(int64_t i, float* out) const {
     std::memcpy(history + 4 * (n - known + tail), actions_.data(),
                 static_cast<size_t>(known - tail) * 4 * sizeof(float));
   }
+}
+
+void ReplayBuffer::critic_observation(int64_t i, float* out) const {
+  write_critic_observation(config_, privileged(i), [&](float* actor) { actor_observation(i, actor); }, out);
 }
 
 void ReplayBuffer::recalculate_rewards(const RewardWeights& weights) {

@@ -25,9 +25,8 @@ enum class RecordKind : uint8_t { transition = 0, terminated = 1, truncated = 2 
 
 class ReplayBuffer {
  public:
-  // `capacity` records; `privileged_dim` values per record for the critic (at least the
-  // 18 noise-free state values the reward is computed from).
-  ReplayBuffer(const MdpConfig& config, int64_t capacity, int privileged_dim);
+  // `capacity` records, each with config.privileged_observation_dim() privileged values.
+  ReplayBuffer(const MdpConfig& config, int64_t capacity);
 
   // Appends the state at `episode_step` of the current episode with the action taken there
   // and its reward.
@@ -47,6 +46,8 @@ class ReplayBuffer {
 
   // Actor observation of record i (dim = config.actor_observation_dim()), rebuilt.
   void actor_observation(int64_t i, float* out) const;
+  // What the critic sees of record i (dim = config.critic_observation_dim()).
+  void critic_observation(int64_t i, float* out) const;
   const float* privileged(int64_t i) const { return &privileged_[static_cast<size_t>(i) * privileged_dim_]; }
   const float* action(int64_t i) const { return &actions_[static_cast<size_t>(i) * 4]; }
   float reward(int64_t i) const { return rewards_[i]; }

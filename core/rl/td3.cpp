@@ -13,15 +13,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Privileged critic values stored per record: the 18 noise-free state values and the
-// asymmetric tail (disturbance, rotor speeds), whatever the critic's configuration, so
-// rewards can be recomputed from the true state.
-int privileged_dim(const MdpConfig& c) {
-  MdpConfig asymmetric = c;
-  asymmetric.asymmetric_critic = true;
-  return asymmetric.critic_observation_dim();
-}
-
 nn::Mlp<float> make_network(int inputs, int hidden, int outputs, nn::Activation activation,
                             nn::Activation output, Rng& rng) {
   nn::Mlp<float> net({inputs, hidden, hidden, outputs}, activation, output);
@@ -63,16 +54,6 @@ struct Td3::CriticWorker {
     scratch.resize(static_cast<size_t>(actor_dim));
   }
 
-  // The critic's view of record j: privileged values, or the actor's observation.
-  void critic_observation(int64_t j, float* out) {
-    const ReplayBuffer& buffer = td3->buffer_;
-    const int dim = td3->config_.mdp.critic_observation_dim();
-    if (td3->config_.mdp.asymmetric_critic)
-      std::memcpy(out, buffer.privileged(j), static_cast<size_t>(dim) * sizeof(float));
-    else
-      buffer.actor_observation(j, out);
-  }
-
   static void run(void* self) { static_cast<CriticWorker*>(self)->update(); }
 
   void update() {
@@ -84,10 +65,10 @@ struct Td3::CriticWorker {
     for (int k = 0; k < b; ++k) {
       const int64_t j = buffer.sample(rng);
       const int64_t next = buffer.next(j);
-      critic_observation(j, input.col(k).data());
+      buffer.critic_observation(j, input.col(k).data());
       std::memcpy(input.col(k).data() + obs_dim, buffer.action(j), 4 * sizeof(float));
       buffer.actor_observation(next, next_actor.col(k).data());
-      critic_observation(next, next_input.col(k).data());
+      buffer.critic_observation(next, next_input.col(k).data());
       reward[k] = buffer.reward(j);
       bootstrap[k] = buffer.kind(next) == RecordKind::terminated ? 0.0f : c.gamma;
     }
@@ -134,12 +115,14 @@ struct Td3::ActorHalf {
 
   void compute() {
     const ReplayBuffer& buffer = td3->buffer_;
-    const int obs_dim = td3->config_.mdp.critic_observation_dim();
+    const MdpConfig& mdp = td3->config_.mdp;
+    const int obs_dim = mdp.critic_observation_dim();
     for (int k = 0; k < count; ++k) {
       const int64_t j = td3->actor_indices_[first + k];
-      buffer.actor_observation(j, observation.col(k).data());
-      const float* critic_view = td3->config_.mdp.asymmetric_critic ? buffer.privileged(j) : observation.col(k).data();
-      std::memcpy(critic_input.col(k).data(), critic_view, static_cast<size_t>(obs_dim) * sizeof(float));
+      float* actor = observation.col(k).data();
+      buffer.actor_observation(j, actor);
+      const auto copy_actor = [&](float* out) { std::memcpy(out, actor, static_cast<size_t>(obs_dim) * sizeof(float)); };
+      write_critic_observation(mdp, buffer.privileged(j), copy_actor, critic_input.col(k).data());
     }
     // Back through the critic to its action inputs, then through the actor.
     critic_input.bottomRows(4) = td3->actor_.forward(observation, actor_ws);
@@ -156,7 +139,7 @@ Td3::Td3(const TrainingConfig& config)
       curriculum_(config.mdp),
       // Room for every transition plus one final state per episode (episodes of at least
       // four steps on average); beyond that the ring overwrites the oldest records.
-      buffer_(config.mdp, config.td3.total_steps + config.td3.total_steps / 4 + 2, privileged_dim(config.mdp)),
+      buffer_(config.mdp, config.td3.total_steps + config.td3.total_steps / 4 + 2),
       env_rng_(config.seed, 0),
       exploration_rng_(config.seed, 1),
       actor_batch_rng_(config.seed, 2),
@@ -182,7 +165,7 @@ Td3::Td3(const TrainingConfig& config)
   actor_halves_[1] = std::make_unique<ActorHalf>(this, b / 2, b - b / 2);
   actor_indices_.resize(static_cast<size_t>(b));
   observation_.resize(static_cast<size_t>(mdp.actor_observation_dim()));
-  privileged_.resize(static_cast<size_t>(privileged_dim(mdp)));
+  privileged_.resize(static_cast<size_t>(mdp.privileged_observation_dim()));
 }
 
 Td3::~Td3() = default;
@@ -190,9 +173,7 @@ Td3::~Td3() = default;
 void Td3::observe() {
   // The actor's noisy observation, and the privileged values of the same instant.
   env_.observe(observation_.data(), nullptr, env_rng_);
-  write_state_observation(env_.state(), privileged_.data(), 1);
-  write_privileged_tail(env_.state(), env_.disturbance(), config_.mdp, static_cast<float>(env_.model().rpm_min),
-                        static_cast<float>(env_.model().rpm_max), privileged_.data() + kStateObservationDim, 1);
+  env_.write_privileged(privileged_.data());
 }
 
 void Td3::reset_episode() {
