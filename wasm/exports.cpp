@@ -91,6 +91,20 @@ EMSCRIPTEN_KEEPALIVE double rl_run(TrainerSession* s, double steps) {
   return guarded([&] { return static_cast<double>(s->run(static_cast<int64_t>(steps))); }, -1.0);
 }
 
+EMSCRIPTEN_KEEPALIVE int rl_set_evaluation_interval(TrainerSession* s, double interval) {
+  return guarded(
+      [&] {
+        s->set_evaluation_interval(static_cast<int64_t>(interval));
+        return 1;
+      },
+      0);
+}
+
+// Trains up to `steps` steps, stopping at the next evaluation: 1 when one is due there.
+EMSCRIPTEN_KEEPALIVE int rl_train(TrainerSession* s, double steps) {
+  return guarded([&] { return s->train(static_cast<int64_t>(steps)) ? 1 : 0; }, -1);
+}
+
 EMSCRIPTEN_KEEPALIVE double rl_step(TrainerSession* s) { return static_cast<double>(s->step()); }
 EMSCRIPTEN_KEEPALIVE double rl_total_steps(TrainerSession* s) { return static_cast<double>(s->total_steps()); }
 EMSCRIPTEN_KEEPALIVE int rl_finished(TrainerSession* s) { return s->finished() ? 1 : 0; }
@@ -107,8 +121,7 @@ EMSCRIPTEN_KEEPALIVE PolicyEvaluation* rl_eval_start(TrainerSession* s, int epis
   return guarded(
       [&] {
         if (episodes < 1 || episodes > 4096) throw std::invalid_argument("evaluation episodes must be 1 to 4096");
-        const auto& t = s->trainer();
-        return new PolicyEvaluation(t.policy(), t.model(), t.mdp(), episodes, static_cast<uint64_t>(seed));
+        return s->start_evaluation(episodes, static_cast<uint64_t>(seed)).release();
       },
       nullptr);
 }

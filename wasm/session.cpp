@@ -36,11 +36,11 @@ bool finite_state(const QuadrotorState<float>& s) {
 
 }  // namespace
 
-TrainerSession::TrainerSession(const std::string& config_json, bool threads) {
-  td3_ = std::make_unique<Td3>(parse_config(config_json, threads));
-}
+TrainerSession::TrainerSession(const std::string& config_json, bool threads)
+    : TrainerSession(std::make_unique<Td3>(parse_config(config_json, threads))) {}
 
-TrainerSession::TrainerSession(std::unique_ptr<Td3> td3) : td3_(std::move(td3)) {}
+TrainerSession::TrainerSession(std::unique_ptr<Td3> td3)
+    : td3_(std::move(td3)), run_(*td3_, kDefaultEvaluationInterval) {}
 
 std::unique_ptr<TrainerSession> TrainerSession::from_checkpoint(const std::string& bytes) {
   std::unique_ptr<Td3> td3 = checkpoint_from_bytes(bytes);
@@ -48,10 +48,6 @@ std::unique_ptr<TrainerSession> TrainerSession::from_checkpoint(const std::strin
 }
 
 std::string TrainerSession::config_json() const { return training_config_to_json(td3_->config()).dump(); }
-
-EvaluationResult TrainerSession::evaluate(int episodes, uint64_t seed) const {
-  return evaluate_policy(td3_->policy(), td3_->model(), td3_->mdp(), episodes, seed);
-}
 
 Rollout TrainerSession::rollout_sampled(int drones, int steps, uint64_t seed) const {
   Rng rng(seed, 20);

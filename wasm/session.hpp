@@ -12,6 +12,7 @@
 #include "core/rl/evaluation.hpp"
 #include "core/rl/td3.hpp"
 #include "core/rl/training_config.hpp"
+#include "core/rl/training_run.hpp"
 
 namespace rotorlab::web {
 
@@ -57,6 +58,11 @@ class TrainerSession {
   static std::unique_ptr<TrainerSession> from_checkpoint(const std::string& bytes);
 
   int64_t run(int64_t steps) { return td3_->run(steps); }
+  // The train-and-evaluate loop (training_run.hpp): evaluations every `interval` steps
+  // (kDefaultEvaluationInterval until set) and at the end; train(n) stops at the next
+  // one and says whether it is due.
+  void set_evaluation_interval(int64_t interval) { run_ = TrainingRun(*td3_, interval); }
+  bool train(int64_t steps) { return run_.train(steps); }
   int64_t step() const { return td3_->step(); }
   int64_t total_steps() const { return td3_->config().td3.total_steps; }
   bool finished() const { return td3_->finished(); }
@@ -64,7 +70,11 @@ class TrainerSession {
   const Td3& trainer() const { return *td3_; }
   std::string config_json() const;
 
-  EvaluationResult evaluate(int episodes, uint64_t seed) const;
+  // The current policy in the training model and MDP, whole or in pieces.
+  EvaluationResult evaluate(int episodes, uint64_t seed) const { return run_.evaluate(episodes, seed); }
+  std::unique_ptr<PolicyEvaluation> start_evaluation(int episodes, uint64_t seed) const {
+    return run_.start_evaluation(episodes, seed);
+  }
   // From the training initial-state distribution (noise and disturbances as configured).
   Rollout rollout_sampled(int drones, int steps, uint64_t seed) const;
   // From given starts, disturbances included; observation noise drawn from `seed`.
@@ -77,6 +87,7 @@ class TrainerSession {
  private:
   explicit TrainerSession(std::unique_ptr<Td3> td3);
   std::unique_ptr<Td3> td3_;
+  TrainingRun run_;
 };
 
 

@@ -23,6 +23,7 @@
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/policy_export.hpp"
+#include "core/rl/training_run.hpp"
 #include "core/util/atomic_file.hpp"
 
 namespace rotorlab::cli {
@@ -38,7 +39,7 @@ struct TrainOptions {
   int64_t steps = Td3Config{}.total_steps;
   std::string out, config, resume, eval_overrides_file;
   nlohmann::json eval_overrides = nlohmann::json::object();
-  int64_t eval_interval = 10000;
+  int64_t eval_interval = kDefaultEvaluationInterval;
   int eval_episodes = 256;
   int64_t checkpoint_interval = 100000;
   bool single_thread = false;
@@ -149,17 +150,15 @@ void run_train(TrainOptions o) {
   const int64_t start_step = td3->step(), total = td3->config().td3.total_steps;
   std::string last_eval = "-";
   std::ofstream metrics(dir / "metrics.csv", std::ios::app);
-  const EvaluationSetting eval = evaluation_setting(td3->config(), o.eval_overrides);
+  TrainingRun run(*td3, o.eval_interval, evaluation_setting(td3->config(), o.eval_overrides));
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
   while (!td3->finished()) {
     // Small chunks keep Ctrl-C and the progress display responsive.
-    const int64_t next_eval = (td3->step() / o.eval_interval + 1) * o.eval_interval;
-    td3->run(std::min<int64_t>(2000, next_eval - td3->step()));
+    const bool evaluation_due = run.train(2000);
     const int64_t step = td3->step();
-    if (step % o.eval_interval == 0 || td3->finished()) {
-      const EvaluationResult e = evaluate_policy(td3->policy(), eval.model, eval.mdp, o.eval_episodes,
-                                                 td3->seed() * 1000003u + static_cast<uint64_t>(step));
+    if (evaluation_due) {
+      const EvaluationResult e = run.evaluate(o.eval_episodes, td3->seed() * 1000003u + static_cast<uint64_t>(step));
       const RewardWeights& w = td3->curriculum().weights();
       char row[512];
       std::snprintf(row, sizeof row, "%lld,%.3f,%.2f,%.2f,%.3f,%.3f,%g,%g,%g,%g,%g\n", static_cast<long long>(step),

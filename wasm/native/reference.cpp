@@ -45,16 +45,16 @@ int main(int argc, char** argv) try {
     const uint64_t seed = std::strtoull(argv[5], nullptr, 10);
     const auto t0 = Clock::now();
     double eval_seconds = 0;
+    session.set_evaluation_interval(interval);
     while (!session.finished()) {
-      session.run(interval - session.step() % interval);
+      session.train(interval);  // stops at the next evaluation
       const auto e0 = Clock::now();
       // The chunked evaluation, as the worker runs it (the test checks it matches).
-      rotorlab::PolicyEvaluation job(session.trainer().policy(), session.trainer().model(), session.trainer().mdp(),
-                                       episodes, seed);
-      while (!job.advance(50)) {
+      const auto job = session.start_evaluation(episodes, seed);
+      while (!job->advance(50)) {
       }
       eval_seconds += std::chrono::duration<double>(Clock::now() - e0).count();
-      nlohmann::json line = to_json(job.result());
+      nlohmann::json line = to_json(job->result());
       line["step"] = session.step();
       std::cout << line.dump() << std::endl;
     }

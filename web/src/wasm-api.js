@@ -77,6 +77,17 @@ export class WasmTrainer {
     return n;
   }
 
+  // The core's train-and-evaluate schedule: evaluations every `interval` steps and at the
+  // end; train(steps) stops at the next one and returns whether it is due now.
+  setEvaluationInterval(interval) {
+    if (!this.m._rl_set_evaluation_interval(this.handle, interval)) throw new Error(lastError(this.m));
+  }
+  train(steps) {
+    const due = this.m._rl_train(this.handle, steps);
+    if (due < 0) throw new Error(lastError(this.m));
+    return due === 1;
+  }
+
   get step() {
     return this.m._rl_step(this.handle);
   }

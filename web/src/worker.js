@@ -13,7 +13,6 @@ let broken = null; // why the module can no longer be used (a WebAssembly trap)
 let session = null; // WasmTrainer
 let state = 'idle';
 let evaluation = { ...DEFAULT_EVALUATION };
-let nextEvaluation = Infinity;
 let job = null; // {job: EvaluationJob, step}
 let elapsedMs = 0; // training time, pauses excluded
 let sliceStart = 0;
@@ -91,7 +90,6 @@ function progressEvent() {
 
 function startEvaluation() {
   job = { job: new EvaluationJob(session, evaluation.episodes, evaluation.seed), step: session.step };
-  nextEvaluation = (Math.floor(session.step / evaluation.interval) + 1) * evaluation.interval;
 }
 
 // One slice of work: a piece of the pending evaluation, or a chunk of training.
@@ -107,10 +105,11 @@ function slice() {
       job = null;
     }
   } else if (!session.finished) {
-    const n = Math.max(1, Math.min(trainSizer.next(), nextEvaluation - session.step));
-    const taken = session.run(n);
-    trainSizer.record(taken, performance.now() - t0);
-    if (session.step >= nextEvaluation || session.finished) startEvaluation();
+    // The core stops at the next evaluation and says when one is due.
+    const before = session.step;
+    const due = session.train(Math.max(1, trainSizer.next()));
+    trainSizer.record(session.step - before, performance.now() - t0);
+    if (due) startEvaluation();
   }
   const now = performance.now();
   elapsedMs += now - t0;
@@ -190,7 +189,7 @@ const handlers = {
       setState('idle');
       throw new Error(`Bad settings: ${errorText(e)}`);
     }
-    nextEvaluation = evaluation.interval;
+    session.setEvaluationInterval(evaluation.interval);
     rate.add(0, 0);
     setState('running');
     loop();
@@ -241,7 +240,7 @@ const handlers = {
     destroySession();
     session = loaded;
     job = null;
-    nextEvaluation = (Math.floor(session.step / evaluation.interval) + 1) * evaluation.interval;
+    session.setEvaluationInterval(evaluation.interval);
     setState(session.finished ? 'finished' : 'paused');
     return { step: session.step, total: session.totalSteps, config: session.config() };
   },

@@ -1,0 +1,71 @@
+// The train-and-evaluate loop every driver shares: where it stops, when an evaluation is
+// due, and what it evaluates.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <vector>
+
+#include "core/rl/training_run.hpp"
+
+namespace rotorlab {
+namespace {
+
+TrainingConfig short_run(int64_t steps) {
+  TrainingConfig c;
+  c.td3.total_steps = steps;
+  c.td3.critic_warmup = 400;
+  c.td3.actor_warmup = 800;
+  c.td3.batch_size = 32;
+  c.td3.parallel_critics = false;
+  return c;
+}
+
+TEST(TrainingRun, StopsAtEveryMultipleOfTheIntervalAndAtTheEnd) {
+  Td3 td3(short_run(2500));
+  TrainingRun run(td3, 1000);
+  EXPECT_EQ(run.next_evaluation(), 1000);
+  std::vector<int64_t> due;
+  while (!td3.finished()) {
+    const int64_t before = td3.step();
+    const bool evaluate = run.train(300);
+    EXPECT_LE(td3.step() - before, 300);
+    if (evaluate) due.push_back(td3.step());
+  }
+  EXPECT_EQ(due, (std::vector<int64_t>{1000, 2000, 2500}));
+  EXPECT_EQ(run.next_evaluation(), 2500);
+}
+
+TEST(TrainingRun, ContinuesTheScheduleOfALaterStep) {
+  Td3 td3(short_run(5000));
+  td3.run(1234);  // e.g. a loaded checkpoint
+  TrainingRun run(td3, 500);
+  EXPECT_EQ(run.next_evaluation(), 1500);
+  EXPECT_FALSE(run.train(100));
+  EXPECT_TRUE(run.train(1000));
+  EXPECT_EQ(td3.step(), 1500);
+}
+
+TEST(TrainingRun, EvaluatesInItsSetting) {
+  Td3 td3(short_run(1000));
+  const nlohmann::json overrides = {{"mdp", {{"episode_steps", 50}}}};
+  const TrainingRun trained(td3, 1000), overridden(td3, 1000, evaluation_setting(td3.config(), overrides));
+  const EvaluationResult whole = trained.evaluate(16, 3);
+  const EvaluationResult expected = evaluate_policy(td3.policy(), td3.model(), td3.mdp(), 16, 3);
+  EXPECT_EQ(whole.length_mean, expected.length_mean);
+  EXPECT_EQ(whole.return_mean, expected.return_mean);
+  EXPECT_LE(overridden.evaluate(16, 3).length_mean, 50);
+  const auto pieces = trained.start_evaluation(16, 3);
+  while (!pieces->advance(7)) {
+  }
+  EXPECT_EQ(pieces->result().length_mean, whole.length_mean);
+}
+
+TEST(TrainingRun, RejectsAnEmptyIntervalOrStep) {
+  Td3 td3(short_run(1000));
+  EXPECT_THROW(TrainingRun(td3, 0), std::invalid_argument);
+  TrainingRun run(td3, 100);
+  EXPECT_THROW(run.train(0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rotorlab
