@@ -135,7 +135,7 @@ EMSCRIPTEN_KEEPALIVE const char* rl_timing(TrainerSession* s) {
                              {"action_inference", t.action_inference},
                              {"critic_updates", t.critic_updates},
                              {"actor_updates", t.actor_updates},
-                             {"bookkeeping", t.bookkeeping}}
+                             {"curriculum", t.curriculum}}
                   .dump());
 }
 

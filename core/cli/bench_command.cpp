@@ -141,7 +141,7 @@ void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
                                   {"action_inference", t.action_inference},
                                   {"critic_updates", t.critic_updates},
                                   {"actor_updates", t.actor_updates},
-                                  {"curriculum", t.bookkeeping}}}}
+                                  {"curriculum", t.curriculum}}}}
                      .dump()
               << "\n";
     return;
@@ -154,7 +154,7 @@ void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
   std::printf("  action inference  %8.2f s\n", t.action_inference);
   std::printf("  critic updates    %8.2f s\n", t.critic_updates);
   std::printf("  actor updates     %8.2f s\n", t.actor_updates);
-  std::printf("  curriculum        %8.2f s\n", t.bookkeeping);
+  std::printf("  curriculum        %8.2f s\n", t.curriculum);
 }
 
 }  // namespace

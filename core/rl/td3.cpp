@@ -220,7 +220,7 @@ int64_t Td3::run(int64_t n) {
       auto t = Clock::now();
       curriculum_.advance();
       if (config_.mdp.reward_recalculation) buffer_.recalculate_rewards(curriculum_.weights());
-      timing_.bookkeeping += since(t);
+      timing_.curriculum += since(t);
     }
     if (config_.mdp.exploration_noise_decay && step_ >= config_.td3.exploration_decay_start &&
         (step_ - config_.td3.exploration_decay_start) % config_.td3.exploration_decay_interval == 0)

@@ -21,9 +21,10 @@
 
 namespace rotorlab {
 
-// Where the time of run() went, in seconds.
+// Where the time of run() went, in seconds (curriculum: advancing it and recalculating
+// the stored rewards).
 struct Td3Timing {
-  double simulation = 0, action_inference = 0, critic_updates = 0, actor_updates = 0, bookkeeping = 0;
+  double simulation = 0, action_inference = 0, critic_updates = 0, actor_updates = 0, curriculum = 0;
 };
 
 class Td3 {
