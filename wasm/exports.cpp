@@ -62,15 +62,12 @@ void put_rollout(const rotorlab::web::Rollout& r) {
   g_floats.insert(g_floats.end(), r.frames.begin(), r.frames.end());
 }
 
-double number(double x) { return std::isfinite(x) ? x : 0.0; }
-
+// JSON has no infinity or NaN; a diverged evaluation reads as 0 on the page.
 const char* evaluation_json(const rotorlab::EvaluationResult& r) {
-  return text(nlohmann::json{{"episodes", r.episodes},
-                             {"length_mean", number(r.length_mean)},
-                             {"length_std", number(r.length_std)},
-                             {"return_mean", number(r.return_mean)},
-                             {"return_std", number(r.return_std)}}
-                  .dump());
+  nlohmann::json j = rotorlab::evaluation_to_json(r);
+  for (auto& value : j)
+    if (value.is_number_float() && !std::isfinite(value.get<double>())) value = 0.0;
+  return text(j.dump());
 }
 
 }  // namespace

@@ -27,17 +27,12 @@ void run_eval(const std::string& checkpoint, int episodes, uint64_t seed, bool a
   const EvaluationResult e = evaluate_policy(td3->policy(), s.model, s.mdp, episodes, seed);
   const HoverResult h = hover_test(td3->policy(), s.model, s.mdp, episodes, seed + 1);
   if (as_json) {
-    std::cout << nlohmann::json{{"step", td3->step()},
-                                {"episodes", episodes},
-                                {"episode_length_mean", e.length_mean},
-                                {"episode_length_std", e.length_std},
-                                {"return_mean", e.return_mean},
-                                {"return_std", e.return_std},
-                                {"hover_survival", h.survival},
-                                {"hover_position_error_m", h.position_error_m},
-                                {"hover_position_error_xy_m", h.position_error_xy_m}}
-                     .dump()
-              << "\n";
+    nlohmann::json out = evaluation_to_json(e);
+    out.update({{"step", td3->step()},
+                {"hover_survival", h.survival},
+                {"hover_position_error_m", h.position_error_m},
+                {"hover_position_error_xy_m", h.position_error_xy_m}});
+    std::cout << out.dump() << "\n";
     return;
   }
   std::printf("policy after %lld steps, %d episodes\n", static_cast<long long>(td3->step()), episodes);

@@ -8,6 +8,14 @@
 
 namespace rotorlab {
 
+nlohmann::json evaluation_to_json(const EvaluationResult& r) {
+  return {{"episodes", r.episodes},
+          {"episode_length_mean", r.length_mean},
+          {"episode_length_std", r.length_std},
+          {"return_mean", r.return_mean},
+          {"return_std", r.return_std}};
+}
+
 // `episodes` environments flown by the deterministic policy until each has ended once.
 struct PolicyFlight {
   BatchEnvironment batch;

@@ -5,6 +5,7 @@
 // origin (velocities, noise and disturbances still sampled), 20 s of flight.
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "core/mdp/mdp_config.hpp"
@@ -18,6 +19,11 @@ struct EvaluationResult {
   double length_mean = 0, length_std = 0;
   double return_mean = 0, return_std = 0;
 };
+
+// The one JSON spelling of an evaluation (`rotorlab eval --json`, the browser, the
+// native reference): episodes, episode_length_mean, episode_length_std, return_mean,
+// return_std.
+nlohmann::json evaluation_to_json(const EvaluationResult& r);
 
 struct HoverResult {
   int episodes = 0;

@@ -22,11 +22,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-nlohmann::json to_json(const rotorlab::EvaluationResult& r) {
-  return {{"episodes", r.episodes},       {"length_mean", r.length_mean}, {"length_std", r.length_std},
-          {"return_mean", r.return_mean}, {"return_std", r.return_std}};
-}
-
 std::string read_file(const char* path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(std::string("cannot open ") + path);
@@ -54,7 +49,7 @@ int main(int argc, char** argv) try {
       while (!job->advance(50)) {
       }
       eval_seconds += std::chrono::duration<double>(Clock::now() - e0).count();
-      nlohmann::json line = to_json(job->result());
+      nlohmann::json line = rotorlab::evaluation_to_json(job->result());
       line["step"] = session.step();
       std::cout << line.dump() << std::endl;
     }
@@ -62,7 +57,7 @@ int main(int argc, char** argv) try {
     const auto e = session.evaluate(episodes, seed);
     nlohmann::json done = {{"done", true},           {"step", session.step()},
                            {"seconds", seconds},     {"evaluation_seconds", eval_seconds},
-                           {"final", to_json(e)},    {"threads", threads}};
+                           {"final", rotorlab::evaluation_to_json(e)},    {"threads", threads}};
     if (argc >= 7) {
       std::ofstream out(argv[6], std::ios::binary);
       out << session.checkpoint();
@@ -74,7 +69,7 @@ int main(int argc, char** argv) try {
   if (command == "evaluate" && argc >= 5) {
     auto session = TrainerSession::from_checkpoint(read_file(argv[2]));
     const auto e = session->evaluate(std::atoi(argv[3]), std::strtoull(argv[4], nullptr, 10));
-    nlohmann::json line = to_json(e);
+    nlohmann::json line = rotorlab::evaluation_to_json(e);
     line["step"] = session->step();
     std::cout << line.dump() << std::endl;
     return 0;

@@ -69,8 +69,8 @@ function isTrap(error) {
 function evaluationEvent(step, r) {
   return event('evaluation', {
     step,
-    lengthMean: r.length_mean,
-    lengthStd: r.length_std,
+    lengthMean: r.episode_length_mean,
+    lengthStd: r.episode_length_std,
     returnMean: r.return_mean,
     returnStd: r.return_std,
     episodes: r.episodes,

@@ -51,9 +51,9 @@ describe('WebAssembly and native builds', () => {
     const report = [];
     wasm.forEach((w, i) => {
       const n = native.evaluations[i];
-      report.push(`step ${w.step}: length ${w.length_mean} vs ${n.length_mean}, return ${w.return_mean.toFixed(6)} vs ${n.return_mean.toFixed(6)}`);
+      report.push(`step ${w.step}: length ${w.episode_length_mean} vs ${n.episode_length_mean}, return ${w.return_mean.toFixed(6)} vs ${n.return_mean.toFixed(6)}`);
       if (w.step <= CONFIG.td3.actor_warmup) {
-        expect(w.length_mean).toBe(n.length_mean);
+        expect(w.episode_length_mean).toBe(n.episode_length_mean);
         expect(close(w.return_mean, n.return_mean, 1e-5)).toBe(true);
         expect(close(w.return_std, n.return_std, 1e-5)).toBe(true);
       }
@@ -68,7 +68,7 @@ describe('WebAssembly and native builds', () => {
     expect(t.step).toBe(5000);
     const w = t.evaluate(EPISODES, EVAL_SEED);
     const n = native.done.final;
-    expect(w.length_mean).toBeCloseTo(n.length_mean, 6);
+    expect(w.episode_length_mean).toBeCloseTo(n.episode_length_mean, 6);
     expect(close(w.return_mean, n.return_mean, 1e-5)).toBe(true);
     expect(close(w.return_std, n.return_std, 1e-4)).toBe(true);
 
@@ -92,7 +92,7 @@ describe('WebAssembly and native builds', () => {
     expect(t.config().td3.parallel_critics).toBe(true);
     expect(t.step).toBe(1500);
     const w = t.evaluate(8, 1);
-    expect(w.length_mean).toBe(done.final.length_mean);
+    expect(w.episode_length_mean).toBe(done.final.episode_length_mean);
     expect(close(w.return_mean, done.final.return_mean, 1e-5)).toBe(true);
     t.destroy();
   });

@@ -39,7 +39,7 @@ describe('WebAssembly trainer', () => {
     expect(job.result()).toEqual(whole);
     job.destroy();
     expect(whole.episodes).toBe(16);
-    expect(whole.length_mean).toBeGreaterThan(0);
+    expect(whole.episode_length_mean).toBeGreaterThan(0);
     t.destroy();
   });
 
