@@ -4,7 +4,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/util/json_lines.hpp"
+#include "core/util/json_source_lines.hpp"
 
 namespace rotorlab {
 namespace {
@@ -72,7 +72,7 @@ class Reader {
   }
 
  private:
-  JsonLines lines_;
+  JsonSourceLines lines_;
   std::string source_;
 };
 

@@ -7,10 +7,10 @@
 
 namespace rotorlab {
 
-class JsonLines {
+class JsonSourceLines {
  public:
   // `text` must be valid JSON (parse it with nlohmann::json first).
-  explicit JsonLines(const std::string& text);
+  explicit JsonSourceLines(const std::string& text);
 
   // The line (1-based) of the value at `pointer` ("/configurations/2/overrides"), or of
   // its deepest enclosing value that exists (a missing field is reported where it was

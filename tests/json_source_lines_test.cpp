@@ -1,11 +1,11 @@
 // Line numbers of JSON values by pointer, for error messages that point into a file.
 #include <gtest/gtest.h>
 
-#include "core/util/json_lines.hpp"
+#include "core/util/json_source_lines.hpp"
 
-using rotorlab::JsonLines;
+using rotorlab::JsonSourceLines;
 
-TEST(JsonLines, FindsTheLineOfEveryValue) {
+TEST(JsonSourceLines, FindsTheLineOfEveryValue) {
   const std::string text =
       "{\n"
       "  \"a\": 1,\n"
@@ -16,7 +16,7 @@ TEST(JsonLines, FindsTheLineOfEveryValue) {
       "  ],\n"
       "  \"esc\\u0061ped\": null\n"
       "}\n";
-  const JsonLines lines(text);
+  const JsonSourceLines lines(text);
   EXPECT_EQ(lines.line(""), 1);
   EXPECT_EQ(lines.line("/a"), 2);
   EXPECT_EQ(lines.line("/list"), 3);
@@ -26,13 +26,13 @@ TEST(JsonLines, FindsTheLineOfEveryValue) {
   EXPECT_EQ(lines.line("/escaped"), 8);               // keys are compared decoded
 }
 
-TEST(JsonLines, AMissingValueIsReportedAtItsParent) {
-  const JsonLines lines("{\n \"a\":\n  {\n   \"b\": 2}}");
+TEST(JsonSourceLines, AMissingValueIsReportedAtItsParent) {
+  const JsonSourceLines lines("{\n \"a\":\n  {\n   \"b\": 2}}");
   EXPECT_EQ(lines.line("/a/missing/deeper"), 3);
   EXPECT_EQ(lines.line("/nothing"), 1);
 }
 
-TEST(JsonLines, PointerChildrenAndOffsets) {
+TEST(JsonSourceLines, PointerChildrenAndOffsets) {
   EXPECT_EQ(rotorlab::json_pointer_child("/a", "b~/c"), "/a/b~0~1c");
   EXPECT_EQ(rotorlab::line_of_offset("ab\ncd\nef", 0), 1);
   EXPECT_EQ(rotorlab::line_of_offset("ab\ncd\nef", 3), 2);

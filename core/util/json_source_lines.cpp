@@ -1,4 +1,4 @@
-#include "core/util/json_lines.hpp"
+#include "core/util/json_source_lines.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -73,9 +73,9 @@ class Scanner {
 
 }  // namespace
 
-JsonLines::JsonLines(const std::string& text) { Scanner(text, lines_).value(""); }
+JsonSourceLines::JsonSourceLines(const std::string& text) { Scanner(text, lines_).value(""); }
 
-int JsonLines::line(const std::string& pointer) const {
+int JsonSourceLines::line(const std::string& pointer) const {
   for (std::string p = pointer;; p.resize(p.rfind('/'))) {
     const auto it = lines_.find(p);
     if (it != lines_.end()) return it->second;
