@@ -1,17 +1,23 @@
 // The C interface JavaScript calls (web/src/wasm-api.js wraps it). Small and explicit:
+//   rl_constants() -> JSON: dt, episode_steps, frame_values, start_values,
+//       default_total_steps, evaluation_interval (the page reads these, not copies)
+//   rl_threads()                               rl_last_error()
 //   rl_create(config json) -> session | 0      rl_destroy(session)
+//   rl_set_evaluation_interval(session, n)     rl_train(session, n) -> 1 at an evaluation
 //   rl_run(session, n) -> steps taken          rl_step / rl_total_steps / rl_finished
+//   rl_config(session) -> JSON                 rl_timing(session) -> JSON
 //   rl_evaluate(session, episodes, seed) -> JSON, or in pieces:
 //   rl_eval_start(session, episodes, seed) -> job; rl_eval_advance(job, steps) -> done;
 //   rl_eval_result(job) -> JSON; rl_eval_destroy(job)
 //   rl_rollout_sampled(session, drones, steps, seed) / rl_rollout(session, starts, ...)
 //       -> float buffer: drones lengths, then frames (see session.hpp)
 //   rl_figure_eight(session, period, scale, cycles, seed) -> JSON (rmse, rmse_xy, crashed), float buffer
-//   rl_export_header(session) -> text           rl_checkpoint(session) -> bytes
+//   rl_export_header(session) -> text
+//   rl_checkpoint(session) -> bytes (rl_bytes_size, rl_release_bytes)
 //   rl_checkpoint_input(size) -> where to write a file; rl_load_checkpoint() -> session | 0
 // Every call that can fail returns 0 (or -1) and leaves the reason in rl_last_error().
 // Results live in one buffer per kind, valid until the next call of that kind: read
-// them (rl_result_data / rl_result_size) right away.
+// them (texts right away; floats through rl_floats / rl_floats_size) before the next.
 #include <emscripten/emscripten.h>
 
 #include <cmath>
@@ -76,7 +82,16 @@ extern "C" {
 
 EMSCRIPTEN_KEEPALIVE const char* rl_last_error() { return g_error.c_str(); }
 EMSCRIPTEN_KEEPALIVE int rl_threads() { return kThreads ? 1 : 0; }
-EMSCRIPTEN_KEEPALIVE int rl_frame_values() { return rotorlab::web::kFrameValues; }
+EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
+  const rotorlab::TrainingConfig defaults;
+  return text(nlohmann::json{{"dt", defaults.model.dt},
+                             {"episode_steps", defaults.mdp.episode_steps},
+                             {"frame_values", rotorlab::web::kFrameValues},
+                             {"start_values", rotorlab::web::kStartValues},
+                             {"default_total_steps", rotorlab::web::kDefaultTotalSteps},
+                             {"evaluation_interval", rotorlab::kDefaultEvaluationInterval}}
+                  .dump());
+}
 
 EMSCRIPTEN_KEEPALIVE TrainerSession* rl_create(const char* config_json) {
   return guarded([&] { return new TrainerSession(config_json, kThreads); }, nullptr);
@@ -145,9 +160,8 @@ EMSCRIPTEN_KEEPALIVE int rl_rollout_sampled(TrainerSession* s, int drones, int s
       0);
 }
 
-// starts: drones x 19 floats: position (3), orientation (w x y z), linear velocity (3),
-// angular velocity (3, body), disturbance force (3, N) and torque (3, N m). Rotor speeds
-// start mid-range, as in training.
+// starts: drones x kStartValues floats (session.hpp). Rotor speeds start mid-range, as in
+// training.
 EMSCRIPTEN_KEEPALIVE int rl_rollout(TrainerSession* s, const float* starts, int drones, int steps, double seed) {
   return guarded(
       [&] {
@@ -155,7 +169,7 @@ EMSCRIPTEN_KEEPALIVE int rl_rollout(TrainerSession* s, const float* starts, int 
         const float rpm = static_cast<float>(model.rpm_setpoint(0.0));
         std::vector<rotorlab::EpisodeStart> list(static_cast<size_t>(drones));
         for (int i = 0; i < drones; ++i) {
-          const float* v = starts + 19 * i;
+          const float* v = starts + rotorlab::web::kStartValues * i;
           auto& st = list[i].state;
           for (int k = 0; k < 13; ++k) st[k] = v[k];
           for (int k = 0; k < 4; ++k) st.rpm()[k] = rpm;

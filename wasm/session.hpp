@@ -19,6 +19,12 @@ namespace rotorlab::web {
 // Values per frame of a flight: position (3, m, world), orientation (4, w x y z),
 // rotor speeds (4, RPM).
 constexpr int kFrameValues = 11;
+// Values per given start of a rollout (rl_rollout): position (3), orientation (w x y z),
+// linear velocity (3), angular velocity (3, body), disturbance force (3, N) and torque
+// (3, N m).
+constexpr int kStartValues = 19;
+// The page's default run: the paper's 300k steps.
+constexpr int64_t kDefaultTotalSteps = 300000;
 
 // Flights of the deterministic current policy, frame-major per drone:
 // frames[(drone * (steps + 1) + t) * kFrameValues + k], t = 0 the initial state.

@@ -30,14 +30,15 @@ function options(title, yLabel, color, width, height, yRange) {
 }
 
 export class LearningCurves {
-  constructor(lengthEl, returnEl, totalSteps = 300000) {
+  // The x range comes with setTotal, once the run length is known.
+  constructor(lengthEl, returnEl) {
     this.buffers = evaluationBuffers();
     this.lengthEl = lengthEl;
     this.returnEl = returnEl;
     const w = Math.max(200, lengthEl.clientWidth || 360);
     this.length = new uPlot(options('Evaluation episode length', 'steps (max 500)', '#2f80ed', w, 190, [0, 520]), this.buffers.length.data(), lengthEl);
     this.ret = new uPlot(options('Evaluation return', 'return', '#f2994a', w, 190), this.buffers.ret.data(), returnEl);
-    this.setTotal(totalSteps);
+    this.total = 0;
     if (typeof ResizeObserver !== 'undefined') {
       this.observer = new ResizeObserver(() => this.resize());
       this.observer.observe(lengthEl);

@@ -1,6 +1,6 @@
 // The settings form and the buttons: reads the form into settings, enables what makes
 // sense in each state, and shows status and errors in words.
-import { ABLATIONS, DEFAULTS, parseSettings } from './settings.js';
+import { ABLATIONS, parseSettings } from './settings.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -27,13 +27,14 @@ export function buildAblationInputs(container) {
   }
 }
 
-export function readSettings() {
+// `defaults`: settings.js defaultSettings.
+export function readSettings(defaults) {
   const values = { seed: $('setting-seed').value, totalSteps: $('setting-total-steps').value };
   for (const a of ABLATIONS) {
     const input = $(`setting-${a.key}`);
     values[a.key] = a.kind === 'bool' ? input.checked : input.value;
   }
-  return parseSettings(values);
+  return parseSettings(values, defaults);
 }
 
 export function writeSettings(config) {
@@ -47,9 +48,9 @@ export function writeSettings(config) {
   }
 }
 
-export function resetSettings() {
-  $('setting-seed').value = String(DEFAULTS.seed);
-  $('setting-total-steps').value = String(DEFAULTS.totalSteps);
+export function resetSettings(defaults) {
+  $('setting-seed').value = String(defaults.seed);
+  $('setting-total-steps').value = String(defaults.totalSteps);
   for (const a of ABLATIONS) {
     const input = $(`setting-${a.key}`);
     if (a.kind === 'bool') input.checked = a.default;

@@ -5,7 +5,7 @@ import { applyState, buildAblationInputs, readSettings, resetSettings, setStatus
 import { checkHeader, CHECKPOINT_TYPE, HEADER_TYPE, readFileBytes, saveFile } from './download.js';
 import { errorText } from './protocol.js';
 import { FlightScene } from './scene.js';
-import { checkpointFileName, headerFileName, trainingConfig } from './settings.js';
+import { checkpointFileName, defaultSettings, headerFileName, trainingConfig } from './settings.js';
 import { eta, formatBytes, formatDuration, formatRate, formatSteps } from './stats.js';
 import { TrainerClient } from './trainer-client.js';
 
@@ -13,6 +13,8 @@ const $ = (id) => document.getElementById(id);
 
 const page = {
   ready: false,
+  constants: null, // the trainer module's (rl_constants): dt, episode_steps, default_total_steps, ...
+  defaults: null, // defaultSettings(constants)
   state: 'idle',
   hasRun: false,
   step: 0,
@@ -31,7 +33,7 @@ const scene = new FlightScene($('scene'), {
   pixelRatio: query.has('scale') ? Number(query.get('scale')) : undefined,
   maxFps: query.has('maxfps') ? Number(query.get('maxfps')) : undefined,
 });
-const curves = new LearningCurves($('chart-length'), $('chart-return'), 300000);
+const curves = new LearningCurves($('chart-length'), $('chart-return'));
 
 const workerUrl = new URL('./worker.js', import.meta.url);
 if (query.has('threads')) workerUrl.searchParams.set('threads', query.get('threads'));
@@ -56,6 +58,11 @@ const STATUS = {
 client.on('ready', (m) => {
   page.ready = true;
   page.threads = m.threads;
+  page.constants = m.constants;
+  page.defaults = defaultSettings(m.constants);
+  resetSettings(page.defaults);
+  $('setting-eval-interval').value = String(m.constants.evaluation_interval);
+  curves.setTotal(page.defaults.totalSteps);
   setStatus(STATUS.idle());
   refreshControls();
 });
@@ -84,7 +91,7 @@ client.on('progress', (m) => {
 client.on('evaluation', (m) => {
   page.evaluations.push(m);
   curves.add(m);
-  $('stat-eval').textContent = `length ${m.lengthMean.toFixed(0)} / 500, return ${m.returnMean.toFixed(0)} (step ${formatSteps(m.step)})`;
+  $('stat-eval').textContent = `length ${m.lengthMean.toFixed(0)} / ${page.constants.episode_steps}, return ${m.returnMean.toFixed(0)} (step ${formatSteps(m.step)})`;
 });
 
 client.on('finished', (m) => {
@@ -101,7 +108,8 @@ async function requestFlights() {
   page.rolloutPending = true;
   try {
     const drones = Number($('drone-count').value);
-    const flight = await client.request('rollout', { drones, steps: 500, seed: page.rolloutSeed++ });
+    // One episode's length of flight from each start.
+    const flight = await client.request('rollout', { drones, steps: page.constants.episode_steps, seed: page.rolloutSeed++ });
     scene.showFlights(flight);
   } catch (e) {
     if (page.hasRun) fail(`Could not fly the policy: ${errorText(e)}`);
@@ -122,7 +130,7 @@ $('start').addEventListener('click', () => {
   let settings;
   let interval;
   try {
-    settings = readSettings();
+    settings = readSettings(page.defaults);
     interval = evaluationInterval();
   } catch (e) {
     fail(`Bad settings: ${errorText(e)}`);
@@ -152,7 +160,7 @@ $('reset').addEventListener('click', () => {
   page.finishedAt = null;
   curves.clear();
   scene.reset();
-  resetSettings();
+  resetSettings(page.defaults);
   for (const id of ['stat-steps', 'stat-rate', 'stat-elapsed', 'stat-eta', 'stat-eval', 'stat-memory']) $(id).textContent = '–';
   $('progress').value = 0;
   $('tracking-result').textContent = '';
@@ -224,7 +232,7 @@ $('fly-figure-eight').addEventListener('click', async () => {
     scene.showTracking(r);
     $('show-hover').hidden = false;
     $('tracking-result').textContent = r.crashed
-      ? `Lost the figure-eight after ${(r.steps * 0.01).toFixed(1)} s of ${(2 + 4 * period).toFixed(1)} s (T = ${period} s): more than 2 m from the reference`
+      ? `Lost the figure-eight after ${(r.steps * r.dt).toFixed(1)} s of ${(2 + 4 * period).toFixed(1)} s (T = ${period} s): more than 2 m from the reference`
       : `RMSE ${(r.rmse * 100).toFixed(1)} cm (${(r.rmse_xy * 100).toFixed(1)} cm in xy) over 4 cycles of T = ${period} s`;
   } catch (e) {
     $('tracking-result').textContent = '';

@@ -2,8 +2,6 @@
 // times the speed, and each drone's pose is interpolated between its 100 Hz frames.
 // Pure (no three.js), so Jest checks the timing and the interpolation.
 
-export const FRAME_VALUES = 11; // p (3), q w x y z (4), rpm (4)
-
 export class PlaybackClock {
   constructor(speed = 1) {
     this.speed = speed;
@@ -20,20 +18,22 @@ export class PlaybackClock {
   }
 }
 
+// A flight as the worker sends it: drones, steps, lengths, frames (frameValues per frame:
+// p (3), q w x y z (4), rpm (4)) and dt, seconds per frame.
 // The state of drone `d` of `flight` at simulated time t: position [3], quaternion
 // [w, x, y, z], rpm [4], crashed (its flight ended before t), and done (t past the end).
 export function sample(flight, d, t, out = { position: [0, 0, 0], quaternion: [1, 0, 0, 0], rpm: [0, 0, 0, 0] }) {
   const frames = flight.steps + 1;
   const length = flight.lengths[d];
-  const dt = flight.dt || 0.01;
+  const { dt, frameValues } = flight;
   const x = Math.max(0, t / dt);
   const last = length - 1;
   const i = Math.min(Math.floor(x), last);
   const j = Math.min(i + 1, last);
   const f = i >= last ? 0 : x - i;
-  const base = d * frames * FRAME_VALUES;
-  const a = base + i * FRAME_VALUES;
-  const b = base + j * FRAME_VALUES;
+  const base = d * frames * frameValues;
+  const a = base + i * frameValues;
+  const b = base + j * frameValues;
   const v = flight.frames;
   for (let k = 0; k < 3; ++k) out.position[k] = v[a + k] + (v[b + k] - v[a + k]) * f;
   // Normalised linear interpolation of the quaternion (frames are 10 ms apart), along
@@ -57,5 +57,5 @@ export function sample(flight, d, t, out = { position: [0, 0, 0], quaternion: [1
 
 // Simulated length of a flight in seconds.
 export function duration(flight) {
-  return flight.steps * (flight.dt || 0.01);
+  return flight.steps * flight.dt;
 }

@@ -22,7 +22,7 @@ const COMMANDS = {
 };
 
 const EVENTS = {
-  ready: { threads: 'boolean' },
+  ready: { threads: 'boolean', constants: 'object' },
   state: { state: 'string', step: 'number', total: 'number' },
   progress: { step: 'number', total: 'number', stepsPerSecond: 'number', elapsed: 'number' },
   evaluation: { step: 'number', lengthMean: 'number', lengthStd: 'number', returnMean: 'number', returnStd: 'number' },

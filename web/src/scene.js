@@ -205,7 +205,7 @@ export class FlightScene {
     this.referenceLine.computeLineDistances();
     this.scene.add(this.referenceLine);
     this.trackingReference = ref;
-    this.play({ ...result.flight, dt: result.dt || 0.01 });
+    this.play({ ...result.flight, dt: result.dt, frameValues: result.frameValues });
   }
 
   resize() {
@@ -231,7 +231,7 @@ export class FlightScene {
     }
     this.fleet.commit();
     if (this.mode === 'figure-eight' && this.trackingReference) {
-      const i = Math.min(Math.floor(this.clock.time / (f.dt || 0.01)), f.steps) * 3;
+      const i = Math.min(Math.floor(this.clock.time / f.dt), f.steps) * 3;
       const r = this.trackingReference;
       this.referenceMarker.position.set(r[i], r[i + 1], r[i + 2]);
     }
@@ -245,7 +245,7 @@ export class FlightScene {
     const frames = f.steps + 1;
     let n = 0;
     for (let t = start; t <= frame; ++t, ++n) {
-      const k = (d * frames + t) * 11;
+      const k = (d * frames + t) * f.frameValues;
       positions[3 * n] = f.frames[k];
       positions[3 * n + 1] = f.frames[k + 1];
       positions[3 * n + 2] = f.frames[k + 2];

@@ -11,11 +11,14 @@ export const ABLATIONS = Object.freeze([
   { key: 'rotor_delay', label: 'Rotor delay', default: true, kind: 'bool' },
 ]);
 
-export const DEFAULTS = Object.freeze({
-  seed: 1,
-  totalSteps: 300000,
-  ...Object.fromEntries(ABLATIONS.map((a) => [a.key, a.default])),
-});
+// The defaults; the run length is the trainer module's (rl_constants, default_total_steps).
+export function defaultSettings(constants) {
+  return Object.freeze({
+    seed: 1,
+    totalSteps: constants.default_total_steps,
+    ...Object.fromEntries(ABLATIONS.map((a) => [a.key, a.default])),
+  });
+}
 
 export const LIMITS = Object.freeze({
   seed: { min: 0, max: Number.MAX_SAFE_INTEGER },
@@ -30,11 +33,12 @@ function integer(value, name, { min, max }) {
   return n;
 }
 
-// Form values (strings, booleans) -> checked settings. Throws RangeError naming the field.
-export function parseSettings(values) {
+// Form values (strings, booleans) -> checked settings, `defaults` (defaultSettings) for
+// what is missing. Throws RangeError naming the field.
+export function parseSettings(values, defaults) {
   const s = {
-    seed: integer(values.seed ?? DEFAULTS.seed, 'Seed', LIMITS.seed),
-    totalSteps: integer(values.totalSteps ?? DEFAULTS.totalSteps, 'Total steps', LIMITS.totalSteps),
+    seed: integer(values.seed ?? defaults.seed, 'Seed', LIMITS.seed),
+    totalSteps: integer(values.totalSteps ?? defaults.totalSteps, 'Total steps', LIMITS.totalSteps),
   };
   for (const a of ABLATIONS) {
     const v = values[a.key] ?? a.default;

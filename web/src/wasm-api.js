@@ -1,8 +1,15 @@
 // JavaScript face of the WebAssembly trainer (wasm/exports.cpp): one class, plain values
 // in and out. Used by the Web Worker and by the Node tests; never on the page's thread.
 
-export const FRAME_VALUES = 11; // position (3), orientation w x y z (4), rotor speeds RPM (4)
-export const START_VALUES = 19; // position, orientation, velocity, angular velocity, force, torque
+// The module's constants (rl_constants in wasm/exports.cpp): dt, episode_steps,
+// frame_values (a flight frame: position, orientation w x y z, rotor speeds),
+// start_values (a given start: position, orientation, velocity, angular velocity, force,
+// torque), default_total_steps, evaluation_interval. Read once per module.
+const constantsOf = new WeakMap();
+export function moduleConstants(m) {
+  if (!constantsOf.has(m)) constantsOf.set(m, Object.freeze(JSON.parse(m.UTF8ToString(m._rl_constants()))));
+  return constantsOf.get(m);
+}
 
 function lastError(m) {
   return m.UTF8ToString(m._rl_last_error()) || 'unknown error in the trainer';
@@ -29,7 +36,7 @@ function readRollout(m, drones, steps) {
   const ptr = m._rl_floats() >> 2;
   const size = m._rl_floats_size();
   const all = m.HEAPF32.slice(ptr, ptr + size);
-  const frameCount = drones * (steps + 1) * FRAME_VALUES;
+  const frameCount = drones * (steps + 1) * moduleConstants(m).frame_values;
   return {
     drones,
     steps,
@@ -114,10 +121,11 @@ export class WasmTrainer {
     return r;
   }
 
-  // starts: Float32Array of drones x START_VALUES.
+  // starts: Float32Array of drones x moduleConstants(m).start_values.
   rollout(starts, steps, seed) {
-    const drones = starts.length / START_VALUES;
-    if (!Number.isInteger(drones) || drones < 1) throw new Error(`rollout starts must be a multiple of ${START_VALUES} values`);
+    const startValues = moduleConstants(this.m).start_values;
+    const drones = starts.length / startValues;
+    if (!Number.isInteger(drones) || drones < 1) throw new Error(`rollout starts must be a multiple of ${startValues} values`);
     const ptr = this.m._malloc(starts.length * 4);
     try {
       this.m.HEAPF32.set(starts, ptr >> 2);

@@ -3,16 +3,16 @@
 // Nothing here touches the DOM; the page's thread never runs the trainer.
 import { ChunkSizer, RateMeter } from './chunking.js';
 import { errorText, event, replyError, replyOk, transferables, validateCommand } from './protocol.js';
-import { EvaluationJob, WasmTrainer } from './wasm-api.js';
+import { EvaluationJob, moduleConstants, WasmTrainer } from './wasm-api.js';
 
-const DEFAULT_EVALUATION = { interval: 10000, episodes: 32, seed: 12345 };
+const DEFAULT_EVALUATION = { episodes: 32, seed: 12345 }; // every evaluation_interval steps (the module's)
 const PROGRESS_INTERVAL_MS = 100;
 
 let module = null; // the Emscripten module
 let broken = null; // why the module can no longer be used (a WebAssembly trap)
 let session = null; // WasmTrainer
 let state = 'idle';
-let evaluation = { ...DEFAULT_EVALUATION };
+let evaluation = null; // {interval, episodes, seed} of the current run
 let job = null; // {job: EvaluationJob, step}
 let elapsedMs = 0; // training time, pauses excluded
 let sliceStart = 0;
@@ -86,6 +86,16 @@ function progressEvent() {
     elapsed: elapsedMs / 1000,
     memoryBytes: session.memoryBytes(),
   });
+}
+
+function defaultEvaluation() {
+  return { ...DEFAULT_EVALUATION, interval: moduleConstants(module).evaluation_interval };
+}
+
+// How the page reads a flight's frames: seconds per frame and values per frame.
+function flightLayout() {
+  const c = moduleConstants(module);
+  return { dt: c.dt, frameValues: c.frame_values };
 }
 
 function startEvaluation() {
@@ -182,7 +192,7 @@ const handlers = {
   async start(m) {
     await ensureModule();
     destroySession();
-    evaluation = { ...DEFAULT_EVALUATION, ...(m.evaluation || {}) };
+    evaluation = { ...defaultEvaluation(), ...(m.evaluation || {}) };
     try {
       session = WasmTrainer.create(module, m.config);
     } catch (e) {
@@ -212,11 +222,11 @@ const handlers = {
     const s = requireSession();
     if (m.drones < 1 || m.drones > 64 || m.steps < 1 || m.steps > 5000) throw new Error('rollout: 1-64 drones, 1-5000 steps');
     const r = m.starts ? s.rollout(Float32Array.from(m.starts), m.steps, m.seed) : s.rolloutSampled(m.drones, m.steps, m.seed);
-    return { ...r, step: s.step, dt: 0.01 };
+    return { ...r, step: s.step, ...flightLayout() };
   },
   'figure-eight'(m) {
     const s = requireSession();
-    return { ...s.figureEight({ period: m.period, scale: m.scale, cycles: m.cycles, seed: 1 }), step: s.step, dt: 0.01 };
+    return { ...s.figureEight({ period: m.period, scale: m.scale, cycles: m.cycles, seed: 1 }), step: s.step, ...flightLayout() };
   },
   'export-header'() {
     const s = requireSession();
@@ -240,6 +250,7 @@ const handlers = {
     destroySession();
     session = loaded;
     job = null;
+    evaluation = evaluation || defaultEvaluation();
     session.setEvaluationInterval(evaluation.interval);
     setState(session.finished ? 'finished' : 'paused');
     return { step: session.step, total: session.totalSteps, config: session.config() };
@@ -279,7 +290,7 @@ async function handle(message) {
 const ready = loadModule().then(
   (m) => {
     module = m;
-    post(event('ready', { threads: WasmTrainer.threads(m) }));
+    post(event('ready', { threads: WasmTrainer.threads(m), constants: moduleConstants(m) }));
     setState('idle');
   },
   (e) => {

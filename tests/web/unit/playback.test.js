@@ -1,4 +1,6 @@
-import { duration, FRAME_VALUES, PlaybackClock, sample } from '../../../web/src/playback.js';
+import { duration, PlaybackClock, sample } from '../../../web/src/playback.js';
+
+const FRAME_VALUES = 11; // as the worker sends flights (frameValues)
 
 // Two drones, 2 steps: drone 0 flies along x, drone 1 crashes after its first step.
 function flight() {
@@ -13,7 +15,7 @@ function flight() {
   put(1, 0, 5, 100);
   put(1, 1, 6, 100);
   put(1, 2, 6, 100);
-  return { drones: 2, steps: 2, lengths: Int32Array.from([3, 2]), frames, dt: 0.01 };
+  return { drones: 2, steps: 2, lengths: Int32Array.from([3, 2]), frames, dt: 0.01, frameValues: FRAME_VALUES };
 }
 
 describe('playback', () => {

@@ -1,6 +1,6 @@
 // The WebAssembly trainer through its JavaScript API, in Node.
 import { compileAndRunHeader, loadWasm } from '../helpers.mjs';
-import { EvaluationJob, FRAME_VALUES, START_VALUES, WasmTrainer } from '../../../web/src/wasm-api.js';
+import { EvaluationJob, moduleConstants, WasmTrainer } from '../../../web/src/wasm-api.js';
 
 let m;
 beforeAll(async () => {
@@ -12,6 +12,27 @@ const small = (steps, extra = {}) => ({ seed: 1, td3: { total_steps: steps, crit
 describe('WebAssembly trainer', () => {
   test('is the single-threaded build', () => {
     expect(WasmTrainer.threads(m)).toBe(false);
+  });
+
+  test("exports the core's constants the page reads", () => {
+    expect(moduleConstants(m)).toEqual({
+      dt: 0.01,
+      episode_steps: 500,
+      frame_values: 11,
+      start_values: 19,
+      default_total_steps: 300000,
+      evaluation_interval: 10000,
+    });
+  });
+
+  test('trains up to each evaluation the core schedules, and says when one is due', () => {
+    const t = WasmTrainer.create(m, small(2500));
+    t.setEvaluationInterval(1000);
+    const due = [];
+    while (!t.finished) if (t.train(300)) due.push(t.step);
+    expect(due).toEqual([1000, 2000, 2500]);
+    expect(() => t.setEvaluationInterval(0)).toThrow('evaluation interval');
+    t.destroy();
   });
 
   test('bad settings fail with the field named, and the module stays usable', () => {
@@ -46,6 +67,7 @@ describe('WebAssembly trainer', () => {
   test('rolls out the current policy from sampled and from given starts', () => {
     const t = WasmTrainer.create(m, small(1000));
     t.run(1000);
+    const { frame_values: FRAME_VALUES, start_values: START_VALUES } = moduleConstants(m);
     const r = t.rolloutSampled(3, 50, 4);
     expect(r.frames.length).toBe(3 * 51 * FRAME_VALUES);
     expect(r.lengths.length).toBe(3);
