@@ -14,6 +14,8 @@ gtest_discover_tests(rotorlab_tests DISCOVERY_TIMEOUT 60)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME include_layers_catch_a_back_edge COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_layers.py --self-test)
+# The README's architecture section names every file of core/.
+add_test(NAME readme_lists_core COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_lists_core.py ${CMAKE_SOURCE_DIR})
 
 if(ROTORLAB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
