@@ -55,6 +55,24 @@ TEST(Reward, EqualsHandComputedValue) {
   EXPECT_NEAR(reward_from_observation(w, c, obs, a), expected, 1e-5f);
 }
 
+TEST(Reward, PositionNormCostsInProportionToTheDistance) {
+  MdpConfig plain;
+  plain.position_norm_weight = 0;
+  MdpConfig norm = plain;
+  norm.position_norm_weight = 2;
+  const RewardWeights w{5, 5, 0.01f, 0, 0.01f};
+  const float v[3] = {0, 0, 0}, omega[3] = {0, 0, 0}, a[4] = {0.334f, 0.334f, 0.334f, 0.334f};
+  // |p| = 0.05 and 0.5: the squared term costs 0.0125 and 1.25, the norm 0.1 and 1 (times 0.5).
+  for (const float d : {0.05f, 0.5f}) {
+    const float p[3] = {0.6f * d, 0, -0.8f * d};
+    const float extra = reward(w, plain, p, 1.0f, v, omega, a) - reward(w, norm, p, 1.0f, v, omega, a);
+    EXPECT_NEAR(extra, 0.5f * 2 * d, 1e-6f);
+  }
+  // At the setpoint it costs nothing.
+  const float zero[3] = {0, 0, 0};
+  EXPECT_EQ(reward(w, norm, zero, 1.0f, v, omega, a), reward(w, plain, zero, 1.0f, v, omega, a));
+}
+
 TEST(Reward, EnvironmentUsesStateBeforeTheStep) {
   const MdpConfig c = noiseless();
   Environment env(crazyflie_model(), c);

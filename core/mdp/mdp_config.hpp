@@ -66,6 +66,9 @@ struct MdpConfig {
   float reward_scale = 0.5f;
   float reward_constant = 2.0f;
   float action_baseline = 0.334f;
+  // cost += w |p|: |p|^2 has no gradient at the setpoint, so a 10 cm offset costs almost
+  // nothing; the norm keeps pulling until the drone is on it. 0: the paper's reward.
+  float position_norm_weight = 0.0f;
   CurriculumConfig reward_weights;
 
   int actor_observation_dim() const { return 18 + 4 * action_history; }

@@ -1,9 +1,12 @@
 #pragma once
 // The paper's reward (reference §2), from the state before the step and the applied
 // action: reward = -scale * cost + constant with
-//   cost = Cp |p|^2 + Cq (1 - q_w^2) + Cv |v|^2 + Cw |w|^2 + Ca |a - baseline|^2.
+//   cost = Cp |p|^2 + Cq (1 - q_w^2) + Cv |v|^2 + Cw |w|^2 + Ca |a - baseline|^2
+// plus rotorlab's optional Cp1 |p| (MdpConfig::position_norm_weight; the paper has none).
 // q_w^2 is taken as an argument so that the replay buffer can recompute rewards from a
 // stored rotation matrix: q_w^2 = (1 + trace R) / 4.
+#include <cmath>
+
 #include "core/mdp/mdp_config.hpp"
 
 namespace rotorlab {
@@ -21,8 +24,13 @@ inline T reward(const RewardWeights& w, const MdpConfig& c, const T p[3], T qw_s
     const T a = action[i] - T(c.action_baseline);
     aa += a * a;
   }
-  const T cost = T(w.position) * pp + T(w.orientation) * (T(1) - qw_squared) + T(w.linear_velocity) * vv +
+  T cost = T(w.position) * pp + T(w.orientation) * (T(1) - qw_squared) + T(w.linear_velocity) * vv +
                  T(w.angular_velocity) * ww + T(w.action) * aa;
+  // Behind a branch so that without it the arithmetic (and training) is the paper's, bit for bit.
+  if (c.position_norm_weight != 0) {
+    using std::sqrt;
+    cost += T(c.position_norm_weight) * sqrt(pp);
+  }
   return T(c.reward_constant) - T(c.reward_scale) * cost;
 }
 

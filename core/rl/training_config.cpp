@@ -58,6 +58,7 @@ void visit(MdpConfig& c, V&& v) {
   v("reward_scale", c.reward_scale);
   v("reward_constant", c.reward_constant);
   v("action_baseline", c.action_baseline);
+  v("position_norm_weight", c.position_norm_weight);
   v("reward_weights", c.reward_weights);
 }
 
@@ -237,6 +238,8 @@ void validate(const TrainingConfig& c) {
   positive("mdp.position_limit", c.mdp.position_limit);
   positive("mdp.reward_weights.interval", static_cast<double>(c.mdp.reward_weights.interval));
   unit_interval("mdp.guidance", c.mdp.guidance);
+  if (!(c.mdp.position_norm_weight >= 0))
+    fail("mdp.position_norm_weight", "must not be negative, got " + std::to_string(c.mdp.position_norm_weight));
   positive("td3.hidden_units", c.td3.hidden_units);
   positive("td3.batch_size", c.td3.batch_size);
   positive("td3.critic_interval", c.td3.critic_interval);
