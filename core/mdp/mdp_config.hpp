@@ -1,6 +1,7 @@
 #pragma once
 // The paper's MDP as one plain configuration struct (reference §2 and §4). Defaults are
-// the paper's baseline; each ablation of the paper is one switch here.
+// rotorlab's recipe, which differs from the paper's baseline (MdpConfig::paper()) in the
+// reward and the termination only; each ablation of the paper is one switch here.
 #include <cstdint>
 
 namespace rotorlab {
@@ -81,6 +82,48 @@ struct MdpConfig {
     return asymmetric_critic ? privileged_observation_dim() : actor_observation_dim();
   }
   static constexpr int action_dim() { return 4; }
+
+  // The paper's MDP (reference §2), where rotorlab's recipe above differs from it. The
+  // recipe ends an episode at 2 m/s: without that a drone that has lost control falls to
+  // the box's edge collecting the alive bonus, and policies learn to hover high. Its
+  // reward pulls towards the setpoint with |p| and, with a larger alive bonus, stays
+  // positive over the starts (falling out early never pays).
+  static MdpConfig paper() {
+    MdpConfig c;
+    c.linear_velocity_limit = 1000.0f;
+    c.reward_constant = 2.0f;
+    c.position_norm_weight = 0.0f;
+    return c;
+  }
 };
+
+// `trained` flown under the paper's conditions: its initial distribution, observation
+// noise, disturbances, rotor delay, position box and no velocity limit; the policy's
+// observation and the reward stay `trained`'s. Every policy is judged under these, so
+// numbers compare with the paper's whatever the recipe trained with.
+inline MdpConfig under_paper_conditions(const MdpConfig& trained) {
+  const MdpConfig p = MdpConfig::paper();
+  MdpConfig c = trained;
+  c.observation_noise = p.observation_noise;
+  c.disturbances = p.disturbances;
+  c.rotor_delay = p.rotor_delay;
+  c.guidance = p.guidance;
+  c.initial_position = p.initial_position;
+  c.initial_max_angle = p.initial_max_angle;
+  c.initial_linear_velocity = p.initial_linear_velocity;
+  c.initial_angular_velocity = p.initial_angular_velocity;
+  c.noise_position = p.noise_position;
+  c.noise_orientation = p.noise_orientation;
+  c.noise_linear_velocity = p.noise_linear_velocity;
+  c.noise_angular_velocity = p.noise_angular_velocity;
+  c.disturbance_distribution = p.disturbance_distribution;
+  c.disturbance_force = p.disturbance_force;
+  c.disturbance_torque = p.disturbance_torque;
+  c.position_limit = p.position_limit;
+  c.linear_velocity_limit = p.linear_velocity_limit;
+  c.angular_velocity_limit = p.angular_velocity_limit;
+  c.episode_steps = p.episode_steps;
+  return c;
+}
 
 }  // namespace rotorlab

@@ -1,7 +1,7 @@
 #pragma once
-// Every TD3 hyperparameter in one struct (reference §3); defaults are the reference
-// training configuration, Td3Config::parameter_sheet() the supplementary sheet's values
-// where they differ. Plain data: the trainer is td3.hpp.
+// Every TD3 hyperparameter in one struct (reference §3); defaults are rotorlab's recipe,
+// Td3Config::paper() the reference training configuration and parameter_sheet() the
+// supplementary sheet's values where they differ from it. Plain data: the trainer is td3.hpp.
 #include <cstdint>
 
 #include "core/nn/activation.hpp"
@@ -37,9 +37,16 @@ struct Td3Config {
   // false: the online actor, as the reference deploys it. Training is the same either way.
   bool deploy_polyak_actor = true;
 
+  // The paper's training configuration (reference §3), where rotorlab's recipe differs:
+  // its exploration noise of 0.1 leaves one seed in five still learning at 300k steps.
+  static Td3Config paper() {
+    Td3Config c;
+    c.exploration_noise = 0.1f;
+    return c;
+  }
   // The supplementary parameter sheet's values where they differ from the configuration.
   static Td3Config parameter_sheet() {
-    Td3Config c;
+    Td3Config c = paper();
     c.critic_interval = 20;
     c.target_noise = 0.5f;
     c.exploration_noise = 0.5f;

@@ -217,7 +217,9 @@ EvaluationSetting evaluation_setting(const TrainingConfig& trained, const json& 
   for (const auto& item : overrides.items())
     if (item.key() != "mdp" && item.key() != "model")
       throw ConfigError("evaluation overrides change only \"mdp\" and \"model\", not \"" + item.key() + "\"", item.key());
-  const TrainingConfig c = with_overrides(trained, overrides);
+  TrainingConfig judged = trained;
+  judged.mdp = under_paper_conditions(trained.mdp);
+  const TrainingConfig c = with_overrides(judged, overrides);
   if (c.mdp.actor_observation_dim() != trained.mdp.actor_observation_dim())
     throw ConfigError("config field \"mdp.action_history\": the evaluation must keep the policy's observation (" +
                           std::to_string(trained.mdp.action_history) + " actions of history)",

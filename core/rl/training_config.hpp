@@ -21,6 +21,9 @@ struct TrainingConfig {
   uint64_t seed = 1;
 };
 
+// The paper's training configuration (reference §2-3; configs/paper.json holds the same).
+inline TrainingConfig paper_training_config() { return {crazyflie_model(), MdpConfig::paper(), Td3Config::paper(), 1}; }
+
 struct ConfigError : std::runtime_error {
   explicit ConfigError(const std::string& what, std::string field = {})
       : std::runtime_error(what), field(std::move(field)) {}
@@ -43,9 +46,10 @@ TrainingConfig load_training_config_file(const std::string& path);
 TrainingConfig with_overrides(const TrainingConfig& config, const nlohmann::json& overrides);
 
 // The airframe and MDP a trained policy is evaluated under: its training configuration
-// with `overrides` applied ({"mdp": {...}, "model": {...}}), e.g. the physical effects an
-// ablation left out of training put back, as the paper's flights have them. The policy's
-// observation must stay the same (no change to mdp.action_history). Throws ConfigError.
+// under the paper's conditions (under_paper_conditions: the effects an ablation or a
+// recipe left out of training are put back, as the real drone has them), with
+// `overrides` applied on top ({"mdp": {...}, "model": {...}}). The policy's observation
+// must stay the same (no change to mdp.action_history). Throws ConfigError.
 struct EvaluationSetting {
   QuadrotorModel model;
   MdpConfig mdp;
