@@ -34,7 +34,7 @@ MdpConfig noiseless() {
 }  // namespace
 
 TEST(Reward, EqualsHandComputedValue) {
-  const MdpConfig c;
+  const MdpConfig c = MdpConfig::paper();
   const RewardWeights w{5, 5, 0.01f, 0, 0.01f};
   // p = (0.1, -0.2, 0.3), rotation of 60 deg about x: q_w = cos 30 deg.
   const float p[3] = {0.1f, -0.2f, 0.3f}, v[3] = {1, 0, -1}, omega[3] = {0.5f, 0.5f, 0.5f};
@@ -74,12 +74,12 @@ TEST(Reward, PositionNormCostsInProportionToTheDistance) {
 }
 
 TEST(Reward, EnvironmentUsesStateBeforeTheStep) {
-  const MdpConfig c = noiseless();
+  const MdpConfig c = noiseless();  // rotorlab's recipe: alive bonus 3, |p| weight 5
   Environment env(crazyflie_model(), c);
   env.reset(level_start(0.1f, 0, 0));
   const float a[4] = {0.334f, 0.334f, 0.334f, 0.334f};
   const StepResult r = env.step(a, c.reward_weights.initial);
-  EXPECT_NEAR(r.reward, 2.0f - 0.5f * 5 * 0.01f, 1e-6f);
+  EXPECT_NEAR(r.reward, 3.0f - 0.5f * (5 * 0.01f + 5 * 0.1f), 1e-6f);
 }
 
 TEST(Termination, PositionBoxAndTruncation) {
@@ -335,17 +335,22 @@ TEST(Batch, MatchesSingleEnvironment) {
     singles[i].reset(e);
   }
   std::vector<float> actions(4 * batch.width()), obs(146);
+  std::vector<bool> ended(n, false);  // the batch restarts an ended episode; stop comparing it
   for (int t = 0; t < 20; ++t) {
     for (int i = 0; i < n; ++i)
       for (int k = 0; k < 4; ++k) actions[k * batch.width() + i] = std::sin(0.3f * t + i + k) * 0.5f + 0.3f;
     batch.step(actions.data(), c.reward_weights.target);
     for (int i = 0; i < n; ++i) {
+      if (ended[i]) continue;
       const float a[4] = {actions[i], actions[batch.width() + i], actions[2 * batch.width() + i],
                           actions[3 * batch.width() + i]};
       const StepResult r = singles[i].step(a, c.reward_weights.target);
       ASSERT_NEAR(batch.reward()[i], r.reward, 1e-4f);
-      if (r.terminated || r.truncated) continue;  // the batch restarted this one
-      ASSERT_EQ(batch.terminated()[i], 0);
+      ASSERT_EQ(batch.terminated()[i] != 0, r.terminated) << "env " << i << " step " << t;
+      if (r.terminated || r.truncated) {
+        ended[i] = true;
+        continue;
+      }
       const auto s = batch.state(i);
       for (int k = 0; k < QuadrotorState<float>::kSize; ++k)
         ASSERT_NEAR(s[k], singles[i].state()[k], 1e-4f * (k >= 13 ? 1e4f : 1.0f)) << "env " << i << " value " << k;

@@ -1,23 +1,76 @@
-// The training configurations the project ships (configs/) load, and each differs from
-// the reference defaults in exactly the fields the README says it changes.
+// The training configurations the project ships: configs/paper.json is the paper's training
+// configuration (reference §2-3, the values of the parameter reference); the built-in
+// defaults are rotorlab's recipe and differ from it only where MdpConfig::paper() and
+// Td3Config::paper() say; configs/tracking.json changes only what the README says.
 #include <gtest/gtest.h>
 
+#include <set>
 #include <string>
 
 #include "core/rl/training_config.hpp"
+
+using rotorlab::TrainingConfig;
+using nlohmann::json;
 
 namespace {
 
 const std::string kConfigs = std::string(ROTORLAB_SOURCE_DIR) + "/configs/";
 
+// Dotted paths of the leaves where two configurations differ.
+void differences(const json& a, const json& b, const std::string& where, std::set<std::string>& out) {
+  if (a.is_object() && b.is_object()) {
+    for (const auto& [key, value] : a.items())
+      differences(value, b.at(key), where.empty() ? key : where + "." + key, out);
+  } else if (a != b) {
+    out.insert(where);
+  }
+}
+
 }  // namespace
 
-TEST(ShippedConfigs, TrackingChangesOnlyNoiseDecayAndTheVelocityLimit) {
-  rotorlab::TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "tracking.json");
-  EXPECT_FALSE(c.mdp.exploration_noise_decay);  // the paper's tracking configuration
-  EXPECT_FLOAT_EQ(c.mdp.linear_velocity_limit, 2.0f);  // episodes end when the drone is this fast: a fall
-  const rotorlab::TrainingConfig defaults;
-  c.mdp.exploration_noise_decay = defaults.mdp.exploration_noise_decay;
-  c.mdp.linear_velocity_limit = defaults.mdp.linear_velocity_limit;
-  EXPECT_EQ(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(defaults));
+TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
+  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "paper.json");
+  EXPECT_EQ(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(rotorlab::paper_training_config()));
+  const auto& m = c.mdp;
+  EXPECT_EQ(m.action_history, 32);
+  EXPECT_TRUE(m.curriculum && m.reward_recalculation && m.rotor_delay && m.asymmetric_critic);
+  EXPECT_FLOAT_EQ(m.reward_scale, 0.5f);
+  EXPECT_FLOAT_EQ(m.reward_constant, 2.0f);
+  EXPECT_FLOAT_EQ(m.position_norm_weight, 0.0f);
+  EXPECT_FLOAT_EQ(m.linear_velocity_limit, 1000.0f);
+  EXPECT_FLOAT_EQ(m.position_limit, 0.6f);
+  EXPECT_TRUE(m.reward_weights.initial == (rotorlab::RewardWeights{5, 5, 0.01f, 0, 0.01f}));
+  EXPECT_TRUE(m.reward_weights.target == (rotorlab::RewardWeights{40, 5, 1, 0, 1}));
+  EXPECT_TRUE(m.reward_weights.factor == (rotorlab::RewardWeights{1.2f, 1, 1.4f, 1, 1.4f}));
+  EXPECT_EQ(m.reward_weights.interval, 100000);
+  const auto& t = c.td3;
+  EXPECT_EQ(t.hidden_units, 64);
+  EXPECT_EQ(t.batch_size, 256);
+  EXPECT_EQ(t.critic_interval, 10);
+  EXPECT_EQ(t.actor_interval, 20);
+  EXPECT_FLOAT_EQ(t.exploration_noise, 0.1f);
+  EXPECT_FLOAT_EQ(t.target_noise, 0.2f);
+  EXPECT_FLOAT_EQ(t.target_noise_clip, 0.5f);
+  EXPECT_FLOAT_EQ(t.gamma, 0.99f);
+  EXPECT_FLOAT_EQ(t.polyak, 0.995f);
+  EXPECT_FLOAT_EQ(t.actor_optimizer.learning_rate, 1e-3f);
+  EXPECT_FLOAT_EQ(t.critic_optimizer.learning_rate, 1e-3f);
+  EXPECT_EQ(t.critic_warmup, 15000);
+  EXPECT_EQ(t.actor_warmup, 30000);
+  EXPECT_EQ(t.total_steps, 300001);
+}
+
+TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationAndExploration) {
+  std::set<std::string> changed;
+  differences(rotorlab::training_config_to_json(TrainingConfig{}),
+              rotorlab::training_config_to_json(rotorlab::paper_training_config()), "", changed);
+  EXPECT_EQ(changed, (std::set<std::string>{"mdp.linear_velocity_limit", "mdp.reward_constant",
+                                            "mdp.position_norm_weight", "td3.exploration_noise"}));
+}
+
+TEST(ShippedConfigs, TrackingIsTheRecipeWithoutExplorationNoiseDecay) {
+  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "tracking.json");
+  std::set<std::string> changed;
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
+  EXPECT_EQ(changed, (std::set<std::string>{"mdp.exploration_noise_decay"}));  // the paper's tracking choice
 }

@@ -32,12 +32,13 @@ namespace {
   X(disturbance_force, 0.07f)                                                       \
   X(disturbance_torque, 0.0003f)                                                    \
   X(position_limit, 0.9f)                                                           \
-  X(linear_velocity_limit, 2.0f)                                                    \
+  X(linear_velocity_limit, 3.0f)                                                    \
   X(angular_velocity_limit, 30.0f)                                                  \
   X(episode_steps, 321)                                                             \
   X(reward_scale, 0.75f)                                                            \
   X(reward_constant, 1.5f)                                                          \
   X(action_baseline, 0.25f)                                                         \
+  X(position_norm_weight, 0.5f)                                                     \
   X(reward_weights.initial, (RewardWeights{1.5f, 2.5f, 0.5f, 0.25f, 0.125f}))       \
   X(reward_weights.target, (RewardWeights{30.0f, 6.0f, 2.0f, 0.5f, 3.0f}))          \
   X(reward_weights.factor, (RewardWeights{1.1f, 1.3f, 1.5f, 1.7f, 1.9f}))           \

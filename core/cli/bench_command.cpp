@@ -109,54 +109,75 @@ double peak_rss_mb() {
   return usage.ru_maxrss / 1024.0;  // kilobytes on Linux
 }
 
-// One training run of the paper's configuration without evaluation, repeated.
-void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
+// Training runs without evaluation of one configuration: their times and the breakdown of
+// the run closest to the median.
+struct TrainBench {
   std::vector<double> seconds;
   std::vector<Td3Timing> timings;
-  for (int r = 0; r < repeats; ++r) {
-    TrainingConfig config;
+  double median_seconds() const { return median(seconds); }
+  const Td3Timing& median_timing() const {
+    const double s = median_seconds();
+    return timings[static_cast<size_t>(std::min_element(seconds.begin(), seconds.end(), [&](double a, double b) {
+                                         return std::abs(a - s) < std::abs(b - s);
+                                       }) - seconds.begin())];
+  }
+  void run(TrainingConfig config, int64_t steps, bool single_thread, uint64_t seed) {
     config.td3.total_steps = steps;
     config.td3.parallel_critics = !single_thread;
-    config.seed = static_cast<uint64_t>(r + 1);
+    config.seed = seed;
     Td3 td3(config);
     const auto start = std::chrono::steady_clock::now();
     td3.run(steps);
     seconds.push_back(seconds_since(start));
     timings.push_back(td3.timing());
   }
-  const double s = median(seconds);
-  const size_t at = static_cast<size_t>(std::min_element(seconds.begin(), seconds.end(), [&](double a, double b) {
-                                          return std::abs(a - s) < std::abs(b - s);
-                                        }) - seconds.begin());
-  const Td3Timing& t = timings[at];
+  nlohmann::json to_json(int64_t steps) const {
+    const Td3Timing& t = median_timing();
+    const double s = median_seconds();
+    return {{"seconds", s},
+            {"steps_per_s", steps / s},
+            {"runs_seconds", seconds},
+            {"breakdown_seconds",
+             {{"simulation", t.simulation},
+              {"action_inference", t.action_inference},
+              {"critic_updates", t.critic_updates},
+              {"actor_updates", t.actor_updates},
+              {"curriculum", t.curriculum}}}};
+  }
+};
+
+// rotorlab's recipe (the defaults) and the paper's preset, run alternately so that both
+// see the same machine: the recipe must not cost more time than the paper's training.
+void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
+  TrainBench recipe, paper;
+  for (int r = 0; r < repeats; ++r) {
+    recipe.run(TrainingConfig{}, steps, single_thread, static_cast<uint64_t>(r + 1));
+    paper.run(paper_training_config(), steps, single_thread, static_cast<uint64_t>(r + 1));
+  }
+  const double ratio = recipe.median_seconds() / paper.median_seconds();
   if (as_json) {
-    std::cout << nlohmann::json{{"seconds", s},
-                                {"steps", steps},
-                                {"steps_per_s", steps / s},
-                                {"peak_rss_mb", peak_rss_mb()},
-                                {"repeats", repeats},
-                                {"runs_seconds", seconds},
-                                {"breakdown_seconds",
-                                 {{"simulation", t.simulation},
-                                  {"action_inference", t.action_inference},
-                                  {"critic_updates", t.critic_updates},
-                                  {"actor_updates", t.actor_updates},
-                                  {"curriculum", t.curriculum}}}}
-                     .dump()
-              << "\n";
+    nlohmann::json out = recipe.to_json(steps);  // the defaults' numbers at the top level
+    out["steps"] = steps;
+    out["repeats"] = repeats;
+    out["peak_rss_mb"] = peak_rss_mb();
+    out["paper"] = paper.to_json(steps);
+    out["recipe_to_paper_time_ratio"] = ratio;
+    std::cout << out.dump() << "\n";
     return;
   }
-  std::printf("rotorlab bench train: %lld steps, paper configuration, no evaluation (median of %d)\n",
+  std::printf("rotorlab bench train: %lld steps, no evaluation (median of %d, the two alternating)\n",
               static_cast<long long>(steps), repeats);
-  std::printf("  wall clock        %8.2f s   (%.0f steps/s)\n", s, steps / s);
-  std::printf("  peak memory       %8.1f MB\n", peak_rss_mb());
-  std::printf("  simulation        %8.2f s\n", t.simulation);
-  std::printf("  action inference  %8.2f s\n", t.action_inference);
-  std::printf("  critic updates    %8.2f s\n", t.critic_updates);
-  std::printf("  actor updates     %8.2f s\n", t.actor_updates);
-  std::printf("  curriculum        %8.2f s\n", t.curriculum);
+  std::printf("  %-18s %14s %14s\n", "", "recipe", "paper preset");
+  const auto row = [&](const char* name, double a, double b) { std::printf("  %-18s %12.2f s %12.2f s\n", name, a, b); };
+  const Td3Timing &a = recipe.median_timing(), &b = paper.median_timing();
+  row("wall clock", recipe.median_seconds(), paper.median_seconds());
+  row("simulation", a.simulation, b.simulation);
+  row("action inference", a.action_inference, b.action_inference);
+  row("critic updates", a.critic_updates, b.critic_updates);
+  row("actor updates", a.actor_updates, b.actor_updates);
+  row("curriculum", a.curriculum, b.curriculum);
+  std::printf("  recipe / paper time %.3f; peak memory %.1f MB\n", ratio, peak_rss_mb());
 }
-
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -172,7 +193,7 @@ void add_bench_command(CLI::App& app) {
   sim->add_flag("--json", as_json, "Print one JSON object");
   sim->callback([] { bench_sim(repeats, steps, width, as_json); });
 
-  auto* train = bench->add_subcommand("train", "One training run (paper configuration, no evaluation): time, memory, breakdown");
+  auto* train = bench->add_subcommand("train", "Training runs of the recipe and the paper preset (no evaluation): time, memory, breakdown");
   static int train_repeats = 3;
   static int64_t train_steps = Td3Config{}.total_steps;
   static bool train_json = false, single_thread = false;

@@ -59,17 +59,17 @@ struct MdpConfig {
 
   // Termination and truncation.
   float position_limit = 0.6f;
-  float linear_velocity_limit = 1000.0f;
+  float linear_velocity_limit = 2.0f;  // the paper: 1000 (off); see paper()
   float angular_velocity_limit = 1000.0f;
   int episode_steps = 500;
 
   // reward = -reward_scale * cost + reward_constant, cost with |a - action_baseline|^2.
   float reward_scale = 0.5f;
-  float reward_constant = 2.0f;
+  float reward_constant = 3.0f;
   float action_baseline = 0.334f;
   // cost += w |p|: |p|^2 has no gradient at the setpoint, so a 10 cm offset costs almost
   // nothing; the norm keeps pulling until the drone is on it. 0: the paper's reward.
-  float position_norm_weight = 0.0f;
+  float position_norm_weight = 5.0f;
   CurriculumConfig reward_weights;
 
   int actor_observation_dim() const { return 18 + 4 * action_history; }
