@@ -1,6 +1,7 @@
 // The C interface JavaScript calls (web/src/wasm-api.js wraps it). Small and explicit:
 //   rl_constants() -> JSON: dt, episode_steps, frame_values, start_values,
-//       default_total_steps, evaluation_interval (the page reads these, not copies)
+//       default_total_steps, evaluation_interval, paper_config (the paper's training
+//       configuration's mdp and td3; the page reads these, not copies)
 //   rl_threads()                               rl_last_error()
 //   rl_create(config json) -> session | 0      rl_destroy(session)
 //   rl_set_evaluation_interval(session, n)     rl_train(session, n) -> 1 at an evaluation
@@ -83,13 +84,20 @@ extern "C" {
 EMSCRIPTEN_KEEPALIVE const char* rl_last_error() { return g_error.c_str(); }
 EMSCRIPTEN_KEEPALIVE int rl_threads() { return kThreads ? 1 : 0; }
 EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
+  // The paper's preset as the page offers it: what a run changes (MDP and TD3), so the
+  // page's seed and airframe stay its own.
+  const auto paper_sections = [] {
+    const nlohmann::json paper = rotorlab::training_config_to_json(rotorlab::paper_training_config());
+    return nlohmann::json{{"mdp", paper["mdp"]}, {"td3", paper["td3"]}};
+  };
   const rotorlab::TrainingConfig defaults;
   return text(nlohmann::json{{"dt", defaults.model.dt},
                              {"episode_steps", defaults.mdp.episode_steps},
                              {"frame_values", rotorlab::web::kFrameValues},
                              {"start_values", rotorlab::web::kStartValues},
                              {"default_total_steps", rotorlab::web::kDefaultTotalSteps},
-                             {"evaluation_interval", rotorlab::kDefaultEvaluationInterval}}
+                             {"evaluation_interval", rotorlab::kDefaultEvaluationInterval},
+                             {"paper_config", paper_sections()}}
                   .dump());
 }
 

@@ -1,8 +1,19 @@
 // The settings form and the buttons: reads the form into settings, enables what makes
 // sense in each state, and shows status and errors in words.
-import { ABLATIONS, parseSettings } from './settings.js';
+import { ABLATIONS, RECIPES, parseSettings, recipeOf } from './settings.js';
 
 const $ = (id) => document.getElementById(id);
+
+// The recipe picker's options, and the line under it that says what the chosen one is.
+export function buildRecipeChoice(select) {
+  for (const r of RECIPES) select.append(new Option(r.label, r.key));
+  select.addEventListener('change', showRecipe);
+}
+
+function showRecipe() {
+  const r = RECIPES.find((x) => x.key === $('setting-recipe').value);
+  $('recipe-about').textContent = r ? `${r.label}: ${r.about}.` : '';
+}
 
 export function buildAblationInputs(container) {
   for (const a of ABLATIONS) {
@@ -29,7 +40,7 @@ export function buildAblationInputs(container) {
 
 // `defaults`: settings.js defaultSettings.
 export function readSettings(defaults) {
-  const values = { seed: $('setting-seed').value, totalSteps: $('setting-total-steps').value };
+  const values = { seed: $('setting-seed').value, recipe: $('setting-recipe').value, totalSteps: $('setting-total-steps').value };
   for (const a of ABLATIONS) {
     const input = $(`setting-${a.key}`);
     values[a.key] = a.kind === 'bool' ? input.checked : input.value;
@@ -37,9 +48,11 @@ export function readSettings(defaults) {
   return parseSettings(values, defaults);
 }
 
-export function writeSettings(config) {
+export function writeSettings(config, constants) {
   // From a loaded checkpoint's TrainingConfig.
   $('setting-seed').value = String(config.seed);
+  $('setting-recipe').value = recipeOf(config, constants);
+  showRecipe();
   $('setting-total-steps').value = String(config.td3.total_steps);
   for (const a of ABLATIONS) {
     const input = $(`setting-${a.key}`);
@@ -50,6 +63,8 @@ export function writeSettings(config) {
 
 export function resetSettings(defaults) {
   $('setting-seed').value = String(defaults.seed);
+  $('setting-recipe').value = defaults.recipe;
+  showRecipe();
   $('setting-total-steps').value = String(defaults.totalSteps);
   for (const a of ABLATIONS) {
     const input = $(`setting-${a.key}`);
@@ -71,7 +86,7 @@ export function applyState(state, { hasRun, ready }) {
   $('save-checkpoint').disabled = !hasRun;
   $('load-checkpoint').disabled = !ready || running;
   $('fly-figure-eight').disabled = !hasRun || running;
-  for (const el of document.querySelectorAll('#settings input')) el.disabled = running || paused;
+  for (const el of document.querySelectorAll('#settings input, #settings select')) el.disabled = running || paused;
 }
 
 export function setStatus(text) {

@@ -1,11 +1,11 @@
 // The page: wires the trainer worker, the 3D view, the learning curves and the controls.
 // The trainer runs only in the worker; this thread draws and reacts.
 import { LearningCurves } from './charts.js';
-import { applyState, buildAblationInputs, readSettings, resetSettings, setStatus, showError, writeSettings } from './controls.js';
+import { applyState, buildAblationInputs, buildRecipeChoice, readSettings, resetSettings, setStatus, showError, writeSettings } from './controls.js';
 import { checkHeader, CHECKPOINT_TYPE, HEADER_TYPE, readFileBytes, saveFile } from './download.js';
 import { errorText } from './protocol.js';
 import { FlightScene } from './scene.js';
-import { checkpointFileName, defaultSettings, headerFileName, trainingConfig } from './settings.js';
+import { RECIPES, checkpointFileName, defaultSettings, headerFileName, recipeOf, trainingConfig } from './settings.js';
 import { eta, formatBytes, formatDuration, formatRate, formatSteps } from './stats.js';
 import { TrainerClient } from './trainer-client.js';
 
@@ -27,6 +27,7 @@ const page = {
 };
 
 buildAblationInputs($('ablations'));
+buildRecipeChoice($('setting-recipe'));
 const query = new URLSearchParams(location.search);
 const scene = new FlightScene($('scene'), {
   antialias: query.has('aa') ? query.get('aa') === '1' : undefined,
@@ -50,7 +51,7 @@ function fail(text) {
 
 const STATUS = {
   idle: () => (page.ready ? 'Ready: choose the settings and press Start training' : 'Loading the trainer…'),
-  running: () => 'Training…',
+  running: () => `Training (${page.recipeLabel})…`,
   paused: () => `Paused at step ${page.step.toLocaleString('en-US')}: press Resume to continue`,
   finished: () => `Training finished: ${page.step.toLocaleString('en-US')} steps`,
 };
@@ -140,13 +141,14 @@ $('start').addEventListener('click', () => {
   page.finishedAt = null;
   page.hasRun = true;
   page.seed = settings.seed;
+  page.recipeLabel = RECIPES.find((r) => r.key === settings.recipe).label;
   curves.setTotal(settings.totalSteps);
   curves.clear();
   scene.reset();
   $('tracking-result').textContent = '';
   $('show-hover').hidden = true;
   $('stat-eval').textContent = '–';
-  client.send('start', { config: trainingConfig(settings), evaluation: { interval } });
+  client.send('start', { config: trainingConfig(settings, page.constants), evaluation: { interval } });
 });
 
 $('pause').addEventListener('click', () => {
@@ -199,7 +201,8 @@ $('checkpoint-file').addEventListener('change', async (event) => {
     const bytes = await readFileBytes(file);
     setStatus(`Loading ${file.name}…`);
     const r = await client.request('load-checkpoint', { bytes }, { transfer: true });
-    writeSettings(r.config);
+    writeSettings(r.config, page.constants);
+    page.recipeLabel = RECIPES.find((x) => x.key === recipeOf(r.config, page.constants)).label;
     page.hasRun = true;
     page.seed = r.config.seed;
     page.step = r.step;

@@ -1,5 +1,16 @@
-// The run settings the page offers, their defaults (the paper's) and how they become the
-// trainer's TrainingConfig JSON (core/rl/training_config.hpp). Pure functions: tested in Jest.
+// The run settings the page offers, their defaults and how they become the trainer's
+// TrainingConfig JSON (core/rl/training_config.hpp). Pure functions: tested in Jest.
+
+// What a run trains from: the core's defaults (rotorlab's recipe) or the paper's training
+// configuration (the module's constants.paper_config, configs/paper.json).
+export const RECIPES = Object.freeze([
+  {
+    key: 'rotorlab',
+    label: "rotorlab's recipe",
+    about: "the paper's MDP with exploration noise 0.5, a pull towards the setpoint (|p| in the reward) and episodes that end at 2 m/s",
+  },
+  { key: 'paper', label: "The paper's training configuration", about: 'as published: exploration noise 0.1, the squared position cost only' },
+]);
 
 // The ablation switches of the core's MdpConfig, in the order the page lists them.
 export const ABLATIONS = Object.freeze([
@@ -15,6 +26,7 @@ export const ABLATIONS = Object.freeze([
 export function defaultSettings(constants) {
   return Object.freeze({
     seed: 1,
+    recipe: RECIPES[0].key,
     totalSteps: constants.default_total_steps,
     ...Object.fromEntries(ABLATIONS.map((a) => [a.key, a.default])),
   });
@@ -33,11 +45,17 @@ function integer(value, name, { min, max }) {
   return n;
 }
 
+function recipe(key) {
+  if (!RECIPES.some((r) => r.key === key)) throw new RangeError(`Recipe must be one of ${RECIPES.map((r) => r.key).join(', ')} (got "${key}")`);
+  return key;
+}
+
 // Form values (strings, booleans) -> checked settings, `defaults` (defaultSettings) for
 // what is missing. Throws RangeError naming the field.
 export function parseSettings(values, defaults) {
   const s = {
     seed: integer(values.seed ?? defaults.seed, 'Seed', LIMITS.seed),
+    recipe: recipe(values.recipe ?? defaults.recipe),
     totalSteps: integer(values.totalSteps ?? defaults.totalSteps, 'Total steps', LIMITS.totalSteps),
   };
   for (const a of ABLATIONS) {
@@ -48,11 +66,22 @@ export function parseSettings(values, defaults) {
 }
 
 // Settings -> the TrainingConfig JSON the worker hands to the core. Only what the page
-// changes is named; the core fills in the rest with its defaults.
-export function trainingConfig(settings) {
-  const mdp = {};
+// changes is named (on top of the paper's preset for that recipe); the core fills in the
+// rest with its defaults.
+export function trainingConfig(settings, constants) {
+  const base = settings.recipe === 'paper' ? constants.paper_config : { mdp: {}, td3: {} };
+  const mdp = { ...base.mdp };
   for (const a of ABLATIONS) mdp[a.key] = settings[a.key];
-  return { seed: settings.seed, mdp, td3: { total_steps: settings.totalSteps } };
+  return { seed: settings.seed, mdp, td3: { ...base.td3, total_steps: settings.totalSteps } };
+}
+
+// The recipe a TrainingConfig (a loaded checkpoint's) was trained with: the paper's if it
+// has the preset's values apart from what the page sets itself, else rotorlab's.
+export function recipeOf(config, constants) {
+  const own = new Set([...ABLATIONS.map((a) => a.key), 'total_steps', 'parallel_critics']);
+  const same = (section) =>
+    Object.entries(constants.paper_config[section]).every(([k, v]) => own.has(k) || JSON.stringify(config[section][k]) === JSON.stringify(v));
+  return same('mdp') && same('td3') ? 'paper' : 'rotorlab';
 }
 
 // "300k", "1.5M", "12345".

@@ -94,7 +94,7 @@ constexpr std::array<int, 4> kRotorOfMotor = {0, 1, 2, 3};
 
 TrainingConfig run_config() {
   const std::filesystem::path path = std::filesystem::path(ROTORLAB_SIL_RUN_DIR) / "config.json";
-  // A header exported without its run directory flies the default (paper) configuration.
+  // A header exported without its run directory flies the default configuration (the recipe).
   return std::filesystem::exists(path) ? rotorlab::load_training_config_file(path.string()) : TrainingConfig{};
 }
 

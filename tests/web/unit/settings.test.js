@@ -1,12 +1,16 @@
-import { ABLATIONS, defaultSettings, parseSettings, trainingConfig } from '../../../web/src/settings.js';
+import { ABLATIONS, RECIPES, defaultSettings, parseSettings, recipeOf, trainingConfig } from '../../../web/src/settings.js';
 
 // The run length is the trainer module's (tests/web/unit/wasm.test.js checks its value).
-const DEFAULTS = defaultSettings({ default_total_steps: 300000 });
+// The paper's preset as the module exports it (constants.paper_config; a few fields here,
+// tests/web/unit/wasm.test.js checks the module's).
+const CONSTANTS = { default_total_steps: 300000, paper_config: { mdp: { reward_constant: 2, position_norm_weight: 0, curriculum: true }, td3: { exploration_noise: 0.1, total_steps: 300001 } } };
+const DEFAULTS = defaultSettings(CONSTANTS);
 
 describe('settings', () => {
-  test("defaults are the paper's", () => {
+  test("defaults are rotorlab's recipe with the paper's MDP switches", () => {
     expect(DEFAULTS).toEqual({
       seed: 1,
+      recipe: 'rotorlab',
       totalSteps: 300000,
       observation_noise: true,
       disturbances: true,
@@ -20,14 +24,30 @@ describe('settings', () => {
 
   test('form values become the TrainingConfig JSON of the core', () => {
     const s = parseSettings({ seed: '3', totalSteps: '200000', curriculum: false, action_history: '0' }, DEFAULTS);
-    expect(trainingConfig(s)).toEqual({
+    expect(trainingConfig(s, CONSTANTS)).toEqual({
       seed: 3,
       mdp: { observation_noise: true, disturbances: true, asymmetric_critic: true, action_history: 0, curriculum: false, rotor_delay: true },
       td3: { total_steps: 200000 },
     });
   });
 
+  test("the paper's recipe trains from the module's preset, with the page's switches on top", () => {
+    const s = parseSettings({ recipe: 'paper', curriculum: false, totalSteps: '100000' }, DEFAULTS);
+    const c = trainingConfig(s, CONSTANTS);
+    expect(c.mdp).toEqual({ reward_constant: 2, position_norm_weight: 0, observation_noise: true, disturbances: true, asymmetric_critic: true, action_history: 32, curriculum: false, rotor_delay: true });
+    expect(c.td3).toEqual({ exploration_noise: 0.1, total_steps: 100000 });
+    expect(RECIPES.map((r) => r.key)).toEqual(['rotorlab', 'paper']);
+  });
+
+  test('a loaded configuration is recognised as the paper preset or the recipe', () => {
+    const paper = trainingConfig(parseSettings({ recipe: 'paper', action_history: '16' }, DEFAULTS), CONSTANTS);
+    expect(recipeOf(paper, CONSTANTS)).toBe('paper');
+    const recipe = { mdp: { ...paper.mdp, reward_constant: 3, position_norm_weight: 5 }, td3: { ...paper.td3, exploration_noise: 0.5 } };
+    expect(recipeOf(recipe, CONSTANTS)).toBe('rotorlab');
+  });
+
   test('bad values are refused in words naming the field', () => {
+    expect(() => parseSettings({ recipe: 'fast' }, DEFAULTS)).toThrow('Recipe must be one of rotorlab, paper (got "fast")');
     expect(() => parseSettings({ seed: 'abc' }, DEFAULTS)).toThrow('Seed must be a whole number (got "abc")');
     expect(() => parseSettings({ seed: '-1' }, DEFAULTS)).toThrow('Seed must be between 0');
     expect(() => parseSettings({ totalSteps: '10' }, DEFAULTS)).toThrow('Total steps must be between 1000 and 1000000 (got 10)');

@@ -15,7 +15,8 @@ describe('WebAssembly trainer', () => {
   });
 
   test("exports the core's constants the page reads", () => {
-    expect(moduleConstants(m)).toEqual({
+    const { paper_config: paper, ...constants } = moduleConstants(m);
+    expect(constants).toEqual({
       dt: 0.01,
       episode_steps: 500,
       frame_values: 11,
@@ -23,6 +24,12 @@ describe('WebAssembly trainer', () => {
       default_total_steps: 300000,
       evaluation_interval: 10000,
     });
+    // The paper's preset (configs/paper.json, checked against the reference in ctest).
+    expect(paper.mdp.reward_constant).toBe(2);
+    expect(paper.mdp.position_norm_weight).toBe(0);
+    expect(paper.mdp.linear_velocity_limit).toBe(1000);
+    expect(paper.td3.exploration_noise).toBeCloseTo(0.1, 6);
+    expect(Object.keys(paper)).toEqual(['mdp', 'td3']);
   });
 
   test('trains up to each evaluation the core schedules, and says when one is due', () => {
