@@ -60,11 +60,13 @@ export function evaluationBuffers() {
   };
 }
 
-export function addEvaluation(buffers, e) {
+// `episodeSteps`: the longest episode (the module's constants.episode_steps), where the
+// length's band is cut off.
+export function addEvaluation(buffers, e, episodeSteps) {
   buffers.length.push(e.step, {
     mean: e.lengthMean,
     low: e.lengthMean - e.lengthStd,
-    high: Math.min(e.lengthMean + e.lengthStd, 500),
+    high: Math.min(e.lengthMean + e.lengthStd, episodeSteps),
   });
   buffers.ret.push(e.step, { mean: e.returnMean, low: e.returnMean - e.returnStd, high: e.returnMean + e.returnStd });
 }

@@ -36,9 +36,10 @@ export class LearningCurves {
     this.lengthEl = lengthEl;
     this.returnEl = returnEl;
     const w = Math.max(200, lengthEl.clientWidth || 360);
-    this.length = new uPlot(options('Evaluation episode length', 'steps (max 500)', '#2f80ed', w, 190, [0, 520]), this.buffers.length.data(), lengthEl);
+    this.length = new uPlot(options('Evaluation episode length', 'steps in the episode', '#2f80ed', w, 190), this.buffers.length.data(), lengthEl);
     this.ret = new uPlot(options('Evaluation return', 'return', '#f2994a', w, 190), this.buffers.ret.data(), returnEl);
     this.total = 0;
+    this.episodeSteps = 0;
     if (typeof ResizeObserver !== 'undefined') {
       this.observer = new ResizeObserver(() => this.resize());
       this.observer.observe(lengthEl);
@@ -51,8 +52,14 @@ export class LearningCurves {
     this.ret.setScale('x', { min: 0, max: total });
   }
 
+  // The longest episode, from the module's constants: the length axis runs to it.
+  setEpisodeSteps(n) {
+    this.episodeSteps = n;
+    this.redraw();
+  }
+
   add(e) {
-    addEvaluation(this.buffers, e);
+    addEvaluation(this.buffers, e, this.episodeSteps);
     this.redraw();
   }
 
@@ -63,6 +70,7 @@ export class LearningCurves {
     this.length.batch(() => {
       this.length.setData(this.buffers.length.data(), false);
       this.length.setScale('x', { min: 0, max: total });
+      if (this.episodeSteps) this.length.setScale('y', { min: 0, max: this.episodeSteps * 1.04 });
     });
     let low = Infinity;
     let high = 0;

@@ -64,6 +64,7 @@ client.on('ready', (m) => {
   resetSettings(page.defaults);
   $('setting-eval-interval').value = String(m.constants.evaluation_interval);
   curves.setTotal(page.defaults.totalSteps);
+  curves.setEpisodeSteps(m.constants.episode_steps);
   setStatus(STATUS.idle());
   refreshControls();
 });

@@ -41,10 +41,12 @@ describe('SeriesBuffer', () => {
     expect(() => new SeriesBuffer([])).toThrow('names');
   });
 
-  test('evaluations become mean and one-sd bands, lengths capped at 500', () => {
+  test('evaluations become mean and one-sd bands, lengths capped at the episode length', () => {
     const buffers = evaluationBuffers();
-    addEvaluation(buffers, { step: 10000, lengthMean: 480, lengthStd: 40, returnMean: -100, returnStd: 10 });
+    addEvaluation(buffers, { step: 10000, lengthMean: 480, lengthStd: 40, returnMean: -100, returnStd: 10 }, 500);
     expect(buffers.length.data()).toEqual([[10000], [480], [440], [500]]);
     expect(buffers.ret.data()).toEqual([[10000], [-100], [-110], [-90]]);
+    addEvaluation(buffers, { step: 20000, lengthMean: 190, lengthStd: 40, returnMean: -100, returnStd: 10 }, 200);
+    expect(buffers.length.data()[3]).toEqual([500, 200]);
   });
 });
