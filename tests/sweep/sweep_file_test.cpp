@@ -135,4 +135,15 @@ TEST(SweepFile, TheShippedSweepsAreValid) {
   EXPECT_EQ(paper.checkpoints, (std::vector<int64_t>{300000, 3000000}));
   EXPECT_FALSE(paper.configurations.back().config.mdp.curriculum);
   EXPECT_FALSE(paper.configurations.back().config.mdp.asymmetric_critic);
+  // The recipe against the paper's training configuration: the defaults, and the preset.
+  const SweepDefinition recipe = load_sweep_file(std::string(ROTORLAB_SOURCE_DIR) + "/sweeps/recipe_300k.json");
+  ASSERT_EQ(recipe.configurations.size(), 2u);
+  EXPECT_EQ(recipe.seeds.size(), 20u);
+  const auto sections = [](const rotorlab::TrainingConfig& c) {
+    nlohmann::json j = rotorlab::training_config_to_json(c);
+    j["td3"].erase("total_steps");  // the sweep's own step count
+    return nlohmann::json{{"mdp", j["mdp"]}, {"td3", j["td3"]}};
+  };
+  EXPECT_EQ(sections(recipe.configurations[0].config), sections(rotorlab::TrainingConfig{}));
+  EXPECT_EQ(sections(recipe.configurations[1].config), sections(rotorlab::paper_training_config()));
 }
