@@ -128,14 +128,15 @@ TEST(SweepLocal, RefusesToMixTwoSweepsInOneFolder) {
 }
 
 TEST(SweepLocal, EvaluatesUnderTheSweepsEvaluationOverrides) {
-  // Trained without rotor delay, evaluated with and without it: the same training (the
-  // same policy), different evaluations.
+  // Trained without rotor delay, evaluated under the paper's conditions (with it: the
+  // default) and, through the sweep's overrides, in its own simulator: the same training
+  // (the same policy), different evaluations.
   const fs::path dir = fresh_dir("evaluation");
   const std::string sweep = R"({"steps": 4000, "seeds": [1], "eval_interval": 2000, "eval_episodes": 16,
     "hover_episodes": 8, "base": {"td3": {"critic_warmup": 1000, "actor_warmup": 2000, "batch_size": 64}},
     "configurations": [{"name": "no_rotor_delay", "overrides": {"mdp": {"rotor_delay": false}}}])";
-  std::ofstream(dir / "own.json") << sweep << "}";
-  std::ofstream(dir / "physical.json") << sweep << R"(, "evaluation_overrides": {"mdp": {"rotor_delay": true}}})";
+  std::ofstream(dir / "own.json") << sweep << R"(, "evaluation_overrides": {"mdp": {"rotor_delay": false}}})";
+  std::ofstream(dir / "physical.json") << sweep << "}";
   std::string out;
   for (const char* name : {"own", "physical"})
     ASSERT_EQ(rotorlab_cli("sweep run " + (dir / (std::string(name) + ".json")).string() + " --out " +
@@ -147,7 +148,7 @@ TEST(SweepLocal, EvaluatesUnderTheSweepsEvaluationOverrides) {
   EXPECT_EQ(read_file(own / "policy.h"), read_file(physical / "policy.h"));
   EXPECT_NE(rotorlab::read_metrics(own / "metrics.csv")[1].return_mean,
             rotorlab::read_metrics(physical / "metrics.csv")[1].return_mean);
-  EXPECT_NE(read_file(physical / "run.json").find("\"rotor_delay\": true"), std::string::npos);
+  EXPECT_NE(read_file(own / "run.json").find("\"rotor_delay\": false"), std::string::npos);
 }
 
 TEST(SweepResume, AKilledSweepResumesWithoutRedoingFinishedRuns) {
