@@ -70,10 +70,12 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr float kBoxM = 0.6f;
 // Drift, hover: mean distance to the target over the last 10 s of the 20 s flight. A 300k-step
 // policy holds a steady offset (the paper's real flights at 300k steps: 0.26 m mean in x-y);
-// measured here 0.17 m (seed 1), 0.22 / 0.33 / 0.39 m for seeds 2 / 3 / 4.
+// measured here 0.12 m (seed 1, rotorlab's recipe; the paper's configuration: 0.17 m, and
+// 0.22 / 0.33 / 0.39 m for seeds 2 / 3 / 4).
 constexpr double kHoverMeanErrorBoundM = 0.45;
 // Drift, figure eight (T = 15 s, scale 1 m): RMSE of the 3-D distance to the moving reference
-// over the cycle; measured 0.18 m (seed 1), 0.21 / 0.33 / 0.37 m for seeds 2 / 3 / 4.
+// over the cycle; measured 0.13 m (seed 1, the recipe; the paper's configuration: 0.18 m,
+// and 0.21 / 0.33 / 0.37 m for seeds 2 / 3 / 4).
 constexpr double kFigureEightRmseBoundM = 0.45;
 // The firmware's flight vs the same flight in the trainer's Environment (policy at 100 Hz on
 // the Environment's observation, no firmware code): the difference of the error statistic
