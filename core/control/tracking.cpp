@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/mdp/environment.hpp"
@@ -13,6 +14,16 @@ TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Tr
                      Controller& controller, const TrackingConditions& conditions) {
   if (!(conditions.settle_s >= 0) || !(conditions.crash_distance_m > 0))
     throw std::invalid_argument("tracking needs a settling time >= 0 and a positive crash distance");
+  // A trajectory shorter than one control step is never flown: its error would read 0.
+  const double duration = trajectory.duration();
+  char why[160] = "";
+  if (!(duration >= model.dt))
+    std::snprintf(why, sizeof why, "the trajectory lasts %g s, less than one control step (%g s): there is nothing to fly",
+                  duration, model.dt);
+  else if (!(duration + conditions.settle_s <= kMaxFlightSeconds))
+    std::snprintf(why, sizeof why, "the flight (%g s of trajectory and %g s of settling) is longer than the limit of %g s",
+                  duration, conditions.settle_s, kMaxFlightSeconds);
+  if (*why) throw std::invalid_argument(why);
   MdpConfig flight = mdp;
   flight.position_limit = INFINITY;  // the trajectory leaves the training box; crashes are judged here
   flight.episode_steps = INT_MAX;

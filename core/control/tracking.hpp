@@ -18,6 +18,11 @@
 
 namespace rotorlab {
 
+// A flight's samples are kept in memory (about 60 bytes per step); these bound what one
+// command may ask for.
+constexpr int kMaxFlights = 1000;
+constexpr double kMaxFlightSeconds = 3600;
+
 struct TrackingConditions {
   double settle_s = 2.0;        // hover at the first point before the trajectory starts
   double crash_distance_m = 2.0;  // the figure eight is 2 m wide: this far off, the drone is lost

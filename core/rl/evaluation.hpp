@@ -14,6 +14,9 @@
 
 namespace rotorlab {
 
+// Episodes of one evaluation or hover test are flown as one batch, held in memory at once.
+constexpr int kMaxEvaluationEpisodes = 100000;
+
 struct EvaluationResult {
   int episodes = 0;
   double length_mean = 0, length_std = 0;

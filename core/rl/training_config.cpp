@@ -1,7 +1,9 @@
 #include "core/rl/training_config.hpp"
 
+#include <cfloat>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
 
 #include "core/sim/quadrotor_model_json.hpp"
@@ -165,11 +167,19 @@ struct Reader {
       else fail(field, "must be \"fast_tanh\" or \"tanh\", got " + v.dump());
     } else if constexpr (std::is_integral_v<T>) {
       if (!v.is_number_integer()) fail(field, "must be an integer, got " + v.dump());
+      // Checked before the conversion, which would wrap silently.
+      const bool fits = v.is_number_unsigned() ? v.get<uint64_t>() <= uint64_t(std::numeric_limits<T>::max())
+                                               : v.get<int64_t>() >= int64_t(std::numeric_limits<T>::min()) &&
+                                                     (std::is_unsigned_v<T> || v.get<int64_t>() <= int64_t(std::numeric_limits<T>::max()));
+      if (!fits) fail(field, "must be an integer from " + std::to_string(std::numeric_limits<T>::min()) + " to " +
+                                 std::to_string(std::numeric_limits<T>::max()) + ", got " + v.dump());
       value = v.get<T>();
     } else {
       if (!v.is_number()) fail(field, "must be a number, got " + v.dump());
       const double x = v.get<double>();
       if (!std::isfinite(x)) fail(field, "must be finite, got " + v.dump());
+      // Training computes in float: a larger value would become infinity there.
+      if (std::abs(x) > FLT_MAX) fail(field, "must be at most 3.4e38 in magnitude (a float), got " + v.dump());
       value = static_cast<T>(x);
     }
   }
@@ -231,28 +241,61 @@ void validate(const TrainingConfig& c) {
   const auto positive = [](const char* field, double x) {
     if (!(x > 0)) fail(field, "must be positive, got " + std::to_string(x));
   };
+  const auto non_negative = [](const char* field, double x) {
+    if (!(x >= 0)) fail(field, "must not be negative, got " + std::to_string(x));
+  };
   const auto unit_interval = [](const char* field, double x) {
     if (!(x >= 0 && x <= 1)) fail(field, "must be in [0, 1], got " + std::to_string(x));
+  };
+  // Sizes are bounded so that a typo fails here, naming the field, instead of in an
+  // allocation of the networks or the replay buffer.
+  const auto at_most = [](const char* field, double x, double limit) {
+    if (x > limit) fail(field, "must be at most " + std::to_string(static_cast<int64_t>(limit)) + ", got " + std::to_string(static_cast<int64_t>(x)));
   };
   if (c.mdp.action_history < 0 || c.mdp.action_history > 1000)
     fail("mdp.action_history", "must be in [0, 1000], got " + std::to_string(c.mdp.action_history));
   positive("mdp.episode_steps", c.mdp.episode_steps);
   positive("mdp.position_limit", c.mdp.position_limit);
+  positive("mdp.linear_velocity_limit", c.mdp.linear_velocity_limit);
+  positive("mdp.angular_velocity_limit", c.mdp.angular_velocity_limit);
   positive("mdp.reward_weights.interval", static_cast<double>(c.mdp.reward_weights.interval));
   unit_interval("mdp.guidance", c.mdp.guidance);
-  if (!(c.mdp.position_norm_weight >= 0))
-    fail("mdp.position_norm_weight", "must not be negative, got " + std::to_string(c.mdp.position_norm_weight));
+  non_negative("mdp.initial_position", c.mdp.initial_position);
+  non_negative("mdp.initial_max_angle", c.mdp.initial_max_angle);
+  non_negative("mdp.initial_linear_velocity", c.mdp.initial_linear_velocity);
+  non_negative("mdp.initial_angular_velocity", c.mdp.initial_angular_velocity);
+  non_negative("mdp.noise_position", c.mdp.noise_position);
+  non_negative("mdp.noise_orientation", c.mdp.noise_orientation);
+  non_negative("mdp.noise_linear_velocity", c.mdp.noise_linear_velocity);
+  non_negative("mdp.noise_angular_velocity", c.mdp.noise_angular_velocity);
+  non_negative("mdp.disturbance_force", c.mdp.disturbance_force);
+  non_negative("mdp.disturbance_torque", c.mdp.disturbance_torque);
+  non_negative("mdp.position_norm_weight", c.mdp.position_norm_weight);
   positive("td3.hidden_units", c.td3.hidden_units);
+  at_most("td3.hidden_units", c.td3.hidden_units, kMaxHiddenUnits);
   positive("td3.batch_size", c.td3.batch_size);
+  at_most("td3.batch_size", c.td3.batch_size, kMaxBatchSize);
   positive("td3.critic_interval", c.td3.critic_interval);
   positive("td3.actor_interval", c.td3.actor_interval);
   positive("td3.total_steps", static_cast<double>(c.td3.total_steps));
+  at_most("td3.total_steps", static_cast<double>(c.td3.total_steps), static_cast<double>(kMaxTotalSteps));
   positive("td3.exploration_decay_interval", static_cast<double>(c.td3.exploration_decay_interval));
-  positive("td3.actor_optimizer.learning_rate", c.td3.actor_optimizer.learning_rate);
-  positive("td3.critic_optimizer.learning_rate", c.td3.critic_optimizer.learning_rate);
+  non_negative("td3.target_noise", c.td3.target_noise);
+  non_negative("td3.target_noise_clip", c.td3.target_noise_clip);
+  non_negative("td3.exploration_noise", c.td3.exploration_noise);
+  unit_interval("td3.exploration_decay", c.td3.exploration_decay);
+  for (const auto& [name, o] : {std::pair<std::string, const nn::AdamConfig&>{"td3.actor_optimizer", c.td3.actor_optimizer},
+                                {"td3.critic_optimizer", c.td3.critic_optimizer}}) {
+    positive((name + ".learning_rate").c_str(), o.learning_rate);
+    positive((name + ".epsilon").c_str(), o.epsilon);
+    if (!(o.beta1 >= 0 && o.beta1 < 1)) fail(name + ".beta1", "must be in [0, 1), got " + std::to_string(o.beta1));
+    if (!(o.beta2 >= 0 && o.beta2 < 1)) fail(name + ".beta2", "must be in [0, 1), got " + std::to_string(o.beta2));
+    non_negative((name + ".weight_decay").c_str(), o.weight_decay);
+  }
   unit_interval("td3.gamma", c.td3.gamma);
   unit_interval("td3.polyak", c.td3.polyak);
-  if (c.td3.critic_warmup < 0 || c.td3.actor_warmup < 0) fail("td3.critic_warmup", "warm-ups must not be negative");
+  if (c.td3.critic_warmup < 0) fail("td3.critic_warmup", "must not be negative");
+  if (c.td3.actor_warmup < 0) fail("td3.actor_warmup", "must not be negative");
 }
 
 TrainingConfig load_training_config_file(const std::string& path) {

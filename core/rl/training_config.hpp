@@ -56,7 +56,13 @@ struct EvaluationSetting {
 };
 EvaluationSetting evaluation_setting(const TrainingConfig& trained, const nlohmann::json& overrides);
 
-// Throws ConfigError if the values cannot make a run (e.g. a zero batch size).
+// Throws ConfigError if the values cannot make a run (e.g. a zero batch size, a negative
+// noise) or would not fit in memory (the sizes below).
 void validate(const TrainingConfig& config);
+
+// The replay buffer keeps every transition (about 210 bytes each): 10^8 steps are ~26 GB.
+constexpr int64_t kMaxTotalSteps = 100'000'000;
+constexpr int kMaxBatchSize = 65536;
+constexpr int kMaxHiddenUnits = 4096;
 
 }  // namespace rotorlab

@@ -30,11 +30,14 @@ class Reader {
       }
   }
 
-  int64_t integer(const json& object, const std::string& pointer, const char* key, int64_t fallback) const {
+  // A positive integer up to `limit`, checked before anything is sized by it.
+  int64_t integer(const json& object, const std::string& pointer, const char* key, int64_t fallback, int64_t limit) const {
     if (!object.contains(key)) return fallback;
     const json& v = object[key];
     const std::string p = json_pointer_child(pointer, key);
-    if (!v.is_number_integer() || v.get<int64_t>() <= 0) fail(p, where(p) + " must be a positive integer, got " + v.dump());
+    if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(limit)) || v.get<int64_t>() <= 0 ||
+        v.get<int64_t>() > limit)
+      fail(p, where(p) + " must be a positive integer up to " + std::to_string(limit) + ", got " + v.dump());
     return v.get<int64_t>();
   }
 
@@ -88,6 +91,8 @@ std::vector<uint64_t> read_seeds(const Reader& r, const json& j) {
   const json& s = j["seeds"];
   std::vector<uint64_t> seeds;
   if (s.is_array()) {
+    if (s.size() > size_t(kMaxSweepRuns))
+      r.fail("/seeds", "a sweep has at most " + std::to_string(kMaxSweepRuns) + " runs; " + std::to_string(s.size()) + " seeds are listed");
     std::set<uint64_t> seen;
     for (size_t i = 0; i < s.size(); ++i) {
       const std::string p = "/seeds/" + std::to_string(i);
@@ -97,8 +102,9 @@ std::vector<uint64_t> read_seeds(const Reader& r, const json& j) {
   } else if (s.is_object()) {
     r.check_known(s, "/seeds", {"first", "count"});
     const uint64_t first = s.contains("first") ? r.seed(s["first"], "/seeds/first") : 1;
-    const int64_t count = r.integer(s, "/seeds", "count", 0);
+    const int64_t count = r.integer(s, "/seeds", "count", 0, kMaxSweepRuns);
     if (count == 0) r.fail("/seeds", "seeds.count is missing");
+    if (first > UINT64_MAX - uint64_t(count - 1)) r.fail("/seeds/first", "seeds.first + seeds.count - 1 is beyond 2^64 - 1");
     for (int64_t i = 0; i < count; ++i) seeds.push_back(first + static_cast<uint64_t>(i));
   } else {
     r.fail("/seeds", "seeds must be a list [1, 2, ...] or {\"first\": 1, \"count\": 10}, got " + s.dump());
@@ -207,12 +213,12 @@ SweepDefinition parse_sweep(const std::string& text, const std::string& source) 
   SweepDefinition sweep;
   sweep.description = r.string(j, "", "description", "");
   if (!j.contains("steps")) r.fail("", "\"steps\" is missing: the training steps of every run");
-  sweep.steps = r.integer(j, "", "steps", 0);
+  sweep.steps = r.integer(j, "", "steps", 0, kMaxTotalSteps);
   sweep.seeds = read_seeds(r, j);
-  sweep.eval_interval = r.integer(j, "", "eval_interval", sweep.eval_interval);
-  sweep.eval_episodes = static_cast<int>(r.integer(j, "", "eval_episodes", sweep.eval_episodes));
-  sweep.hover_episodes = static_cast<int>(r.integer(j, "", "hover_episodes", sweep.hover_episodes));
-  sweep.checkpoint_interval = r.integer(j, "", "checkpoint_interval", sweep.checkpoint_interval);
+  sweep.eval_interval = r.integer(j, "", "eval_interval", sweep.eval_interval, kMaxTotalSteps);
+  sweep.eval_episodes = static_cast<int>(r.integer(j, "", "eval_episodes", sweep.eval_episodes, kMaxEvaluationEpisodes));
+  sweep.hover_episodes = static_cast<int>(r.integer(j, "", "hover_episodes", sweep.hover_episodes, kMaxEvaluationEpisodes));
+  sweep.checkpoint_interval = r.integer(j, "", "checkpoint_interval", sweep.checkpoint_interval, kMaxTotalSteps);
   sweep.checkpoints = read_checkpoints(r, j, sweep);
   if (j.contains("keep_checkpoints")) {
     if (!j["keep_checkpoints"].is_boolean()) r.fail("/keep_checkpoints", "keep_checkpoints must be true or false, got " + j["keep_checkpoints"].dump());
@@ -223,6 +229,10 @@ SweepDefinition parse_sweep(const std::string& text, const std::string& source) 
     if (!sweep.base.is_object()) r.fail("/base", "base must be an object of training overrides, got " + sweep.base.dump());
   }
   if (j.contains("evaluation_overrides")) sweep.evaluation_overrides = j["evaluation_overrides"];
+  if (j.contains("configurations") && j["configurations"].is_array() &&
+      j["configurations"].size() * sweep.seeds.size() > size_t(kMaxSweepRuns))
+    r.fail("/configurations", "a sweep has at most " + std::to_string(kMaxSweepRuns) + " runs (configurations x seeds), this one " +
+                                  std::to_string(j["configurations"].size() * sweep.seeds.size()));
   read_configurations(r, j, sweep);
   return sweep;
 }

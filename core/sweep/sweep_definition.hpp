@@ -34,6 +34,9 @@
 
 namespace rotorlab {
 
+// Runs of one sweep (configurations x seeds): each is a folder, a status line and a task.
+constexpr int64_t kMaxSweepRuns = 100000;
+
 struct SweepError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

@@ -96,7 +96,7 @@ TEST(SweepFile, SweepMistakesNameTheLine) {
             "bad.json:9: \"seed\" is set per run from the sweep's seeds");
   EXPECT_EQ(replaced("{\"first\": 3, \"count\": 2}", "\"many\""),
             "bad.json:3: seeds must be a list [1, 2, ...] or {\"first\": 1, \"count\": 10}, got \"many\"");
-  EXPECT_EQ(replaced("\"steps\": 5000,", "\"steps\": -5,"), "bad.json:2: steps must be a positive integer, got -5");
+  EXPECT_EQ(replaced("\"steps\": 5000,", "\"steps\": -5,"), "bad.json:2: steps must be a positive integer up to 100000000, got -5");
   EXPECT_EQ(replaced("\"steps\": 5000,", ""), "bad.json:1: \"steps\" is missing: the training steps of every run");
 }
 
