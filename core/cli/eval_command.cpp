@@ -5,6 +5,8 @@
 
 #include "core/cli/commands.hpp"
 #include "core/cli/json_input.hpp"
+#include "core/cli/number_options.hpp"
+#include "core/cli/output_file.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/policy_export.hpp"
@@ -52,8 +54,8 @@ void add_eval_command(CLI::App& app) {
   static bool as_json = false;
   static std::string overrides;
   cmd->add_option("--checkpoint", checkpoint, "Run directory or checkpoint file")->required();
-  cmd->add_option("--episodes", episodes, "Episodes")->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", seed, "Evaluation seed");
+  cmd->add_option("--episodes", episodes, "Episodes")->check(whole_number(1, kMaxEvaluationEpisodes));
+  cmd->add_option("--seed", seed, "Evaluation seed")->check(seed_number());
   cmd->add_flag("--json", as_json, "Print one JSON object");
   cmd->add_option("--eval-overrides", overrides, "JSON overrides of the MDP/model to fly under (as train's)");
   cmd->callback([] { run_eval(checkpoint, episodes, seed, as_json, overrides); });
@@ -64,7 +66,10 @@ void add_export_command(CLI::App& app) {
   static std::string checkpoint, out;
   cmd->add_option("--checkpoint", checkpoint, "Run directory or checkpoint file")->required();
   cmd->add_option("--out", out, "Header file to write")->required();
-  cmd->callback([] { write_file_atomically(out, export_policy_header(*open_checkpoint(checkpoint))); });
+  cmd->callback([] {
+    check_replaceable(out, "--out", "policy header", kPolicyHeaderStart);
+    write_file_atomically(out, export_policy_header(*open_checkpoint(checkpoint)));
+  });
 }
 
 }  // namespace rotorlab::cli

@@ -1,5 +1,8 @@
 // rotorlab: train, evaluate, simulate and benchmark Crazyflie policies from the shell,
 // and run sweeps of trainings.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "core/cli/commands.hpp"
@@ -20,6 +23,13 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const std::exception& e) {
     std::cerr << "rotorlab: " << e.what() << "\n";
+    return 1;
+  }
+  // Output is complete or the command fails: a full disk or a closed pipe on standard
+  // output must not end in exit code 0 (std::cout shares stdout's buffer).
+  std::cout.flush();
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+    std::cerr << "rotorlab: cannot write the output: " << std::strerror(errno ? errno : EIO) << "\n";
     return 1;
   }
   return 0;

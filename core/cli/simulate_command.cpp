@@ -3,11 +3,13 @@
 // Input: JSON Lines, one rollout per line; output: one JSON line per rollout.
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "core/cli/commands.hpp"
+#include "core/cli/simulate_line.hpp"
 #include "core/sim/quadrotor_dynamics.hpp"
 #include "core/sim/quadrotor_model_json.hpp"
 
@@ -37,6 +39,8 @@ void append(std::string& out, float x) {
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
   out.append(buffer, result.ptr);
 }
+
+}  // namespace
 
 std::string simulate_line(const std::string& line, const DynamicsConstants<float>& constants) {
   json rollout;
@@ -81,6 +85,11 @@ std::string simulate_line(const std::string& line, const DynamicsConstants<float
     float a[4];
     read_numbers(actions[t], "actions[" + std::to_string(t) + "]", a, 4);
     rk4_step(constants, s, a, none);
+    // JSON has no inf or NaN: a state that overflowed is an error, not output.
+    for (int k = 0; k < QuadrotorState<float>::kSize; ++k)
+      if (!std::isfinite(s[k]))
+        throw InputError("the state after actions[" + std::to_string(t) +
+                         "] is not finite: the simulation diverged (rotor speeds or velocities beyond float range)");
     out += t ? ",[" : "[";
     for (int k = 0; k < QuadrotorState<float>::kSize; ++k) {
       if (k) out += ',';
@@ -91,11 +100,14 @@ std::string simulate_line(const std::string& line, const DynamicsConstants<float
   return out + "]}";
 }
 
+namespace {
+
 int run_simulate(const std::string& input, const std::string& model_path) {
   const QuadrotorModel model = model_path.empty() ? crazyflie_model() : load_model_file(model_path);
   const DynamicsConstants<float> constants(model);
   std::ifstream file;
   if (!input.empty() && input != "-") {
+    if (std::filesystem::is_directory(input)) throw CommandError("cannot read " + input + ": it is a folder");
     file.open(input);
     if (!file) throw CommandError("cannot open " + input);
   }
@@ -109,7 +121,10 @@ int run_simulate(const std::string& input, const std::string& model_path) {
       std::cout.flush();
       throw CommandError("line " + std::to_string(number) + ": " + e.what());
     }
+    if (!std::cout) throw CommandError("cannot write the output after line " + std::to_string(number) + " (disk full?)");
   }
+  // getline's failure is also how a read error ends the loop; only end of input is success.
+  if (in.bad() || !in.eof() || (&in == &std::cin && std::ferror(stdin))) throw CommandError("cannot read " + (input.empty() ? std::string("standard input") : input));
   return 0;
 }
 

@@ -13,6 +13,8 @@
 #include <thread>
 
 #include "core/cli/commands.hpp"
+#include "core/cli/number_options.hpp"
+#include "core/cli/output_file.hpp"
 #include "core/sweep/child_process.hpp"
 #include "core/sweep/local_runner.hpp"
 #include "core/sweep/run_files.hpp"
@@ -134,6 +136,8 @@ void write_report(const std::string& where, std::string markdown, std::string fi
   const SweepReport report = build_report(dir, sweep);
   if (markdown.empty()) markdown = (dir / "report.md").string();
   if (figure.empty()) figure = (dir / "learning_curves.svg").string();
+  check_replaceable(markdown, "--markdown", "sweep report", kReportStart);
+  check_replaceable(figure, "--figure", "SVG figure", kSvgStart);
   const std::string table = report_markdown(report);
   write_file_atomically(markdown, table);
   write_file_atomically(figure, plot::render_svg(learning_curve_figure(report)));
@@ -160,13 +164,13 @@ void add_sweep_command(CLI::App& app) {
   auto* run = sweep->add_subcommand("run", "Run every (configuration, seed) of a sweep file not yet complete");
   run->add_option("file", o.file, "Sweep definition (JSON; see sweeps/paper_ablation.json)")->required();
   run->add_option("--out", o.out, "Output folder (shared by all runs; reuse it to continue)")->required();
-  run->add_option("--jobs", o.jobs, "Runs at once on this machine (default: one per core)")->check(CLI::PositiveNumber);
+  run->add_option("--jobs", o.jobs, "Runs at once on this machine (default: one per core)")->check(whole_number(1, 1024));
   auto* slurm = run->add_flag("--slurm", o.slurm, "Submit the runs as one Slurm job array instead");
   run->add_option("--partition", o.slurm_options.partition, "sbatch --partition")->needs(slurm);
   run->add_option("--time", o.slurm_options.time, "sbatch --time, per run (e.g. 30 or 1:00:00)")->needs(slurm);
   run->add_option("--mem", o.slurm_options.mem, "sbatch --mem, per run (e.g. 2G)")->needs(slurm);
   run->add_option("--cpus-per-task", o.slurm_options.cpus_per_task, "sbatch --cpus-per-task")
-      ->check(CLI::PositiveNumber)
+      ->check(whole_number(1, 1024))
       ->needs(slurm);
   run->add_flag("--wait", o.wait, "Follow the submitted runs until they end")->needs(slurm);
   run->callback([] {
@@ -190,7 +194,7 @@ void add_sweep_command(CLI::App& app) {
   static size_t index = 0;
   auto* task = sweep->add_subcommand("task", "Run one (configuration, seed) of a sweep folder (each Slurm array task)");
   task->add_option("dir", task_dir, "Sweep output folder")->required();
-  task->add_option("--index", index, "Run number (the array index)")->required();
+  task->add_option("--index", index, "Run number (the array index)")->required()->check(whole_number(0, kMaxSweepRuns - 1));
   task->callback([] { run_task(task_dir, index); });
 }
 

@@ -5,9 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "core/cli/commands.hpp"
+#include "core/cli/number_options.hpp"
+#include "core/cli/output_file.hpp"
 #include "core/cli/track_comparison.hpp"
 #include "core/cli/track_plot.hpp"
 #include "core/control/classical_controllers.hpp"
@@ -60,9 +63,11 @@ std::unique_ptr<Trajectory> parse_trajectory(const TrackOptions& o) {
   throw CommandError("unknown trajectory \"" + spec + "\" (expected lissajous:T, hover, waypoints:FILE or steps:FILE)");
 }
 
+const char* const kFlightsCsvHeader = "seed,t,x,y,z,x_ref,y_ref,z_ref\n";
+
 std::string flights_csv(const FlightSummary& summary) {
   std::ostringstream out;
-  out << "seed,t,x,y,z,x_ref,y_ref,z_ref\n";
+  out << kFlightsCsvHeader;
   char line[160];
   for (size_t k = 0; k < summary.flights.size(); ++k)
     for (const TrackingSample& s : summary.flights[k].samples) {
@@ -75,6 +80,7 @@ std::string flights_csv(const FlightSummary& summary) {
 
 void run_single(const TrackOptions& o) {
   if (o.controller.empty()) throw CommandError("--controller is required (or --table / --plot)");
+  if (!o.out.empty()) check_replaceable(o.out, "--out", "flight CSV", kFlightsCsvHeader);
   const Pilot pilot = parse_pilot(o.controller, o.gains);
   const auto trajectory = parse_trajectory(o);
   const FlightSummary s = fly(pilot, *trajectory, o.clip, o.conditions, o.seeds);
@@ -122,14 +128,14 @@ void add_track_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--gains", o.gains, "Gains JSON for a classical controller (see --print-gains)");
   cmd->add_flag("--print-gains", o.print_gains, "Print the default gains of --controller as JSON and exit");
-  cmd->add_option("--seeds", o.seeds, "Flights per controller (noise seeds 1..N)")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--cycles", o.cycles, "Figure-eight cycles")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--hover-seconds", o.hover_s, "Duration of --trajectory hover")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--hold-seconds", o.hold_s, "How long steps: holds its last setpoint")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--seeds", o.seeds, "Flights per controller (noise seeds 1..N)")->check(whole_number(1, kMaxFlights))->capture_default_str();
+  cmd->add_option("--cycles", o.cycles, "Figure-eight cycles")->check(whole_number(1, 1000))->capture_default_str();
+  cmd->add_option("--hover-seconds", o.hover_s, "Duration of --trajectory hover")->check(number_in(0.01, kMaxFlightSeconds))->capture_default_str();
+  cmd->add_option("--hold-seconds", o.hold_s, "How long steps: holds its last setpoint")->check(number_in(0, kMaxFlightSeconds))->capture_default_str();
   cmd->add_option("--settle", o.conditions.settle_s, "Seconds of hover at the first point before the clock starts")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(number_in(0, kMaxFlightSeconds))->capture_default_str();
   cmd->add_option("--crash-distance", o.conditions.crash_distance_m, "Distance from the reference that counts as a crash, m")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(number_in(1e-3, std::numeric_limits<double>::max()))->capture_default_str();
   cmd->add_flag("--disturbances", o.conditions.disturbances, "Sample the MDP's per-flight disturbance force and torque");
   cmd->add_option_function<double>(
          "--initial-tilt",
@@ -138,13 +144,13 @@ void add_track_command(CLI::App& app) {
            o.conditions.initial_orientation = {std::cos(half), std::sin(half), 0, 0};
          },
          "Start rolled by this many degrees (a recovery test)")
-      ->check(CLI::Range(-180.0, 180.0));
+      ->check(number_in(-180, 180));
   cmd->add_option_function<double>("--position-clip", [](double x) { o.clip.position_m = x; },
                                    "Policy position offset clip per axis, m (default: the training box)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(1e-3, 1e3));
   cmd->add_option_function<double>("--velocity-clip", [](double x) { o.clip.velocity_m_s = x; },
                                    "Policy velocity offset clip per axis, m/s (default 2)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(1e-3, 1e3));
   cmd->add_option("--out", o.out, "CSV of the flown trajectory (seed, t, position, reference)");
   cmd->add_flag("--json", o.json, "Print one JSON object");
   cmd->add_flag("--table", o.table, "Fly every controller on the figure eight at each period and print the table");

@@ -6,6 +6,8 @@
 //   checkpoint    the resumable state, written atomically (periodically, at the end,
 //                 and on Ctrl-C)
 //   policy.h      the current policy as a firmware-ready C header
+//   train.lock    held while a train writes here (see run_folder.hpp, which also says how
+//                 run.json, the checkpoint, config.json and metrics.csv identify the run)
 #include <unistd.h>
 
 #include <atomic>
@@ -20,6 +22,8 @@
 
 #include "core/cli/commands.hpp"
 #include "core/cli/json_input.hpp"
+#include "core/cli/number_options.hpp"
+#include "core/cli/run_folder.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/policy_export.hpp"
@@ -44,6 +48,9 @@ struct TrainOptions {
   int64_t checkpoint_interval = 100000;
   bool single_thread = false;
   bool steps_given = false, seed_given = false;
+  // The run's identity, kept in run.json: see run_folder.hpp.
+  std::string run_id;
+  FileFingerprint metrics;  // metrics.csv as of the last checkpoint
 };
 
 const char* kMetricsHeader =
@@ -76,7 +83,10 @@ void save_schedule(const TrainOptions& o, const fs::path& dir) {
   const nlohmann::json j = {{"eval_interval", o.eval_interval},
                             {"eval_episodes", o.eval_episodes},
                             {"eval_overrides", o.eval_overrides},
-                            {"checkpoint_interval", o.checkpoint_interval}};
+                            {"checkpoint_interval", o.checkpoint_interval},
+                            {"run_id", o.run_id},
+                            {"metrics_bytes", o.metrics.bytes},
+                            {"metrics_hash", o.metrics.hash}};
   write_file_atomically((dir / "run.json").string(), j.dump(2) + "\n");
 }
 
@@ -89,6 +99,8 @@ void load_schedule(TrainOptions& o, const fs::path& dir) {
     o.eval_episodes = j.at("eval_episodes").get<int>();
     o.checkpoint_interval = j.at("checkpoint_interval").get<int64_t>();
     o.eval_overrides = j.value("eval_overrides", nlohmann::json::object());  // absent in older runs
+    o.run_id = j.value("run_id", std::string());                               // the same
+    o.metrics = {j.value("metrics_bytes", uint64_t{0}), j.value("metrics_hash", uint64_t{0})};
   } catch (const nlohmann::json::exception& e) {
     throw CommandError("cannot resume: " + (dir / "run.json").string() + " is damaged: " + e.what());
   }
@@ -96,9 +108,12 @@ void load_schedule(TrainOptions& o, const fs::path& dir) {
     throw CommandError("cannot resume: " + (dir / "run.json").string() + " has non-positive intervals");
 }
 
-void save_outputs(Td3& td3, const fs::path& dir) {
-  save_checkpoint(td3, (dir / "checkpoint").string());
+// The checkpoint first: run.json's metrics fingerprint must never be ahead of it.
+void save_outputs(Td3& td3, const fs::path& dir, TrainOptions& o) {
+  save_checkpoint(td3, (dir / "checkpoint").string(), o.run_id);
   save_policy_header(policy_header_info(td3), (dir / "policy.h").string());
+  o.metrics = fingerprint(dir / "metrics.csv");
+  save_schedule(o, dir);
 }
 
 std::string format_eta(double seconds) {
@@ -110,25 +125,37 @@ std::string format_eta(double seconds) {
 
 void run_train(TrainOptions o) {
   std::unique_ptr<Td3> td3;
+  std::unique_ptr<RunFolder> folder;
   fs::path dir;
   double wall_offset = 0;
   if (!o.resume.empty()) {
     dir = o.resume;
-    if (!fs::exists(dir / "checkpoint")) throw CommandError("nothing to resume: " + (dir / "checkpoint").string() + " does not exist");
-    td3 = load_checkpoint((dir / "checkpoint").string());
-    load_schedule(o, dir);
     if (o.steps_given || o.seed_given || !o.config.empty() || !o.out.empty() || !o.eval_overrides_file.empty())
       throw CommandError(
           "--resume continues the run as configured; --steps, --seed, --config, --eval-overrides and --out cannot change it");
+    if (!fs::exists(dir / "checkpoint")) throw CommandError("nothing to resume: " + (dir / "checkpoint").string() + " does not exist");
+    folder = std::make_unique<RunFolder>(dir);
+    folder->remove_stale_temporaries();
+    folder->check_resumable();
+    std::string checkpoint_run;
+    td3 = load_checkpoint((dir / "checkpoint").string(), &checkpoint_run);
+    load_schedule(o, dir);
+    if (checkpoint_run != o.run_id)
+      throw CommandError("cannot resume: " + (dir / "checkpoint").string() + " belongs to another run (run id \"" +
+                         checkpoint_run + "\", this folder's run.json says \"" + o.run_id +
+                         "\"); put back this run's checkpoint, or resume the other run in its own folder");
+    check_config_unchanged(dir / "config.json", td3->config());
+    if (!starts_with_fingerprint(dir / "metrics.csv", o.metrics))
+      throw CommandError("cannot resume: " + (dir / "metrics.csv").string() +
+                         " is not this run's: its first " + std::to_string(o.metrics.bytes) +
+                         " bytes differ from those run.json recorded at the last checkpoint");
+    if (o.run_id.empty()) o.run_id = new_run_id();  // a run from before identities: it gets one now
     wall_offset = trim_metrics(dir / "metrics.csv", td3->step());
     std::fprintf(stderr, "resuming %s at step %lld of %lld\n", dir.c_str(), static_cast<long long>(td3->step()),
                  static_cast<long long>(td3->config().td3.total_steps));
   } else {
     if (o.out.empty()) throw CommandError("--out DIR is required (or --resume DIR)");
     dir = o.out;
-    if (fs::exists(dir / "checkpoint"))
-      throw CommandError(dir.string() + " already holds a run; continue it with --resume " + dir.string() +
-                         " or choose another --out");
     TrainingConfig config = o.config.empty() ? TrainingConfig{} : load_training_config_file(o.config);
     if (o.seed_given || o.config.empty()) config.seed = o.seed;
     if (o.steps_given || o.config.empty()) config.td3.total_steps = o.steps;
@@ -136,11 +163,22 @@ void run_train(TrainOptions o) {
     validate(config);
     if (!o.eval_overrides_file.empty()) o.eval_overrides = read_json_file(o.eval_overrides_file);
     evaluation_setting(config, o.eval_overrides);  // reject bad overrides before anything is written
-    fs::create_directories(dir);
+    folder = std::make_unique<RunFolder>(dir);
+    if (fs::exists(dir / "checkpoint"))
+      throw CommandError(dir.string() + " already holds a run; continue it with --resume " + dir.string() +
+                         " or choose another --out");
+    folder->check_unused();
+    folder->remove_stale_temporaries();
+    try {
+      td3 = std::make_unique<Td3>(config);
+    } catch (const std::bad_alloc&) {
+      throw CommandError("not enough memory for this run: its replay buffer holds td3.total_steps = " +
+                         std::to_string(config.td3.total_steps) + " transitions (about 260 bytes each)");
+    }
+    o.run_id = new_run_id();
     write_file_atomically((dir / "config.json").string(), training_config_to_json(config).dump(2) + "\n");
     write_file_atomically((dir / "metrics.csv").string(), kMetricsHeader);
     save_schedule(o, dir);
-    td3 = std::make_unique<Td3>(config);
   }
 
   std::signal(SIGINT, on_interrupt);
@@ -155,7 +193,14 @@ void run_train(TrainOptions o) {
 
   while (!td3->finished()) {
     // Small chunks keep Ctrl-C and the progress display responsive.
-    const bool evaluation_due = run.train(2000);
+    bool evaluation_due = false;
+    try {
+      evaluation_due = run.train(2000);
+    } catch (const TrainingDiverged& e) {
+      // Nothing is saved: the folder keeps the last sound checkpoint and policy.
+      throw CommandError(std::string(e.what()) + ". Stopped there; " + dir.string() +
+                         " keeps its last checkpoint from before the divergence, if any");
+    }
     const int64_t step = td3->step();
     if (evaluation_due) {
       const EvaluationResult e = run.evaluate(o.eval_episodes, td3->seed() * 1000003u + static_cast<uint64_t>(step));
@@ -165,13 +210,14 @@ void run_train(TrainOptions o) {
                     wall_offset + elapsed(), e.length_mean, e.length_std, e.return_mean, e.return_std, w.position,
                     w.orientation, w.linear_velocity, w.angular_velocity, w.action);
       metrics << row << std::flush;
+      if (!metrics) throw CommandError("cannot write " + (dir / "metrics.csv").string() + " (disk full?)");
       char summary[64];
       std::snprintf(summary, sizeof summary, "length %.1f return %.1f", e.length_mean, e.return_mean);
       last_eval = summary;
       if (!terminal)
         std::fprintf(stderr, "step %lld  %.1fs  eval %s\n", static_cast<long long>(step), wall_offset + elapsed(), summary);
     }
-    if (step % o.checkpoint_interval == 0 || td3->finished()) save_outputs(*td3, dir);
+    if (step % o.checkpoint_interval == 0 || td3->finished()) save_outputs(*td3, dir, o);
     if (terminal) {
       const double rate = (step - start_step) / std::max(elapsed(), 1e-9);
       const int width = 30, filled = static_cast<int>(width * step / total);
@@ -181,7 +227,7 @@ void run_train(TrainOptions o) {
                    format_eta((total - step) / std::max(rate, 1.0)).c_str(), last_eval.c_str());
     }
     if (interrupted) {
-      save_outputs(*td3, dir);
+      save_outputs(*td3, dir, o);
       std::fprintf(stderr, "\ninterrupted at step %lld; checkpoint saved. Continue with: rotorlab train --resume %s\n",
                    static_cast<long long>(step), dir.c_str());
       std::exit(130);
@@ -197,16 +243,16 @@ void run_train(TrainOptions o) {
 void add_train_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("train", "Train a policy with TD3 (the paper's configuration by default)");
   static TrainOptions o;
-  cmd->add_option("--seed", o.seed, "Random seed")->each([](const std::string&) { o.seed_given = true; });
+  cmd->add_option("--seed", o.seed, "Random seed")->check(seed_number())->each([](const std::string&) { o.seed_given = true; });
   cmd->add_option("--steps", o.steps, "Environment steps (the paper: 300000)")
-      ->check(CLI::PositiveNumber)
+      ->check(whole_number(1, kMaxTotalSteps))
       ->each([](const std::string&) { o.steps_given = true; });
   cmd->add_option("--out", o.out, "Run directory to create");
   cmd->add_option("--config", o.config, "Training configuration JSON (model, mdp, td3, seed)");
   cmd->add_option("--resume", o.resume, "Continue the run in this directory from its checkpoint");
-  cmd->add_option("--eval-interval", o.eval_interval, "Steps between evaluations")->check(CLI::PositiveNumber);
-  cmd->add_option("--eval-episodes", o.eval_episodes, "Episodes per evaluation")->check(CLI::PositiveNumber);
-  cmd->add_option("--checkpoint-interval", o.checkpoint_interval, "Steps between checkpoints")->check(CLI::PositiveNumber);
+  cmd->add_option("--eval-interval", o.eval_interval, "Steps between evaluations")->check(whole_number(1, kMaxTotalSteps));
+  cmd->add_option("--eval-episodes", o.eval_episodes, "Episodes per evaluation")->check(whole_number(1, kMaxEvaluationEpisodes));
+  cmd->add_option("--checkpoint-interval", o.checkpoint_interval, "Steps between checkpoints")->check(whole_number(1, kMaxTotalSteps));
   cmd->add_option("--eval-overrides", o.eval_overrides_file,
                   "JSON overrides of the MDP/model the evaluations fly under, e.g. {\"mdp\": {\"rotor_delay\": true}}");
   cmd->add_flag("--single-thread", o.single_thread, "Update the twin critics one after the other");

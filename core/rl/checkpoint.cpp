@@ -43,22 +43,26 @@ void append_pod(std::string& out, const T& value) {
 
 }  // namespace
 
-std::string checkpoint_bytes(Td3& td3) {
+uint32_t checkpoint_crc32(const void* data, size_t n) { return crc32_update(0, data, n); }
+
+std::string checkpoint_bytes(Td3& td3, const std::string& run_id) {
   const std::string config = training_config_to_json(td3.config()).dump();
   const uint64_t state = state_size(td3);
   std::string out;
-  out.reserve(kMagicSize + 4 + 8 + config.size() + 8 + state + 4);
+  out.reserve(kMagicSize + 4 + 8 + config.size() + 8 + run_id.size() + 8 + state + 4);
   out.append(kMagic, kMagicSize);
   append_pod(out, kCheckpointVersion);
   append_pod(out, static_cast<uint64_t>(config.size()));
   out += config;
+  append_pod(out, static_cast<uint64_t>(run_id.size()));
+  out += run_id;
   append_pod(out, state);
   td3.for_each_state([&](void* data, size_t bytes) { out.append(static_cast<const char*>(data), bytes); });
   append_pod(out, crc32_update(0, out.data(), out.size()));
   return out;
 }
 
-std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes) {
+std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string* run_id) {
   size_t at = 0;
   const auto need = [&](size_t n, const char* what) {
     if (bytes.size() - at < n)
@@ -79,15 +83,24 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes) {
   uint32_t version;
   std::memcpy(&version, bytes.data() + at, 4);
   at += 4;
-  if (version != kCheckpointVersion)
+  if (version != kCheckpointVersion && version != 1)
     throw CheckpointError("checkpoint format version " + std::to_string(version) + " is not supported (this build reads " +
                           std::to_string(kCheckpointVersion) + ")");
   const uint64_t config_size = read_u64("configuration size");
   need(config_size, "configuration");
   const std::string config_text = bytes.substr(at, config_size);
   at += config_size;
+  std::string identity;
+  if (version >= 2) {
+    const uint64_t identity_size = read_u64("run identity size");
+    need(identity_size, "run identity");
+    identity = bytes.substr(at, identity_size);
+    at += identity_size;
+  }
   const uint64_t state = read_u64("state size");
-  need(state + 4, "training state");
+  if (state > bytes.size() - at || bytes.size() - at - state < 4)  // without overflow for any stored size
+    throw CheckpointError("checkpoint is truncated: it ends inside the training state (" + std::to_string(bytes.size()) +
+                          " bytes)");
   uint32_t stored_crc;
   std::memcpy(&stored_crc, bytes.data() + at + state, 4);
   if (bytes.size() != at + state + 4)
@@ -102,6 +115,13 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes) {
   } catch (const std::exception& e) {
     throw CheckpointError(std::string("checkpoint configuration is invalid: ") + e.what());
   }
+  // The state holds the replay buffer (at least 23 floats a record) and the networks with
+  // their optimiser moments: a state smaller than that cannot match, and the run it
+  // describes is not built (a crafted header could ask for gigabytes).
+  const double records = static_cast<double>(config.td3.total_steps) * 1.25;
+  const double hidden = config.td3.hidden_units;
+  if (static_cast<double>(state) < records * 23 * 4 + 12 * hidden * hidden * 4)
+    throw CheckpointError("checkpoint state (" + std::to_string(state) + " bytes) is too small for its configuration");
   auto td3 = std::make_unique<Td3>(config);
   if (state_size(*td3) != state)
     throw CheckpointError("checkpoint state (" + std::to_string(state) + " bytes) does not match its configuration (" +
@@ -111,17 +131,22 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes) {
     std::memcpy(data, bytes.data() + offset, n);
     offset += n;
   });
+  // A run that diverged must not come back as a policy that prints normal-looking numbers.
+  if (!all_finite(td3->actor()) || !all_finite(td3->actor_target())) throw CheckpointError("checkpoint holds non-finite network weights: the run diverged before it was saved");
+  if (run_id) *run_id = identity;
   return td3;
 }
 
-void save_checkpoint(Td3& td3, const std::string& path) { write_file_atomically(path, checkpoint_bytes(td3)); }
+void save_checkpoint(Td3& td3, const std::string& path, const std::string& run_id) {
+  write_file_atomically(path, checkpoint_bytes(td3, run_id));
+}
 
-std::unique_ptr<Td3> load_checkpoint(const std::string& path) {
+std::unique_ptr<Td3> load_checkpoint(const std::string& path, std::string* run_id) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CheckpointError("cannot open checkpoint " + path);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   try {
-    return checkpoint_from_bytes(bytes);
+    return checkpoint_from_bytes(bytes, run_id);
   } catch (const CheckpointError& e) {
     throw CheckpointError(path + ": " + e.what());
   }

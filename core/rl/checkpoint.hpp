@@ -3,9 +3,10 @@
 // moments, replay buffer, curriculum, random generators, environment, step), in a
 // versioned binary format:
 //   "ROTORLAB-CHECKPOINT\n", u32 version, u64 n + n bytes of TrainingConfig JSON,
+//   u64 k + k bytes of run identity (version 2; see core/cli/run_folder.hpp),
 //   u64 m + m bytes of state, u32 CRC-32 of all that precedes it.
 // Files are written atomically. Loading a truncated, corrupted, foreign or mismatched
-// file throws CheckpointError saying which.
+// file, or one whose networks hold non-finite weights, throws CheckpointError saying which.
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -19,13 +20,18 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-constexpr uint32_t kCheckpointVersion = 1;
+constexpr uint32_t kCheckpointVersion = 2;  // version 1 (no run identity) is still read
 
-void save_checkpoint(Td3& td3, const std::string& path);
-std::unique_ptr<Td3> load_checkpoint(const std::string& path);
+// `run_id` names the run the checkpoint belongs to (empty: none, as in version 1 files);
+// loading hands it back through `run_id` when given.
+void save_checkpoint(Td3& td3, const std::string& path, const std::string& run_id = {});
+std::unique_ptr<Td3> load_checkpoint(const std::string& path, std::string* run_id = nullptr);
+
+// The CRC-32 the file ends with, over `n` bytes (for tools that repair or build files).
+uint32_t checkpoint_crc32(const void* data, size_t n);
 
 // In-memory forms, for the browser (download and upload of a checkpoint file).
-std::string checkpoint_bytes(Td3& td3);
-std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes);
+std::string checkpoint_bytes(Td3& td3, const std::string& run_id = {});
+std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string* run_id = nullptr);
 
 }  // namespace rotorlab

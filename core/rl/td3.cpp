@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "core/mdp/observation.hpp"
@@ -34,6 +35,7 @@ struct Td3::CriticWorker {
   Eigen::VectorXf reward, bootstrap, target, q_min;
   nn::MlpGradient<float> gradient;
   std::vector<float> scratch;
+  bool loss_finite = true;  // of the last update (a read of dL/dQ: no effect on training)
 
   CriticWorker(Td3* t, int i, uint64_t seed)
       : td3(t), index(i), rng(seed, 10 + static_cast<uint64_t>(i)) {
@@ -87,6 +89,7 @@ struct Td3::CriticWorker {
     nn::Mlp<float>& critic = td3->critics_[index];
     const auto q = critic.forward(input, critic_ws);
     d_q.row(0) = (q.row(0) - target.transpose()) * (2.0f / static_cast<float>(b));
+    loss_finite = d_q.allFinite();
     critic.backward(input, critic_ws, d_q, gradient);
     td3->critic_optimizers_[index].step(critic, gradient);
   }
@@ -170,6 +173,19 @@ Td3::Td3(const TrainingConfig& config)
 
 Td3::~Td3() = default;
 
+bool all_finite(const nn::Mlp<float>& net) {
+  bool finite = true;
+  net.for_each_parameter([&](const auto& values, nn::ParameterKind) { finite = finite && values.allFinite(); });
+  return finite;
+}
+
+void Td3::diverged(const std::string& what, const char* setting, double value) {
+  char likely[160];
+  std::snprintf(likely, sizeof likely, "; the likely cause is %s = %g being too high", setting, value);
+  divergence_ = "training diverged at step " + std::to_string(step_) + ": " + what + likely;
+  throw TrainingDiverged(divergence_);
+}
+
 void Td3::observe() {
   // The actor's noisy observation, and the privileged values of the same instant.
   env_.observe(observation_.data(), nullptr, env_rng_);
@@ -188,6 +204,7 @@ void Td3::act(const float* observations, int n, float* actions) const {
 }
 
 int64_t Td3::run(int64_t n) {
+  if (!divergence_.empty()) throw TrainingDiverged(divergence_);
   const int64_t end = std::min(step_ + n, config_.td3.total_steps);
   const int64_t start = step_;
   while (step_ < end) {
@@ -226,8 +243,20 @@ int64_t Td3::run(int64_t n) {
         (step_ - config_.td3.exploration_decay_start) % config_.td3.exploration_decay_interval == 0)
       exploration_sigma_ *= config_.td3.exploration_decay;
 
-    if (step_ >= config_.td3.critic_warmup && step_ % config_.td3.critic_interval == 0) update_critics();
-    if (step_ >= config_.td3.actor_warmup && step_ % config_.td3.actor_interval == 0) update_actor();
+    // Checked once per update, on values the update computed anyway.
+    if (step_ >= config_.td3.critic_warmup && step_ % config_.td3.critic_interval == 0) {
+      update_critics();
+      for (int i = 0; i < 2; ++i)
+        if (!critic_workers_[i]->loss_finite)
+          diverged("critic " + std::to_string(i + 1) + "'s loss is not finite", "td3.critic_optimizer.learning_rate",
+                   config_.td3.critic_optimizer.learning_rate);
+    }
+    if (step_ >= config_.td3.actor_warmup && step_ % config_.td3.actor_interval == 0) {
+      update_actor();
+      if (!all_finite(actor_))
+        diverged("the actor's weights are not finite", "td3.actor_optimizer.learning_rate",
+                 config_.td3.actor_optimizer.learning_rate);
+    }
   }
   return step_ - start;
 }

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/mdp/curriculum.hpp"
@@ -21,6 +23,15 @@
 
 namespace rotorlab {
 
+// Thrown by Td3::run at the update where a loss or the actor's weights stop being finite:
+// training cannot recover from there, and the message names the setting to look at.
+struct TrainingDiverged : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Whether every weight and bias of `net` is a finite number.
+bool all_finite(const nn::Mlp<float>& net);
+
 // Where the time of run() went, in seconds (curriculum: advancing it and recalculating
 // the stored rewards).
 struct Td3Timing {
@@ -32,7 +43,8 @@ class Td3 {
   explicit Td3(const TrainingConfig& config);
   ~Td3();
 
-  // Takes up to n environment steps (stops at total_steps); returns steps taken.
+  // Takes up to n environment steps (stops at total_steps); returns steps taken. Throws
+  // TrainingDiverged (then and on every later call) once training has diverged.
   int64_t run(int64_t n);
   bool finished() const { return step_ >= config_.td3.total_steps; }
   int64_t step() const { return step_; }
@@ -66,6 +78,7 @@ class Td3 {
   void update_critics();
   void update_actor();
   void observe();
+  [[noreturn]] void diverged(const std::string& what, const char* setting, double value);
 
   TrainingConfig config_;
   int critic_input_dim_;
@@ -91,6 +104,7 @@ class Td3 {
 
   int64_t step_ = 0;
   float exploration_sigma_;
+  std::string divergence_;  // why training diverged; empty while it is sound
   Td3Timing timing_;
 };
 
