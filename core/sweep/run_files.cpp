@@ -88,9 +88,15 @@ void write_result(const fs::path& path, const RunResult& r) {
   write_file_atomically(path.string(), j.dump(2) + "\n");
 }
 
-std::optional<RunResult> read_result(const fs::path& path) {
+std::optional<RunResult> read_result(const fs::path& path, std::string* problem) {
+  const auto invalid = [&](const std::string& why) -> std::optional<RunResult> {
+    if (problem) *problem = path.string() + " " + why;
+    return std::nullopt;
+  };
+  std::error_code error;
+  if (!fs::exists(path, error)) return std::nullopt;
   const auto j = read_json(path);
-  if (!j) return std::nullopt;
+  if (!j) return invalid("is not valid JSON");
   try {
     RunResult r;
     r.steps = j->at("steps").get<int64_t>();
@@ -102,9 +108,15 @@ std::optional<RunResult> read_result(const fs::path& path) {
     // Optional, so that the runs of a sweep started by an older rotorlab stay complete.
     const auto xy = j->find("hover_position_error_xy_m");
     r.hover_position_error_xy_m = xy == j->end() ? NAN : xy->is_null() ? INFINITY : xy->get<double>();
+    // Only what a run can produce; anything else was edited or damaged.
+    if (r.steps <= 0 || r.hover_episodes <= 0) return invalid("has non-positive steps or hover_episodes");
+    if (!(r.hover_survival >= 0 && r.hover_survival <= 1))
+      return invalid("has hover_survival " + j->at("hover_survival").dump() + ", outside [0, 1]");
+    if (!(r.hover_position_error_m >= 0) || r.hover_position_error_xy_m < 0)
+      return invalid("has a negative hover position error");
     return r;
-  } catch (const json::exception&) {
-    return std::nullopt;
+  } catch (const json::exception& e) {
+    return invalid(std::string("lacks a field or has one of the wrong type: ") + e.what());
   }
 }
 

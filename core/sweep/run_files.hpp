@@ -47,8 +47,10 @@ struct RunResult {
                                          // results written before it was recorded
 };
 void write_result(const std::filesystem::path& path, const RunResult& result);
-// Empty when the file is missing or unreadable (a run is complete only with a result).
-std::optional<RunResult> read_result(const std::filesystem::path& path);
+// Empty when the file is missing or unreadable (a run is complete only with a result);
+// for a file that exists but is damaged or holds impossible values (a survival outside
+// [0, 1]), `problem` says what is wrong with it.
+std::optional<RunResult> read_result(const std::filesystem::path& path, std::string* problem = nullptr);
 
 struct RunFailure {
   bool interrupted = false;  // stopped by a signal (Ctrl-C, scancel, time limit): resumable

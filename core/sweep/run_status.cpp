@@ -20,7 +20,8 @@ const char* name_of(RunState state) {
 RunStatus run_status(const fs::path& sweep_dir, const SweepDefinition& sweep, size_t run, const SlurmQueue& queue) {
   const RunFiles f = run_files(sweep_dir, sweep, run);
   RunStatus s;
-  const auto result = read_result(f.result);
+  std::string problem;
+  const auto result = read_result(f.result, &problem);
   if (result && result->steps == sweep.steps) {
     s.state = RunState::done;
     s.step = sweep.steps;
@@ -40,6 +41,18 @@ RunStatus run_status(const fs::path& sweep_dir, const SweepDefinition& sweep, si
     s.queued = q == "PENDING" || q == "REQUEUED" || q == "SUSPENDED";
     s.state = s.queued ? RunState::pending : RunState::running;
     s.detail = "Slurm job " + queued->second.job + " " + q;
+    return s;
+  }
+  // A result that does not fit the sweep is reported as what it is, not as a killed run.
+  if (result) {
+    s.state = RunState::failed;
+    s.detail = "its result.json is for " + std::to_string(result->steps) + " steps, but sweep.json says " +
+               std::to_string(sweep.steps) + " (was sweep.json edited?)";
+    return s;
+  }
+  if (!problem.empty()) {
+    s.state = RunState::failed;
+    s.detail = problem + "; remove it to run this seed again";
     return s;
   }
   if (const auto failure = read_failure(f.failure)) {

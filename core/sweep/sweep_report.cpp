@@ -97,7 +97,9 @@ SweepReport build_report(const fs::path& sweep_dir, const SweepDefinition& sweep
     for (size_t s = 0; s < sweep.seeds.size(); ++s) {
       const size_t run = c * sweep.seeds.size() + s;
       const RunFiles f = run_files(sweep_dir, sweep, run);
-      const auto result = read_result(f.result);
+      std::string problem;
+      const auto result = read_result(f.result, &problem);
+      if (!problem.empty()) throw SweepError("cannot report: " + problem);
       if (!result || result->steps != sweep.steps) continue;
       runs.push_back({read_metrics(f.metrics), *result});
     }
