@@ -55,3 +55,19 @@ set_tests_properties(sweep_slurm PROPERTIES
   FIXTURES_REQUIRED "slurm;sweep_local_table"
   ENVIRONMENT SLURM_CONF=${ROTORLAB_SLURM_DIR}/slurm.conf
   TIMEOUT 600)
+
+# The reliability tests (issue 16): one ctest entry per class of defect, reliability_*.
+file(GLOB ROTORLAB_RELIABILITY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reliability/*_test.cpp)
+add_executable(rotorlab_reliability_tests ${ROTORLAB_RELIABILITY_TEST_SOURCES})
+target_link_libraries(rotorlab_reliability_tests PRIVATE rotorlab_sweep GTest::gtest GTest::gtest_main)
+target_compile_definitions(rotorlab_reliability_tests PRIVATE
+  ROTORLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ROTORLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+function(rotorlab_reliability_test name filter)
+  add_test(NAME ${name} COMMAND rotorlab_reliability_tests --gtest_filter=${filter})
+endfunction()
+rotorlab_reliability_test(reliability_run_folder "RunFolder.*:RunIdentity.*")
+rotorlab_reliability_test(reliability_complete_output "CompleteOutput.*")
+rotorlab_reliability_test(reliability_input_limits "InputLimits.*")
+rotorlab_reliability_test(reliability_divergence "Divergence.*")
+rotorlab_reliability_test(reliability_truthful_reports "TruthfulReports.*")

@@ -10,8 +10,12 @@ namespace rotorlab_cli_test {
 
 const std::string kRotorlab = std::string(ROTORLAB_BINARY_DIR) + "/rotorlab";
 
-inline int run(const std::string& args, std::string* output = nullptr) {
-  FILE* pipe = popen((kRotorlab + " " + args + " 2>&1").c_str(), "r");
+// `stdout_to`, when given, is where standard output goes instead ("/dev/full", "&-"); the
+// output returned is then standard error alone.
+inline int run(const std::string& args, std::string* output = nullptr, const std::string& stdout_to = "") {
+  const std::string command = stdout_to.empty() ? kRotorlab + " " + args + " 2>&1"
+                                                : "{ " + kRotorlab + " " + args + " >" + stdout_to + "; } 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   char buffer[4096];
   size_t n;

@@ -1,0 +1,86 @@
+// Class 7: reports say what is true. A result that does not fit the sweep (sweep.json
+// edited) or that is damaged is reported as such, not as a killed run; impossible values
+// are refused rather than printed; a flight that never flew has no RMSE.
+#include <gtest/gtest.h>
+
+#include "core/sweep/run_files.hpp"
+#include "core/sweep/run_status.hpp"
+#include "core/sweep/sweep_report.hpp"
+#include "tests/reliability/reliability_support.hpp"
+
+using namespace reliability;
+
+namespace {
+
+const char* kSweep = R"({"steps": 2000, "seeds": [1], "eval_interval": 1000, "configurations": [{"name": "base"}]})";
+
+// A sweep folder whose one run is complete (files as a finished task leaves them).
+fs::path finished_sweep(const std::string& name, rotorlab::SweepDefinition& sweep) {
+  const fs::path dir = fresh_dir(name);
+  sweep = rotorlab::parse_sweep(kSweep, "sweep.json");
+  rotorlab::init_sweep_dir(dir, sweep);
+  const rotorlab::RunFiles f = rotorlab::run_files(dir, sweep, 0);
+  fs::create_directories(f.dir);
+  write_file(f.metrics, "step,wall_seconds,eval_length_mean,eval_length_std,eval_return_mean,eval_return_std\n"
+                        "1000,1.0,10,1,5,1\n2000,2.0,20,1,9,1\n");
+  rotorlab::write_result(f.result, {2000, 64, 1, 0.5, 0.1, 0.05});
+  return dir;
+}
+
+}  // namespace
+
+TEST(TruthfulReports, StatusOfAnEditedSweepSaysSo) {
+  rotorlab::SweepDefinition sweep;
+  const fs::path dir = finished_sweep("reports_edited", sweep);
+  EXPECT_EQ(rotorlab::run_status(dir, sweep, 0, {}).state, rotorlab::RunState::done);
+  rotorlab::SweepDefinition edited = sweep;
+  edited.steps = 3000;
+  const rotorlab::RunStatus s = rotorlab::run_status(dir, edited, 0, {});
+  EXPECT_EQ(s.state, rotorlab::RunState::failed);
+  EXPECT_TRUE(contains(s.detail, "result.json is for 2000 steps, but sweep.json says 3000")) << s.detail;
+  EXPECT_FALSE(contains(s.detail, "killed")) << s.detail;
+}
+
+TEST(TruthfulReports, StatusOfACorruptResultSaysSo) {
+  rotorlab::SweepDefinition sweep;
+  const fs::path dir = finished_sweep("reports_corrupt", sweep);
+  const rotorlab::RunFiles f = rotorlab::run_files(dir, sweep, 0);
+  write_file(f.result, "{\"steps\": 2000, \"hover_");
+  rotorlab::RunStatus s = rotorlab::run_status(dir, sweep, 0, {});
+  EXPECT_EQ(s.state, rotorlab::RunState::failed);
+  EXPECT_TRUE(contains(s.detail, "result.json is not valid JSON")) << s.detail;
+  EXPECT_FALSE(contains(s.detail, "killed")) << s.detail;
+  write_file(f.result, "{\"steps\": 2000}");
+  s = rotorlab::run_status(dir, sweep, 0, {});
+  EXPECT_TRUE(contains(s.detail, "lacks a field")) << s.detail;
+}
+
+TEST(TruthfulReports, ReportRefusesAnImpossibleSurvival) {
+  rotorlab::SweepDefinition sweep;
+  const fs::path dir = finished_sweep("reports_survival", sweep);
+  const rotorlab::RunFiles f = rotorlab::run_files(dir, sweep, 0);
+  std::string result = read_file(f.result);
+  result.replace(result.find("\"hover_survival\": 0.5"), 21, "\"hover_survival\": 7");
+  write_file(f.result, result);
+  try {
+    const rotorlab::SweepReport report = rotorlab::build_report(dir, sweep);
+    FAIL() << rotorlab::report_markdown(report);
+  } catch (const rotorlab::SweepError& e) {
+    EXPECT_TRUE(contains(e.what(), "hover_survival 7, outside [0, 1]")) << e.what();
+  }
+  std::string out;
+  EXPECT_NE(run("sweep report " + dir.string(), &out), 0);
+  EXPECT_FALSE(contains(out, "700 %")) << out;
+  EXPECT_EQ(rotorlab::run_status(dir, sweep, 0, {}).state, rotorlab::RunState::failed);
+}
+
+TEST(TruthfulReports, AFlightShorterThanOneStepHasNoError) {
+  std::string out;
+  for (const char* spec : {"lissajous:1e-300", "lissajous:0.001"}) {
+    EXPECT_NE(run(std::string("track --controller pid --trajectory ") + spec + " --cycles 1", &out), 0) << spec;
+    EXPECT_TRUE(contains(out, "there is nothing to fly")) << out;
+    EXPECT_FALSE(contains(out, "RMSE 0.000")) << out;
+  }
+  EXPECT_NE(run("track --controller pid --trajectory lissajous:1e300", &out), 0);
+  EXPECT_TRUE(contains(out, "longer than the limit")) << out;
+}
