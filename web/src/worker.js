@@ -3,6 +3,7 @@
 // Nothing here touches the DOM; the page's thread never runs the trainer.
 import { ChunkSizer, RateMeter } from './chunking.js';
 import { errorText, event, replyError, replyOk, transferables, validateCommand } from './protocol.js';
+import { canResume } from './run-control.js';
 import { EvaluationJob, moduleConstants, WasmTrainer } from './wasm-api.js';
 
 const DEFAULT_EVALUATION = { episodes: 32, seed: 12345 }; // every evaluation_interval steps (the module's)
@@ -208,7 +209,7 @@ const handlers = {
     if (state === 'running') setState('paused');
   },
   resume() {
-    if (state === 'paused' && session && !session.finished) {
+    if (canResume({ state, hasSession: !!session, finished: !!session?.finished, evaluationPending: job !== null })) {
       setState('running');
       loop();
     }
