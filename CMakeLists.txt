@@ -13,6 +13,10 @@ endif()
 option(ROTORLAB_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 option(ROTORLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROTORLAB_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+# The CI's second build (scripts/test.sh, build-asan): the unit tests under AddressSanitizer
+# and UndefinedBehaviorSanitizer, and with clang a libFuzzer target per parser (tests/fuzz).
+option(ROTORLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ROTORLAB_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -28,6 +32,13 @@ endif()
 # The simulator is written so loops over environments vectorise; errno-free math lets
 # sqrt and friends stay inside those loops. Full -ffast-math is avoided: NaN checks matter.
 add_compile_options(-fno-math-errno -fopenmp-simd)
+if(ROTORLAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ROTORLAB_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzer, in every library
+endif()
 
 if(EMSCRIPTEN)
   include(${CMAKE_SOURCE_DIR}/wasm/emscripten.cmake)  # host header-only packages, exceptions, threads option
@@ -44,6 +55,9 @@ if(NOT EMSCRIPTEN)
   if(ROTORLAB_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
+    if(ROTORLAB_FUZZ)
+      add_subdirectory(tests/fuzz)
+    endif()
   endif()
   add_subdirectory(firmware)
   add_subdirectory(wasm/native)

@@ -2,7 +2,8 @@
 # Installs everything rotorlab needs on a fresh Debian 12 machine: the C++ toolchain and
 # libraries, Emscripten for the WebAssembly build, Chromium for the browser tests, the
 # Arm toolchain and QEMU for the firmware checks, Slurm and MUNGE for the sweep tests
-# (which start a single-node cluster on localhost), and the npm packages. Idempotent:
+# (which start a single-node cluster on localhost), clang with libFuzzer for the
+# sanitizer build and the fuzz targets, and the npm packages. Idempotent:
 # apt-get only runs when a package is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +14,7 @@ packages=(
   emscripten chromium
   gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
   slurm-wlm munge
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
