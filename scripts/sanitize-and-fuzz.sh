@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The second build of the CI, with clang in build-asan: the unit tests (the GoogleTest
-# binary, command-line tests included) under AddressSanitizer + UndefinedBehaviorSanitizer,
+# binary, command-line tests included, and the reliability tests) under AddressSanitizer +
+# UndefinedBehaviorSanitizer,
 # then a libFuzzer target per parser for FUZZ_SECONDS each (default 5) from the seed
 # inputs in tests/fuzz/corpus. Any sanitizer report, crash or failed check fails the run.
 # Optimised at -O1: the sanitizers' slowdown stays small and the build stays short.
@@ -10,11 +11,14 @@ seconds="${FUZZ_SECONDS:-5}"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DROTORLAB_SANITIZE=ON -DROTORLAB_FUZZ=ON -DROTORLAB_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-asan -j"$(nproc)" --target rotorlab rotorlab_tests rotorlab_fuzzers
+cmake --build build-asan -j"$(nproc)" --target rotorlab rotorlab_tests rotorlab_reliability_tests rotorlab_fuzzers
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-build-asan/tests/rotorlab_tests --gtest_brief=1
+# Td3.ShortRunLearnsToStayUpLonger is left out: a learning-quality test of 100k+ steps
+# through the same code the short Td3 tests run, 7 of the 10 minutes here under ASan.
+build-asan/tests/rotorlab_tests --gtest_brief=1 --gtest_filter=-Td3.ShortRunLearnsToStayUpLonger
+build-asan/tests/rotorlab_reliability_tests --gtest_brief=1
 
 # A tiny checkpoint of the current format seeds the checkpoint reader's corpus.
 work=build-asan/fuzz

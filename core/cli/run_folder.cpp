@@ -6,15 +6,13 @@
 #include <vector>
 
 #include "core/cli/commands.hpp"
+#include "core/sweep/run_files.hpp"
 
 namespace rotorlab::cli {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// The files `rotorlab train` writes; nothing else in the folder is its business.
-const char* const kRunFiles[] = {"config.json", "run.json", "metrics.csv", "checkpoint", "policy.h"};
 
 constexpr uint64_t kFnvOffset = 1469598103934665603ull, kFnvPrime = 1099511628211ull;
 
@@ -37,7 +35,7 @@ RunFolder::RunFolder(const fs::path& dir) : dir_(dir) {
 
 void RunFolder::check_unused() const {
   std::string present;
-  for (const char* name : kRunFiles) {
+  for (const char* name : kTrainRunFiles) {
     std::error_code error;
     if (fs::symlink_status(dir_ / name, error).type() != fs::file_type::not_found)
       present += (present.empty() ? "" : ", ") + std::string(name);
@@ -48,7 +46,7 @@ void RunFolder::check_unused() const {
 }
 
 void RunFolder::check_resumable() const {
-  for (const char* name : kRunFiles) {
+  for (const char* name : kTrainRunFiles) {
     const fs::path path = dir_ / name;
     std::error_code error;
     const fs::file_status status = fs::symlink_status(path, error);
@@ -69,7 +67,7 @@ void RunFolder::remove_stale_temporaries() const {
   std::vector<fs::path> stale;
   for (const fs::directory_entry& entry : fs::directory_iterator(dir_)) {
     const std::string name = entry.path().filename().string();
-    for (const char* output : kRunFiles)
+    for (const char* output : kTrainRunFiles)
       if (name.rfind(std::string(output) + ".tmp.", 0) == 0) stale.push_back(entry.path());
   }
   for (const fs::path& path : stale) {

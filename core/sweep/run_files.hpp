@@ -20,6 +20,10 @@
 
 namespace rotorlab {
 
+// The files `rotorlab train` writes into its folder (core/cli/run_folder.hpp says how
+// they identify the run); nothing else in a run folder is train's.
+inline const char* const kTrainRunFiles[] = {"config.json", "run.json", "metrics.csv", "checkpoint", "policy.h"};
+
 struct RunFiles {
   std::filesystem::path dir, result, failure, lock, log, metrics, checkpoint;
 };

@@ -70,9 +70,10 @@ std::vector<std::string> train_command(const fs::path& sweep_dir, const SweepDef
                                        const RunFiles& f, const std::string& rotorlab) {
   if (fs::exists(f.checkpoint)) return {rotorlab, "train", "--resume", f.dir.string()};
   // No checkpoint: an earlier attempt that never reached one left nothing resumable, and
-  // `train --out` refuses a folder with run files in it. The folder is the sweep's own.
-  for (const fs::directory_entry& entry : fs::directory_iterator(f.dir))
-    if (entry.path() != f.lock) fs::remove_all(entry.path());
+  // `train --out` refuses a folder with run files in it. The folder is the sweep's own;
+  // what is not a regular file is left for train to refuse (and the failure to say so).
+  for (const char* name : kTrainRunFiles)
+    if (fs::is_regular_file(fs::symlink_status(f.dir / name))) fs::remove(f.dir / name);
   const SweepConfiguration& c = sweep.configuration_of(run);
   const fs::path config = configuration_file(sweep_dir, c);
   write_file_atomically(config.string(), training_config_to_json(c.config).dump(2) + "\n");
