@@ -13,7 +13,7 @@
 #include <string>
 
 #include "core/sweep/run_lock.hpp"
-#include "core/training_config.hpp"
+#include "core/rl/training_config.hpp"
 
 namespace rotorlab::cli {
 

@@ -4,7 +4,7 @@
 // leaves float range) throws an exception naming the field or the step.
 #include <string>
 
-#include "core/quadrotor_dynamics.hpp"
+#include "core/sim/quadrotor_dynamics.hpp"
 
 namespace rotorlab::cli {
 

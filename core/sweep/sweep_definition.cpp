@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/rl/evaluation.hpp"
 #include "core/util/json_source_lines.hpp"
 
 namespace rotorlab {

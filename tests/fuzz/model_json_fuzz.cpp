@@ -1,5 +1,5 @@
 // Fuzz target: the airframe model JSON (`--model`, a configuration's "model").
-#include "core/quadrotor_model_json.hpp"
+#include "core/sim/quadrotor_model_json.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

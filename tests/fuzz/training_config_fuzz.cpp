@@ -3,7 +3,7 @@
 // accepted round-trips through its JSON.
 #include <cstdlib>
 
-#include "core/training_config.hpp"
+#include "core/rl/training_config.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -12,22 +12,22 @@ using namespace reliability;
 
 namespace {
 
-rotorlab::Td3Config small() {
-  rotorlab::Td3Config c;
-  c.hidden_units = 16;
-  c.batch_size = 32;
-  c.critic_warmup = 200;
-  c.actor_warmup = 400;
-  c.total_steps = 5000;
+rotorlab::TrainingConfig small() {
+  rotorlab::TrainingConfig c;
+  c.td3.hidden_units = 16;
+  c.td3.batch_size = 32;
+  c.td3.critic_warmup = 200;
+  c.td3.actor_warmup = 400;
+  c.td3.total_steps = 5000;
   return c;
 }
 
 }  // namespace
 
 TEST(Divergence, StopsAtTheUpdateWhereTheCriticLossBecomesNonFinite) {
-  rotorlab::Td3Config c = small();
-  c.critic_optimizer.learning_rate = 1e30;
-  rotorlab::Td3 td3(rotorlab::crazyflie_model(), rotorlab::MdpConfig{}, c, 1);
+  rotorlab::TrainingConfig c = small();
+  c.td3.critic_optimizer.learning_rate = 1e30;
+  rotorlab::Td3 td3(c);
   try {
     td3.run(5000);
     FAIL() << "trained to the end on non-finite values";
@@ -38,7 +38,7 @@ TEST(Divergence, StopsAtTheUpdateWhereTheCriticLossBecomesNonFinite) {
     EXPECT_TRUE(contains(what, "td3.critic_optimizer.learning_rate = 1e+30")) << what;
   }
   EXPECT_LT(td3.step(), 5000);
-  EXPECT_EQ(td3.step() % c.critic_interval, 0);  // an update step
+  EXPECT_EQ(td3.step() % c.td3.critic_interval, 0);  // an update step
   // And it stays stopped: no further steps on garbage.
   const int64_t at = td3.step();
   EXPECT_THROW(td3.run(100), rotorlab::TrainingDiverged);
@@ -46,7 +46,7 @@ TEST(Divergence, StopsAtTheUpdateWhereTheCriticLossBecomesNonFinite) {
 }
 
 TEST(Divergence, SoundTrainingIsNotStopped) {
-  rotorlab::Td3 td3(rotorlab::crazyflie_model(), rotorlab::MdpConfig{}, small(), 1);
+  rotorlab::Td3 td3(small());
   EXPECT_EQ(td3.run(5000), 5000);
   EXPECT_TRUE(rotorlab::all_finite(td3.actor()));
 }
@@ -68,7 +68,7 @@ TEST(Divergence, TrainCommandFailsThereAndKeepsTheLastSoundCheckpoint) {
 }
 
 TEST(Divergence, CheckpointWithNonFiniteWeightsIsRefused) {
-  rotorlab::Td3 td3(rotorlab::crazyflie_model(), rotorlab::MdpConfig{}, small(), 1);
+  rotorlab::Td3 td3(small());
   td3.run(10);
   bool first = true;  // the first state visited is the actor's first weight
   td3.for_each_state([&](void* data, size_t) {

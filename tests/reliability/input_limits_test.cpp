@@ -2,7 +2,7 @@
 // before anything is allocated or trained.
 #include <gtest/gtest.h>
 
-#include "core/training_config.hpp"
+#include "core/rl/training_config.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
 using namespace reliability;

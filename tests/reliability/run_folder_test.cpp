@@ -173,10 +173,10 @@ TEST_F(RunFolder, TrackOutNeverReplacesAnotherFile) {
 }
 
 TEST(RunIdentity, TheCheckpointCarriesIt) {
-  rotorlab::Td3Config c;
-  c.hidden_units = 16;
-  c.total_steps = 1000;
-  rotorlab::Td3 td3(rotorlab::crazyflie_model(), rotorlab::MdpConfig{}, c, 1);
+  rotorlab::TrainingConfig c;
+  c.td3.hidden_units = 16;
+  c.td3.total_steps = 1000;
+  rotorlab::Td3 td3(c);
   td3.run(10);
   std::string id;
   rotorlab::checkpoint_from_bytes(rotorlab::checkpoint_bytes(td3, "abc123"), &id);
