@@ -29,14 +29,23 @@ endif()
 # The sweep tests: a binary of their own, so that each group is one ctest entry named
 # sweep_* with its own fixtures: the local sweep's table (which the resume and Slurm
 # tests must reproduce) and a real single-node Slurm cluster started on this machine.
-file(GLOB ROTORLAB_SWEEP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*_test.cpp)
-add_executable(rotorlab_sweep_tests ${ROTORLAB_SWEEP_TEST_SOURCES})
-target_link_libraries(rotorlab_sweep_tests PRIVATE rotorlab_sweep GTest::gtest GTest::gtest_main)
-target_compile_definitions(rotorlab_sweep_tests PRIVATE
-  ROTORLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  ROTORLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+# A GoogleTest binary of tests/DIR/*_test.cpp on the sweep library (and the core), and
+# ctest entries that each run the test suites matching a filter.
+function(rotorlab_test_binary target dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE rotorlab_sweep GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
+    ROTORLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    ROTORLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+endfunction()
+function(rotorlab_filtered_test binary name filter)
+  add_test(NAME ${name} COMMAND ${binary} --gtest_filter=${filter})
+endfunction()
+
+rotorlab_test_binary(rotorlab_sweep_tests sweep)
 function(rotorlab_sweep_test name filter)
-  add_test(NAME ${name} COMMAND rotorlab_sweep_tests --gtest_filter=${filter})
+  rotorlab_filtered_test(rotorlab_sweep_tests ${name} ${filter})
 endfunction()
 rotorlab_sweep_test(sweep_file "SweepFile.*")
 rotorlab_sweep_test(sweep_report "SweepReport.*")
@@ -57,17 +66,9 @@ set_tests_properties(sweep_slurm PROPERTIES
   TIMEOUT 600)
 
 # The reliability tests (issue 16): one ctest entry per class of defect, reliability_*.
-file(GLOB ROTORLAB_RELIABILITY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reliability/*_test.cpp)
-add_executable(rotorlab_reliability_tests ${ROTORLAB_RELIABILITY_TEST_SOURCES})
-target_link_libraries(rotorlab_reliability_tests PRIVATE rotorlab_sweep GTest::gtest GTest::gtest_main)
-target_compile_definitions(rotorlab_reliability_tests PRIVATE
-  ROTORLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  ROTORLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
-function(rotorlab_reliability_test name filter)
-  add_test(NAME ${name} COMMAND rotorlab_reliability_tests --gtest_filter=${filter})
-endfunction()
-rotorlab_reliability_test(reliability_run_folder "RunFolder.*:RunIdentity.*")
-rotorlab_reliability_test(reliability_complete_output "CompleteOutput.*")
-rotorlab_reliability_test(reliability_input_limits "InputLimits.*")
-rotorlab_reliability_test(reliability_divergence "Divergence.*")
-rotorlab_reliability_test(reliability_truthful_reports "TruthfulReports.*")
+rotorlab_test_binary(rotorlab_reliability_tests reliability)
+rotorlab_filtered_test(rotorlab_reliability_tests reliability_run_folder "RunFolder.*:RunIdentity.*")
+rotorlab_filtered_test(rotorlab_reliability_tests reliability_complete_output "CompleteOutput.*")
+rotorlab_filtered_test(rotorlab_reliability_tests reliability_input_limits "InputLimits.*")
+rotorlab_filtered_test(rotorlab_reliability_tests reliability_divergence "Divergence.*")
+rotorlab_filtered_test(rotorlab_reliability_tests reliability_truthful_reports "TruthfulReports.*")
