@@ -57,7 +57,7 @@ class Reader {
   // "/configurations/2/overrides" -> "configurations[2].overrides", as users read it.
   static std::string where(const std::string& pointer) {
     std::string out;
-    std::istringstream tokens(pointer.substr(1));
+    std::istringstream tokens(pointer.empty() ? "" : pointer.substr(1));  // "" is the whole file
     std::string token;
     while (std::getline(tokens, token, '/')) {
       if (!token.empty() && token.find_first_not_of("0123456789") == std::string::npos) out += "[" + token + "]";

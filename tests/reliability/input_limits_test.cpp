@@ -97,3 +97,15 @@ TEST(InputLimits, SweepSizesAreBounded) {
   EXPECT_NE(run("sweep run " + file.string() + " --out " + (dir / "out").string(), &out), 0);
   EXPECT_TRUE(contains(out, "steps must be a positive integer up to 100000000")) << out;
 }
+
+// Found by fuzz_sweep_file: a file whose JSON is not an object ended in an uncaught
+// std::out_of_range from the message's own formatting.
+TEST(InputLimits, SweepFileThatIsNotAnObjectIsNamed) {
+  const fs::path dir = fresh_dir("input_limits_sweep_scalar");
+  std::string out;
+  for (const char* text : {"1", "[]", "\"sweep\"", "null"}) {
+    write_file(dir / "scalar.json", text);
+    EXPECT_NE(run("sweep run " + (dir / "scalar.json").string() + " --out " + (dir / "out").string(), &out), 0) << text;
+    EXPECT_TRUE(contains(out, "scalar.json:1: the sweep must be an object")) << out;
+  }
+}
