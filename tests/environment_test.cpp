@@ -185,7 +185,8 @@ TEST(InitialState, DisturbancesOffAndUniformOption) {
 }
 
 TEST(Observation, LayoutOfActorAndCritic) {
-  const MdpConfig c = noiseless();
+  MdpConfig c = noiseless();
+  c.position_integral_gain = 0;  // the paper's layout (integral action: position_integral_test)
   EXPECT_EQ(c.actor_observation_dim(), 146);
   EXPECT_EQ(c.critic_observation_dim(), 28);  // the paper's privileged observation
   Environment env(crazyflie_model(), c);
@@ -215,6 +216,9 @@ TEST(Observation, DimensionsFollowConfiguration) {
   MdpConfig c;
   c.action_history = 0;
   EXPECT_EQ(c.actor_observation_dim(), 18);
+  EXPECT_EQ(c.critic_observation_dim(), 31);  // with the recipe's integral action
+  c.position_integral_gain = 0;
+  EXPECT_EQ(c.critic_observation_dim(), 28);
   c.rotor_delay = false;
   EXPECT_EQ(c.critic_observation_dim(), 24);
   c.asymmetric_critic = false;
@@ -321,9 +325,13 @@ TEST(Determinism, SameSeedSameEpisodes) {
   EXPECT_NE(run(9), run(10));
 }
 
-TEST(Batch, MatchesSingleEnvironment) {
-  // Same start, same actions: the vectorised batch and the single environment agree.
-  const MdpConfig c = noiseless();
+// Same start, same actions: the vectorised batch and the single environment agree, with
+// and without integral action (its shift is part of the observation compared).
+class BatchMatchesSingle : public ::testing::TestWithParam<float> {};
+
+TEST_P(BatchMatchesSingle, StatesRewardsAndObservations) {
+  MdpConfig c = noiseless();
+  c.position_integral_gain = GetParam();
   const QuadrotorModel m = crazyflie_model();
   const int n = 37;  // not a multiple of the pack width
   BatchEnvironment batch(m, c, n, 1);
@@ -359,6 +367,7 @@ TEST(Batch, MatchesSingleEnvironment) {
     }
   }
 }
+INSTANTIATE_TEST_SUITE_P(Batch, BatchMatchesSingle, ::testing::Values(0.0f, 2.0f));
 
 TEST(Batch, SameSeedSameNumbers) {
   const MdpConfig c;

@@ -5,6 +5,7 @@
 
 #include "core/control/policy_controller.hpp"
 #include "core/control/tracking.hpp"
+#include "core/mdp/position_integral.hpp"
 
 using namespace rotorlab;
 
@@ -61,6 +62,31 @@ TEST(PolicyTracking, FeedsClippedOffsets) {
   EXPECT_FLOAT_EQ(action[2], 0.6f);
   // The caller's observation is not modified.
   EXPECT_EQ(observation[0], -0.5f);
+}
+
+TEST(PolicyTracking, IntegratesTheOffsetToTheReferenceWhenTrainedWithIntegralAction) {
+  MdpConfig mdp;
+  mdp.position_integral_gain = 1.0f;
+  mdp.position_integral_limit = 0.03f;
+  const int dim = mdp.actor_observation_dim();
+  const nn::Mlp<float> net = probe(dim);
+  PolicyController policy(net, dim, {0.6, 2.0}, position_integral(mdp, 0.01));
+  std::vector<float> observation(dim, 0.0f);
+  TrajectoryPoint reference;
+  reference.position = {1.0, 0.5, 0.3};
+  observation[0] = 1.2f;  // 0.2 m past the reference in x
+  observation[2] = 0.3f;  // on it in z
+  float action[4];
+  for (int k = 1; k <= 10; ++k) {
+    policy.act(observation.data(), reference, action);
+    EXPECT_NEAR(action[0], 0.2f + 0.01f * 0.2f * static_cast<float>(k), 1e-6f) << k;  // p + s
+    EXPECT_NEAR(action[2], 0.0f, 1e-6f);
+  }
+  for (int k = 0; k < 100; ++k) policy.act(observation.data(), reference, action);
+  EXPECT_NEAR(action[0], 0.23f, 1e-6f);  // the shift stops at its limit
+  policy.reset();  // a new flight starts without a shift
+  policy.act(observation.data(), reference, action);
+  EXPECT_NEAR(action[0], 0.202f, 1e-6f);
 }
 
 TEST(PolicyTracking, RefusesAMismatchedNetwork) {

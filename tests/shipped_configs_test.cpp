@@ -37,6 +37,7 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_FLOAT_EQ(m.reward_scale, 0.5f);
   EXPECT_FLOAT_EQ(m.reward_constant, 2.0f);
   EXPECT_FLOAT_EQ(m.position_norm_weight, 0.0f);
+  EXPECT_FLOAT_EQ(m.position_integral_gain, 0.0f);  // the paper's policy sees p alone
   EXPECT_FLOAT_EQ(m.linear_velocity_limit, 1000.0f);
   EXPECT_FLOAT_EQ(m.position_limit, 0.6f);
   EXPECT_TRUE(m.reward_weights.initial == (rotorlab::RewardWeights{5, 5, 0.01f, 0, 0.01f}));
@@ -60,12 +61,13 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_EQ(t.total_steps, 300001);
 }
 
-TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationAndExploration) {
+TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationExplorationAndIntegralAction) {
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(TrainingConfig{}),
               rotorlab::training_config_to_json(rotorlab::paper_training_config()), "", changed);
   EXPECT_EQ(changed, (std::set<std::string>{"mdp.linear_velocity_limit", "mdp.reward_constant",
-                                            "mdp.position_norm_weight", "td3.exploration_noise"}));
+                                            "mdp.position_norm_weight", "mdp.position_integral_gain",
+                                            "td3.exploration_noise"}));
 }
 
 TEST(ShippedConfigs, TrackingIsTheRecipeWithoutExplorationNoiseDecay) {

@@ -42,7 +42,9 @@ namespace {
   X(reward_weights.initial, (RewardWeights{1.5f, 2.5f, 0.5f, 0.25f, 0.125f}))       \
   X(reward_weights.target, (RewardWeights{30.0f, 6.0f, 2.0f, 0.5f, 3.0f}))          \
   X(reward_weights.factor, (RewardWeights{1.1f, 1.3f, 1.5f, 1.7f, 1.9f}))           \
-  X(reward_weights.interval, 50000)
+  X(reward_weights.interval, 50000)                                                \
+  X(position_integral_gain, 0.75f)                                                  \
+  X(position_integral_limit, 0.2f)
 
 #define ROTORLAB_TD3_FIELDS(X)                     \
   X(hidden_units, 48)                              \
@@ -104,6 +106,24 @@ TEST(TrainingConfig, EveryFieldSurvivesJson) {
   EXPECT_TRUE(back.td3.field == c.td3.field) << "td3." #field " did not survive JSON";
   ROTORLAB_TD3_FIELDS(ROTORLAB_CHECK)
 #undef ROTORLAB_CHECK
+}
+
+TEST(TrainingConfig, SavedRunsWithoutLaterFieldsReadAsTheyTrained) {
+  // A run written before the |p| reward and integral action existed trained without both:
+  // its file must not pick up today's defaults (which would change its policy's inputs).
+  nlohmann::json old = training_config_to_json(TrainingConfig{});
+  old["mdp"].erase("position_norm_weight");
+  old["mdp"].erase("position_integral_gain");
+  const TrainingConfig saved = saved_training_config_from_json(old);
+  EXPECT_EQ(saved.mdp.position_norm_weight, 0.0f);
+  EXPECT_EQ(saved.mdp.position_integral_gain, 0.0f);
+  // A configuration a user writes starts from the defaults instead.
+  const TrainingConfig written = training_config_from_json(old);
+  EXPECT_EQ(written.mdp.position_norm_weight, MdpConfig{}.position_norm_weight);
+  EXPECT_EQ(written.mdp.position_integral_gain, MdpConfig{}.position_integral_gain);
+  // A saved file that names them keeps its values.
+  old["mdp"]["position_integral_gain"] = 0.4;
+  EXPECT_FLOAT_EQ(saved_training_config_from_json(old).mdp.position_integral_gain, 0.4f);
 }
 
 TEST(TrainingConfig, WritesEveryFieldItReads) {

@@ -93,7 +93,8 @@ Rollout TrainerSession::rollout(const std::vector<EpisodeStart>& starts, int ste
 
 FigureEightFlight TrainerSession::figure_eight(const FigureEightOptions& o) const {
   const LissajousTrajectory trajectory(o.period, o.cycles, o.scale);
-  PolicyController policy(td3_->policy(), td3_->mdp().actor_observation_dim(), training_clip(td3_->mdp()));
+  PolicyController policy(td3_->policy(), td3_->mdp().actor_observation_dim(), training_clip(td3_->mdp()),
+                          position_integral(td3_->mdp(), td3_->model().dt));
   TrackingConditions conditions;
   conditions.seed = o.seed;
   const TrackingResult flown = track(td3_->model(), td3_->mdp(), trajectory, policy, conditions);

@@ -115,7 +115,7 @@ void check_config_unchanged(const fs::path& config_file, const TrainingConfig& t
   nlohmann::json held;
   try {
     std::ifstream in(config_file);
-    held = training_config_to_json(training_config_from_json(nlohmann::json::parse(in)));
+    held = training_config_to_json(saved_training_config_from_json(nlohmann::json::parse(in)));
   } catch (const std::exception& e) {
     throw CommandError(refuse + " no longer holds this run's configuration (" + e.what() + ")" + advice);
   }

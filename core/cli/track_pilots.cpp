@@ -41,7 +41,8 @@ std::unique_ptr<Controller> make_controller(const Pilot& pilot, const ClipOption
     TrackingClip c = training_clip(pilot.mdp);
     if (clip.position_m) c.position_m = *clip.position_m;
     if (clip.velocity_m_s) c.velocity_m_s = *clip.velocity_m_s;
-    return std::make_unique<PolicyController>(*pilot.actor, pilot.mdp.actor_observation_dim(), c);
+    return std::make_unique<PolicyController>(*pilot.actor, pilot.mdp.actor_observation_dim(), c,
+                                              position_integral(pilot.mdp, pilot.model.dt));
   }
   return make_classical_controller(pilot.name, pilot.model, pilot.gains.is_null() ? nullptr : &pilot.gains);
 }

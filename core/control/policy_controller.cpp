@@ -20,8 +20,9 @@ void write_tracking_offsets(float* observation, const TrajectoryPoint& reference
   }
 }
 
-PolicyController::PolicyController(const nn::Mlp<float>& actor, int observation_dim, const TrackingClip& clip)
-    : actor_(actor), clip_(clip), input_(observation_dim, 1), workspace_(actor, 1) {
+PolicyController::PolicyController(const nn::Mlp<float>& actor, int observation_dim, const TrackingClip& clip,
+                                   const PositionIntegral& integral)
+    : actor_(actor), clip_(clip), integral_(integral), input_(observation_dim, 1), workspace_(actor, 1) {
   if (actor.input_size() != observation_dim)
     throw std::invalid_argument("policy takes " + std::to_string(actor.input_size()) + " inputs, the observation has " +
                                 std::to_string(observation_dim));
@@ -31,7 +32,14 @@ PolicyController::PolicyController(const nn::Mlp<float>& actor, int observation_
 
 void PolicyController::act(const float* observation, const TrajectoryPoint& reference, float action[4]) {
   std::copy(observation, observation + input_.size(), input_.data());
+  // The integral runs on the unclipped offset (the limit bounds it), as the firmware's does.
+  float offset[3];
+  for (int i = 0; i < 3; ++i) offset[i] = static_cast<float>(observation[i] - reference.position[i]);
   write_tracking_offsets(input_.data(), reference, clip_);
+  if (integral_.on()) {
+    advance_position_integral(integral_, offset, shift_);
+    for (int i = 0; i < 3; ++i) input_.data()[i] += shift_[i];
+  }
   const auto out = actor_.forward(input_, workspace_);
   for (int i = 0; i < 4; ++i) action[i] = out(i, 0);
 }

@@ -3,11 +3,14 @@
 // it was trained to hold the origin, so it is shown the drone relative to the moving
 // reference, its position minus the reference position and its velocity minus the
 // reference velocity, each clipped per axis to what training covered. Attitude, body
-// rates and action history are passed through unchanged.
+// rates and action history are passed through unchanged. A policy trained with integral
+// action (position_integral.hpp) gets it here on the offset to the reference, so a
+// steady lag or sag is integrated away as in training.
 #include <Eigen/Core>
 
 #include "core/control/controller.hpp"
 #include "core/mdp/mdp_config.hpp"
+#include "core/mdp/position_integral.hpp"
 #include "core/nn/mlp.hpp"
 
 namespace rotorlab {
@@ -29,14 +32,18 @@ void write_tracking_offsets(float* observation, const TrajectoryPoint& reference
 
 class PolicyController : public Controller {
  public:
-  // `observation_dim` must be the actor's input size (the MDP's actor observation).
-  PolicyController(const nn::Mlp<float>& actor, int observation_dim, const TrackingClip& clip);
-  void reset() override {}
+  // `observation_dim` must be the actor's input size (the MDP's actor observation);
+  // `integral` the one it trained with (position_integral(mdp, dt)).
+  PolicyController(const nn::Mlp<float>& actor, int observation_dim, const TrackingClip& clip,
+                   const PositionIntegral& integral = {});
+  void reset() override { shift_[0] = shift_[1] = shift_[2] = 0; }
   void act(const float* observation, const TrajectoryPoint& reference, float action[4]) override;
 
  private:
   const nn::Mlp<float>& actor_;
   TrackingClip clip_;
+  PositionIntegral integral_;
+  float shift_[3] = {0, 0, 0};
   Eigen::MatrixXf input_;  // one column: the network's batch of one
   nn::MlpWorkspace<float> workspace_;
 };

@@ -27,6 +27,7 @@ TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Tr
   MdpConfig flight = mdp;
   flight.position_limit = INFINITY;  // the trajectory leaves the training box; crashes are judged here
   flight.episode_steps = INT_MAX;
+  flight.position_integral_gain = 0;  // the controller integrates the offset to the reference
   Environment env(model, flight);
   Rng rng(conditions.seed);
 

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "core/mdp/observation.hpp"
+#include "core/mdp/position_integral.hpp"
 #include "core/mdp/reward.hpp"
 #include "core/sim/simd_pack.hpp"
 
@@ -19,6 +20,7 @@ BatchEnvironment::BatchEnvironment(const QuadrotorModel& model, const MdpConfig&
       rng_(seed, stream),
       state_(static_cast<size_t>(QuadrotorState<float>::kSize) * width_, 0.0f),
       disturbance_(6 * static_cast<size_t>(width_), 0.0f),
+      integral_(config.position_integral() ? 3 * static_cast<size_t>(width_) : 0, 0.0f),
       observation_(static_cast<size_t>(config.actor_observation_dim()) * width_, 0.0f),
       noise_(static_cast<size_t>(kStateObservationDim) * width_, 0.0f),
       worst_(3 * static_cast<size_t>(width_), 0.0f),
@@ -61,6 +63,12 @@ void BatchEnvironment::reset(int env, const EpisodeStart& start) {
     disturbance_[(3 + k) * width_ + env] = start.disturbance.torque[k];
   }
   steps_[env] = 0;
+  // As Environment::reset: the start's error is integrated before the first observation.
+  float shift[3] = {0, 0, 0};
+  if (config_.position_integral()) {
+    advance_position_integral(position_integral(config_, model_.dt), start.state.position(), shift);
+    for (int k = 0; k < 3; ++k) integral_[k * width_ + env] = shift[k];
+  }
   const float initial = static_cast<float>(model_.action_for_rpm(model_.rpm_setpoint(0.0)));
   for (int k = kStateObservationDim; k < actor_observation_dim(); ++k) observation_[k * width_ + env] = initial;
   float column[kStateObservationDim];
@@ -68,6 +76,8 @@ void BatchEnvironment::reset(int env, const EpisodeStart& start) {
   for (int k = 0; k < kStateObservationDim; ++k)
     observation_[k * width_ + env] =
         column[k] + (config_.observation_noise ? observation_noise_std(config_, k) * rng_.normal() : 0.0f);
+  if (config_.position_integral())
+    for (int k = 0; k < 3; ++k) observation_[k * width_ + env] += shift[k];
 }
 
 QuadrotorState<float> BatchEnvironment::state(int env) const {
@@ -100,6 +110,12 @@ void BatchEnvironment::step(const float* actions, const RewardWeights& weights) 
     rk4_step(constants_, s, a, d);
     store_state(state, w, i, s);
     write_state_observation(s, obs + i, w);
+    if (config_.position_integral()) {
+      Pack shift[3];
+      for (int k = 0; k < 3; ++k) shift[k] = Pack::load(&integral_[k * w + i]);
+      advance_position_integral(position_integral(config_, model_.dt), s.position(), shift);
+      for (int k = 0; k < 3; ++k) shift[k].store(&integral_[k * w + i]);
+    }
     // Largest |p|, |v|, |w| component for the termination test below; max() drops NaNs,
     // the added 0 * sum brings back a NaN or infinity in any component.
     const auto largest = [](const Pack* x) {
@@ -126,6 +142,11 @@ void BatchEnvironment::step(const float* actions, const RewardWeights& weights) 
       for (int i = 0; i < w; ++i) newest[k * w + i] = clamp_to(actions[k * w + i], -1.0f, 1.0f);
   }
   add_observation_noise();
+  // The policy sees the position shifted by the integral action (after the noise, as the
+  // single environment does); a restarted environment's shift is zero.
+  if (config_.position_integral())
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < w; ++i) obs[k * w + i] += integral_[k * w + i];
   for (int i = 0; i < size_; ++i)
     if (terminated_[i] || truncated_[i]) restart(i);
 }

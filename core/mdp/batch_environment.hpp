@@ -49,6 +49,7 @@ class BatchEnvironment {
   Rng rng_;
   std::vector<float> state_;        // [17][width]
   std::vector<float> disturbance_;  // [6][width]
+  std::vector<float> integral_;     // [3][width], the integral action's shift (empty without it)
   std::vector<float> observation_;  // [actor dim][width]
   std::vector<float> noise_;        // [18][width], scratch
   std::vector<float> worst_;        // [3][width], scratch: largest |p|, |v|, |w| component

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "core/mdp/observation.hpp"
+#include "core/mdp/position_integral.hpp"
 #include "core/mdp/reward.hpp"
 
 namespace rotorlab {
@@ -21,6 +22,10 @@ void Environment::reset(Rng& rng) { reset(sample_episode_start(model_, config_, 
 void Environment::reset(const EpisodeStart& start) {
   state_ = start.state;
   disturbance_ = start.disturbance;
+  // The first observation is a control step too: its error is integrated before it is shown.
+  std::fill(integral_shift_, integral_shift_ + 3, 0.0f);
+  if (config_.position_integral())
+    advance_position_integral(position_integral(config_, model_.dt), state_.position(), integral_shift_);
   steps_ = 0;
   const float initial = static_cast<float>(model_.action_for_rpm(model_.rpm_setpoint(0.0)));
   std::fill(history_.begin(), history_.end(), initial);
@@ -42,6 +47,8 @@ void Environment::observe(float* actor, float* critic, Rng& rng) const {
     rng.fill_normal(noise, kStateObservationDim);
     for (int i = 0; i < kStateObservationDim; ++i) actor[i] += noise_std_[i] * noise[i];
   }
+  if (config_.position_integral())
+    for (int i = 0; i < 3; ++i) actor[i] += integral_shift_[i];
   const int n = config_.action_history;
   if (n > 0) std::memcpy(actor + kStateObservationDim, action_history(), static_cast<size_t>(n) * 4 * sizeof(float));
   if (!critic) return;
@@ -54,7 +61,8 @@ void Environment::observe(float* actor, float* critic, Rng& rng) const {
 }
 
 void Environment::write_privileged(float* out) const {
-  write_privileged_observation(state_, disturbance_, config_, constants_.rpm_min, constants_.rpm_max, out);
+  write_privileged_observation(state_, disturbance_, integral_shift_, config_, constants_.rpm_min, constants_.rpm_max,
+                               out);
 }
 
 StepResult Environment::step(const float action[4], const RewardWeights& weights) {
@@ -64,6 +72,8 @@ StepResult Environment::step(const float action[4], const RewardWeights& weights
   const float r = reward(weights, config_, s.position(), s.orientation()[0] * s.orientation()[0],
                          s.linear_velocity(), s.angular_velocity(), a);
   rk4_step(constants_, state_, a, disturbance_);
+  if (config_.position_integral())
+    advance_position_integral(position_integral(config_, model_.dt), state_.position(), integral_shift_);
   push_history(a);
   ++steps_;
   return {r, is_terminal(state_, config_), steps_ >= config_.episode_steps};
@@ -75,6 +85,8 @@ void Environment::for_each_state(const std::function<void(void*, size_t)>& visit
   visit(&steps_, sizeof steps_);
   visit(history_.data(), history_.size() * sizeof(float));
   visit(&head_, sizeof head_);
+  // Only with integral action, so checkpoints of runs without it keep their layout.
+  if (config_.position_integral()) visit(integral_shift_, sizeof integral_shift_);
 }
 
 }  // namespace rotorlab

@@ -33,9 +33,9 @@ class Environment {
   // Starts an episode from a given state and disturbance (simulate, tests, tracking).
   void reset(const EpisodeStart& start);
 
-  // Actor observation (noisy when configured) and, if `critic` is not null, the critic's
-  // observation of the same instant (write_critic_observation: the same noisy vector
-  // when not asymmetric).
+  // Actor observation (noisy when configured, shifted by the integral action when
+  // configured) and, if `critic` is not null, the critic's observation of the same
+  // instant (write_critic_observation: the same noisy vector when not asymmetric).
   void observe(float* actor, float* critic, Rng& rng) const;
   // The privileged values of this instant (MdpConfig::privileged_observation_dim()),
   // whatever the critic sees: what the replay buffer stores.
@@ -47,6 +47,8 @@ class Environment {
 
   const QuadrotorState<float>& state() const { return state_; }
   const Disturbance<float>& disturbance() const { return disturbance_; }
+  // The integral action's position shift (zero without it), position_integral.hpp.
+  const float* integral_shift() const { return integral_shift_; }
   int steps() const { return steps_; }
   // The action history oldest first, action_history x 4 values.
   const float* action_history() const { return history_.data() + (head_ + 1) * 4; }
@@ -62,6 +64,7 @@ class Environment {
   DynamicsConstants<float> constants_;
   QuadrotorState<float> state_{};
   Disturbance<float> disturbance_{};
+  float integral_shift_[3] = {0, 0, 0};
   int steps_ = 0;
   float noise_std_[18];
   // Ring buffer written twice (slots k and k + N_H) so the last N_H actions are always

@@ -72,10 +72,18 @@ struct MdpConfig {
   float position_norm_weight = 5.0f;
   CurriculumConfig reward_weights;
 
+  // Integral action (position_integral.hpp): the policy sees p + s, s = k_i * integral of
+  // p, |s| <= limit per axis. Gain in 1/s, limit in m; gain 0: off (the paper). 0.25/s
+  // nulls a steady offset within seconds and stays slow against the policy's own loop.
+  float position_integral_gain = 0.25f;
+  float position_integral_limit = 0.3f;
+  bool position_integral() const { return position_integral_gain != 0; }
+
   int actor_observation_dim() const { return 18 + 4 * action_history; }
   // The privileged values: the actor's 18 state values noise-free, disturbance force
-  // and torque, and (with rotor delay) the normalised rotor speeds (the paper's 28).
-  int privileged_observation_dim() const { return 18 + 6 + (rotor_delay ? 4 : 0); }
+  // and torque, (with rotor delay) the normalised rotor speeds (the paper's 28), and
+  // (with integral action) the shift s, part of the state the critic must see.
+  int privileged_observation_dim() const { return 18 + 6 + (rotor_delay ? 4 : 0) + (position_integral() ? 3 : 0); }
   // What the critic sees (observation.hpp, write_critic_observation): the privileged
   // values with the asymmetric critic, else the actor's own observation.
   int critic_observation_dim() const {
@@ -87,12 +95,14 @@ struct MdpConfig {
   // recipe ends an episode at 2 m/s: without that a drone that has lost control falls to
   // the box's edge collecting the alive bonus, and policies learn to hover high. Its
   // reward pulls towards the setpoint with |p| and, with a larger alive bonus, stays
-  // positive over the starts (falling out early never pays).
+  // positive over the starts (falling out early never pays). Its integral action removes
+  // the offset a policy of p alone settles at under a steady disturbance or its own bias.
   static MdpConfig paper() {
     MdpConfig c;
     c.linear_velocity_limit = 1000.0f;
     c.reward_constant = 2.0f;
     c.position_norm_weight = 0.0f;
+    c.position_integral_gain = 0.0f;
     return c;
   }
 };

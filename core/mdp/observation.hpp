@@ -36,20 +36,27 @@ inline float observation_noise_std(const MdpConfig& c, int i) {
 
 // The privileged values, MdpConfig::privileged_observation_dim() of them: the 18 state
 // values noise-free, disturbance force and torque, then (with rotor delay) rotor speeds
-// normalised to [-1, 1]. The replay buffer stores them whatever the critic sees, so
-// rewards can be recomputed from the true state.
-constexpr int kPrivilegedObservationMaxDim = kStateObservationDim + 10;
+// normalised to [-1, 1], then (with integral action) the position shift. The replay
+// buffer stores them whatever the critic sees, so rewards can be recomputed from the
+// true state.
+constexpr int kPrivilegedObservationMaxDim = kStateObservationDim + 13;
 template <typename T>
-inline void write_privileged_observation(const QuadrotorState<T>& s, const Disturbance<T>& d, const MdpConfig& c,
-                                         T rpm_min, T rpm_max, T* out) {
+inline void write_privileged_observation(const QuadrotorState<T>& s, const Disturbance<T>& d,
+                                         const T integral_shift[3], const MdpConfig& c, T rpm_min, T rpm_max,
+                                         T* out) {
   write_state_observation(s, out, 1);
   T* tail = out + kStateObservationDim;
   for (int i = 0; i < 3; ++i) {
     tail[i] = d.force[i];
     tail[3 + i] = d.torque[i];
   }
-  if (c.rotor_delay)
-    for (int i = 0; i < 4; ++i) tail[6 + i] = (s.rpm()[i] - rpm_min) / (rpm_max - rpm_min) * 2 - 1;
+  tail += 6;
+  if (c.rotor_delay) {
+    for (int i = 0; i < 4; ++i) tail[i] = (s.rpm()[i] - rpm_min) / (rpm_max - rpm_min) * 2 - 1;
+    tail += 4;
+  }
+  if (c.position_integral())
+    for (int i = 0; i < 3; ++i) tail[i] = integral_shift[i];
 }
 
 // What the critic sees, MdpConfig::critic_observation_dim() values, decided here only:

@@ -111,7 +111,7 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string
 
   TrainingConfig config;
   try {
-    config = training_config_from_json(nlohmann::json::parse(config_text));
+    config = saved_training_config_from_json(nlohmann::json::parse(config_text));
   } catch (const std::exception& e) {
     throw CheckpointError(std::string("checkpoint configuration is invalid: ") + e.what());
   }

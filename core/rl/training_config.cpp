@@ -62,6 +62,8 @@ void visit(MdpConfig& c, V&& v) {
   v("action_baseline", c.action_baseline);
   v("position_norm_weight", c.position_norm_weight);
   v("reward_weights", c.reward_weights);
+  v("position_integral_gain", c.position_integral_gain);
+  v("position_integral_limit", c.position_integral_limit);
 }
 
 template <class V>
@@ -187,6 +189,14 @@ struct Reader {
 
 }  // namespace
 
+TrainingConfig saved_training_config_from_json(const json& j) {
+  json filled = j;
+  if (filled.is_object() && filled.contains("mdp") && filled["mdp"].is_object())
+    for (const char* added : {"position_norm_weight", "position_integral_gain"})
+      if (!filled["mdp"].contains(added)) filled["mdp"][added] = 0.0;
+  return training_config_from_json(filled);
+}
+
 json training_config_to_json(const TrainingConfig& config) {
   TrainingConfig c = config;
   json mdp = json::object(), td3 = json::object();
@@ -271,6 +281,8 @@ void validate(const TrainingConfig& c) {
   non_negative("mdp.disturbance_force", c.mdp.disturbance_force);
   non_negative("mdp.disturbance_torque", c.mdp.disturbance_torque);
   non_negative("mdp.position_norm_weight", c.mdp.position_norm_weight);
+  non_negative("mdp.position_integral_gain", c.mdp.position_integral_gain);
+  positive("mdp.position_integral_limit", c.mdp.position_integral_limit);
   positive("td3.hidden_units", c.td3.hidden_units);
   at_most("td3.hidden_units", c.td3.hidden_units, kMaxHiddenUnits);
   positive("td3.batch_size", c.td3.batch_size);

@@ -39,6 +39,10 @@ struct ConfigError : std::runtime_error {
 nlohmann::json training_config_to_json(const TrainingConfig& config);
 TrainingConfig training_config_from_json(const nlohmann::json& json);
 TrainingConfig load_training_config_file(const std::string& path);
+// A configuration a run wrote (its config.json, a checkpoint's). Fields rotorlab gained
+// since are absent from an older run's file: they take the value that reproduces what that
+// run trained with (none of them existed, so off), not today's defaults.
+TrainingConfig saved_training_config_from_json(const nlohmann::json& json);
 
 // The configuration with `overrides` (JSON of the same form) applied on top, e.g. the
 // conditions a policy is evaluated under ({"mdp": {"rotor_delay": true}}); unknown
