@@ -9,6 +9,7 @@ extern "C" {
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -39,7 +40,7 @@ class firmware_controller : public ::testing::Test {
       for (int i = 0; i < 4; ++i) a[i] = 0.3f;
     };
     rotorlab_config_default(&config);
-    policy = rotorlab_policy_t{&FakePolicy::eval, kObsDim, kHistory, 100};
+    policy = rotorlab_policy_t{&FakePolicy::eval, kObsDim, kHistory, 100, ROTORLAB_OBSERVATION_LAYOUT_OFFSET, 0, 0};
     ASSERT_EQ(rotorlab_controller_init(&controller, &config, &policy), 0);
     input = rotorlab_input_t{};
     input.state.quaternion[0] = 1.0f;
@@ -377,6 +378,52 @@ TEST_F(firmware_controller, RejectsConfigurationsThatDoNotFit) {
   rotorlab_config_t odd = config;
   odd.policy_hz = 300;  // 1000 Hz loop is not a multiple
   EXPECT_NE(rotorlab_controller_init(&controller, &odd, &policy), 0);
+}
+
+TEST_F(firmware_controller, RefusesAnObservationLayoutItDoesNotCompute) {
+  rotorlab_policy_t other = policy;
+  other.observation_layout = 3;  // a layout from a newer trainer
+  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), -7);
+  other.observation_layout = 0;  // a binding that forgot to say
+  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), -7);
+  other.observation_layout = ROTORLAB_OBSERVATION_LAYOUT_OFFSET_INTEGRAL;
+  other.position_integral_gain = 0.5f;
+  other.position_integral_limit = 0.0f;  // no room for the shift
+  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), -7);
+  other.position_integral_limit = 0.3f;
+  other.position_integral_gain = NAN;
+  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), -7);
+  other.position_integral_gain = 0.5f;
+  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), 0);
+}
+
+TEST_F(firmware_controller, IntegralActionShiftsThePositionAsTrainingDoes) {
+  policy.observation_layout = ROTORLAB_OBSERVATION_LAYOUT_OFFSET_INTEGRAL;
+  policy.position_integral_gain = 2.0f;
+  policy.position_integral_limit = 0.05f;
+  ASSERT_EQ(rotorlab_controller_init(&controller, &config, &policy), 0);
+  for (int k = 0; k < 4; ++k) input.stock_motor[k] = 45000;  // in the air: the policy takes over at once
+  input.state.position[0] = 0.1f;                           // a steady 10 cm error in x, none in z
+  input.state.position[1] = -0.04f;
+  fly(0, 40);  // 20 policy calls at 500 Hz
+  ASSERT_EQ(FakePolicy::observations.size(), 20u);
+  // Call k sees p + s with s = k_i * (k + 1) / 500 s * p (integrated, then shown), until the limit.
+  for (std::size_t k = 0; k < 20; ++k) {
+    const float expect_x = 0.1f + std::min(2.0f * 0.1f * static_cast<float>(k + 1) / 500.0f, 0.05f);
+    EXPECT_NEAR(FakePolicy::observations[k][0], expect_x, 1e-5f) << k;
+    EXPECT_NEAR(FakePolicy::observations[k][1], -0.04f - 2.0f * 0.04f * static_cast<float>(k + 1) / 500.0f, 1e-5f);
+    EXPECT_NEAR(FakePolicy::observations[k][2], 0.0f, 1e-6f);
+  }
+  // Far enough in, x is held at the limit (anti-windup).
+  fly(40, 400);
+  EXPECT_NEAR(FakePolicy::observations.back()[0], 0.15f, 1e-5f);
+  // A new take-over starts from no shift, as every training episode does.
+  step(1000, false);  // no trigger for 600 ms: stock
+  ASSERT_EQ(controller.mode, ROTORLAB_MODE_STOCK);
+  FakePolicy::observations.clear();
+  step(1001, true);
+  ASSERT_EQ(FakePolicy::observations.size(), 1u);
+  EXPECT_NEAR(FakePolicy::observations[0][0], 0.1f + 2.0f * 0.1f / 500.0f, 1e-6f);
 }
 
 TEST_F(firmware_controller, HandlesMicrosecondClockWrapAround) {

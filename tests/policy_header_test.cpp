@@ -288,6 +288,20 @@ TEST(PolicyHeader, DocumentsContractInHeader) {
   EXPECT_EQ(text.find("#include"), std::string::npos);
 }
 
+TEST(PolicyHeader, SaysItsObservationLayoutAndIntegralAction) {
+  PolicyHeaderInfo info = random_policy(PolicyActivation::fast_tanh, 3);
+  std::string text = rotorlab::write_policy_header(info);
+  EXPECT_NE(text.find("#define ROTORLAB_POLICY_OBSERVATION_LAYOUT 1\n"), std::string::npos);
+  EXPECT_NE(text.find("(layout 1)"), std::string::npos);
+  info.position_integral_gain = 0.25f;
+  info.position_integral_limit = 0.3f;
+  text = rotorlab::write_policy_header(info);
+  for (const char* needle : {"#define ROTORLAB_POLICY_OBSERVATION_LAYOUT 2\n",
+                             "#define ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN 0.25f",
+                             "#define ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT 0.300000012f", "p + s", "(layout 2)"})
+    EXPECT_NE(text.find(needle), std::string::npos) << "missing: " << needle;
+}
+
 void expect_invalid(const PolicyHeaderInfo& info, const std::string& needle) {
   try {
     rotorlab::write_policy_header(info);
@@ -342,6 +356,15 @@ TEST(PolicyHeader, RejectsMismatchedDimensions) {
   info = good;
   info.control_hz = 0;
   expect_invalid(info, "control_hz");
+
+  info = good;
+  info.position_integral_gain = -0.5f;
+  expect_invalid(info, "position_integral_gain");
+
+  info = good;
+  info.position_integral_gain = 0.5f;
+  info.position_integral_limit = 0.0f;
+  expect_invalid(info, "position_integral_limit");
 }
 
 TEST(PolicyHeader, RejectsNonFiniteValues) {

@@ -69,6 +69,12 @@ void validate(const PolicyHeaderInfo& info) {
          std::to_string(expected_obs));
   }
   validate_preset(info.model_preset);
+  if (!(info.position_integral_gain >= 0) || !std::isfinite(info.position_integral_gain))
+    fail("position_integral_gain must be finite and not negative (got " + std::to_string(info.position_integral_gain) + ")");
+  if (info.position_integral_gain > 0 &&
+      (!(info.position_integral_limit > 0) || !std::isfinite(info.position_integral_limit)))
+    fail("position_integral_limit must be positive and finite with integral action (got " +
+         std::to_string(info.position_integral_limit) + ")");
   if (info.activation != PolicyActivation::fast_tanh && info.activation != PolicyActivation::tanh) {
     fail("activation is not a known PolicyActivation");
   }
@@ -189,8 +195,13 @@ void write_comment_block(std::ostream& out, const PolicyHeaderInfo& info, long p
          " * Observation, ROTORLAB_POLICY_OBS_DIM = "
       << info.observation_dim
       << " floats, in this order (world frame z up; body frame x forward, y left, z up):\n"
-         " *   [0..2]    p  position error = position - target, m, world frame\n"
-         " *   [3..11]   R  rotation matrix R(q) body to world, row-major (R00 R01 R02 R10 ... R22),\n"
+      << (info.position_integral_gain > 0
+              ? " *   [0..2]    p + s  position error = position - target, m, world frame, plus the\n"
+                " *                integral action s: each control step s += GAIN * dt * p, then s is\n"
+                " *                clamped to +-LIMIT per axis (ROTORLAB_POLICY_POSITION_INTEGRAL_*), s = 0\n"
+                " *                when the policy takes over; p is the clipped error (layout 2)\n"
+              : " *   [0..2]    p  position error = position - target, m, world frame (layout 1)\n")
+      << " *   [3..11]   R  rotation matrix R(q) body to world, row-major (R00 R01 R02 R10 ... R22),\n"
          " *                q = (w, x, y, z) Hamilton, as the state estimator reports it\n"
          " *   [12..14]  v  linear velocity (minus target velocity), m/s, world frame\n"
          " *   [15..17]  w  angular velocity, rad/s, body frame (the gyro, converted from deg/s)\n";
@@ -276,7 +287,11 @@ std::string write_policy_header(const PolicyHeaderInfo& info) {
       << "#define ROTORLAB_POLICY_FAST_TANH " << (info.activation == PolicyActivation::fast_tanh ? 1 : 0) << "\n"
       << "#define ROTORLAB_POLICY_SEED " << info.seed << "ULL\n"
       << "#define ROTORLAB_POLICY_STEPS " << info.steps << "LL\n"
-      << "#define ROTORLAB_POLICY_MODEL_PRESET \"" << info.model_preset << "\"\n\n";
+      << "#define ROTORLAB_POLICY_MODEL_PRESET \"" << info.model_preset << "\"\n"
+      << "/* what observation[0..2] holds: 1 p, 2 p + s (integral action); a firmware refuses others */\n"
+      << "#define ROTORLAB_POLICY_OBSERVATION_LAYOUT " << (info.position_integral_gain > 0 ? 2 : 1) << "\n"
+      << "#define ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN " << c_float(info.position_integral_gain) << " /* 1/s */\n"
+      << "#define ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT " << c_float(info.position_integral_limit) << " /* m */\n\n";
 
   // C warns about unused static const arrays (-Wunused-const-variable is part of -Wall for C),
   // and a file that only needs the test pair, or only eval, must still build with -Werror.

@@ -36,6 +36,10 @@ struct PolicyHeaderInfo {
   int64_t steps = 0;
   std::string model_preset;  // e.g. "paper"; letters, digits, '_', '-', '.'
   PolicyActivation activation = PolicyActivation::fast_tanh;
+  // Integral action (core/mdp/position_integral.hpp): gain k_i in 1/s, 0 for none, and the
+  // bound on the shift in m. With it the header's observation layout is 2 (p + s), else 1.
+  float position_integral_gain = 0;
+  float position_integral_limit = 0;
   std::vector<PolicyHeaderLayer> layers;  // first takes observation_dim, last gives action_dim
   std::vector<float> test_observation;    // a real observation ...
   std::vector<float> test_action;         // ... and the trainer's own action for it

@@ -14,6 +14,10 @@ PolicyHeaderInfo policy_header_info(const Td3& td3) {
   info.seed = td3.seed();
   info.steps = td3.step();
   info.model_preset = td3.model().name;
+  if (mdp.position_integral()) {
+    info.position_integral_gain = mdp.position_integral_gain;
+    info.position_integral_limit = mdp.position_integral_limit;
+  }
   info.activation = td3.config().td3.activation == nn::Activation::tanh ? PolicyActivation::tanh : PolicyActivation::fast_tanh;
   const nn::Mlp<float>& actor = td3.policy();
   for (int l = 0; l < actor.layer_count(); ++l) {

@@ -51,6 +51,13 @@ int rotorlab_controller_init(rotorlab_controller_t *controller, const rotorlab_c
   if (!(config->warmup_action >= -1.0f && config->warmup_action <= 1.0f)) {
     return -6;
   }
+  /* A policy trained on another observation would fly on inputs it never saw: refused. */
+  if (policy->observation_layout != ROTORLAB_OBSERVATION_LAYOUT_OFFSET &&
+      !(policy->observation_layout == ROTORLAB_OBSERVATION_LAYOUT_OFFSET_INTEGRAL &&
+        policy->position_integral_gain >= 0.0f && policy->position_integral_gain < 1e6f &&
+        policy->position_integral_limit > 0.0f && policy->position_integral_limit < 1e6f)) {
+    return -7;
+  }
   controller->config = *config;
   controller->policy = *policy;
   rotorlab_params_default(&controller->params);
@@ -126,6 +133,7 @@ static void start_policy(rotorlab_controller_t *controller, const rotorlab_input
   rotorlab_history_fill(&controller->history, fill);
   for (i = 0; i < 3; ++i) {
     controller->hold_position[i] = input->state.position[i];
+    controller->integral_shift[i] = 0.0f; /* as every training episode starts */
   }
   controller->figure_eight_active = 0;
   controller->have_last_policy_call = 0;
@@ -190,6 +198,17 @@ static void run_policy(rotorlab_controller_t *controller, const rotorlab_input_t
   compute_reference(controller, input, &reference, &position_clip);
   rotorlab_observation_state(&input->state, &reference, position_clip, controller->config.velocity_clip_m_s,
                              controller->observation, controller->position_error);
+  if (controller->policy.observation_layout == ROTORLAB_OBSERVATION_LAYOUT_OFFSET_INTEGRAL) {
+    /* Integrated at the rate the policy runs: the same integral per second as training's. */
+    int i;
+    /* the unclipped error, as training integrates it (the limit bounds the shift) */
+    rotorlab_integral_advance(controller->position_error,
+                              controller->policy.position_integral_gain / (float)controller->config.policy_hz,
+                              controller->policy.position_integral_limit, controller->integral_shift);
+    for (i = 0; i < 3; ++i) {
+      controller->observation[i] += controller->integral_shift[i];
+    }
+  }
   rotorlab_history_write(&controller->history, controller->observation + ROTORLAB_OBSERVATION_STATE_DIM);
   if (!all_finite(controller->observation, controller->policy.observation_dim)) {
     enter_fault(controller, now_us);

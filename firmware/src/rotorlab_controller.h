@@ -60,6 +60,9 @@ typedef struct {
   int observation_dim; /* must be 18 + 4 * action_history */
   int action_history;  /* N_H */
   int control_hz;      /* training rate of the history, 100 */
+  int observation_layout;        /* ROTORLAB_OBSERVATION_LAYOUT_*, what observation[0..2] holds */
+  float position_integral_gain;  /* k_i in 1/s, layout 2 */
+  float position_integral_limit; /* m, bound on k_i * integral per axis, layout 2 */
 } rotorlab_policy_t;
 
 /* Fixed at init. rotorlab_config_default gives the values of reference §6. */
@@ -119,6 +122,7 @@ typedef struct {
   float action[ROTORLAB_ACTION_DIM]; /* last policy output, clamped to [-1, 1] */
   uint16_t motor[ROTORLAB_ACTION_DIM];
   float position_error[3];           /* unclipped, for logging */
+  float integral_shift[3];           /* s of layout 2, zero at every take-over */
 
   int have_last_policy_call;
   uint32_t last_policy_us;
@@ -133,7 +137,8 @@ void rotorlab_params_default(rotorlab_params_t *params);
 
 /* Returns 0, or a negative number when the configuration and the policy do not fit together
  * (rates not dividing, history longer than ROTORLAB_HISTORY_CAPACITY, observation_dim not
- * 18 + 4 N_H, no eval function). The controller starts in STOCK with default params. */
+ * 18 + 4 N_H, no eval function, an observation layout this firmware does not compute or a
+ * bad integral gain or limit: -7). The controller starts in STOCK with default params. */
 int rotorlab_controller_init(rotorlab_controller_t *controller, const rotorlab_config_t *config,
                              const rotorlab_policy_t *policy);
 

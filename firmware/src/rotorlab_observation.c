@@ -17,6 +17,14 @@ float rotorlab_clip(float x, float limit)
   return x;
 }
 
+void rotorlab_integral_advance(const float error[3], float gain_dt, float limit, float shift[3])
+{
+  int i;
+  for (i = 0; i < 3; ++i) {
+    shift[i] = rotorlab_clip(shift[i] + gain_dt * error[i], limit);
+  }
+}
+
 void rotorlab_rotation_matrix(const float quaternion_wxyz[4], float rotation[9])
 {
   const float norm = sqrtf(quaternion_wxyz[0] * quaternion_wxyz[0] + quaternion_wxyz[1] * quaternion_wxyz[1] +

@@ -23,6 +23,15 @@ extern "C" {
 
 #define ROTORLAB_OBSERVATION_STATE_DIM 18
 
+/* What the first three entries hold (the header's ROTORLAB_POLICY_OBSERVATION_LAYOUT):
+ *   1  p, the clipped position error;
+ *   2  p + s, s = k_i * integral of the unclipped error, each axis bounded by a limit:
+ *      integral action, which the policy trained with (rotorlab_integral_advance,
+ *      position_integral.hpp in core/).
+ * Everything after them is the same in both. */
+#define ROTORLAB_OBSERVATION_LAYOUT_OFFSET 1
+#define ROTORLAB_OBSERVATION_LAYOUT_OFFSET_INTEGRAL 2
+
 typedef struct {
   float position[3];   /* m, world frame */
   float velocity[3];   /* m/s, world frame */
@@ -41,6 +50,10 @@ float rotorlab_clip(float x, float limit);
 /* Body-to-world rotation matrix, row-major, from (w, x, y, z). The quaternion is normalised
  * first (the estimator's is unit up to rounding); a zero quaternion gives NaN on purpose. */
 void rotorlab_rotation_matrix(const float quaternion_wxyz[4], float rotation[9]);
+
+/* One control step of integral action: shift[i] += gain_dt * error[i], clamped to +-limit,
+ * the same arithmetic as training. */
+void rotorlab_integral_advance(const float error[3], float gain_dt, float limit, float shift[3]);
 
 /* Writes ROTORLAB_OBSERVATION_STATE_DIM floats to out. position_error (3 floats, may be NULL)
  * receives the unclipped position error for logging. */

@@ -12,6 +12,13 @@
 #error "the policy header's observation is not the actor layout 18 + 4 * N_H"
 #endif
 
+/* Headers written before integral action say nothing of the layout: theirs is 1. */
+#ifndef ROTORLAB_POLICY_OBSERVATION_LAYOUT
+#define ROTORLAB_POLICY_OBSERVATION_LAYOUT ROTORLAB_OBSERVATION_LAYOUT_OFFSET
+#define ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN 0.0f
+#define ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT 0.0f
+#endif
+
 static void evaluate(const float *observation, float *action)
 {
   rotorlab_policy_eval(observation, action);
@@ -19,8 +26,13 @@ static void evaluate(const float *observation, float *action)
 
 const rotorlab_policy_t *rotorlab_compiled_policy(void)
 {
-  static const rotorlab_policy_t policy = {evaluate, ROTORLAB_POLICY_OBS_DIM, ROTORLAB_POLICY_ACTION_HISTORY,
-                                           ROTORLAB_POLICY_CONTROL_HZ};
+  static const rotorlab_policy_t policy = {evaluate,
+                                           ROTORLAB_POLICY_OBS_DIM,
+                                           ROTORLAB_POLICY_ACTION_HISTORY,
+                                           ROTORLAB_POLICY_CONTROL_HZ,
+                                           ROTORLAB_POLICY_OBSERVATION_LAYOUT,
+                                           ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN,
+                                           ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT};
   return &policy;
 }
 

@@ -64,6 +64,9 @@ rotorlab::PolicyHeaderInfo random_policy(std::uint32_t seed) {
   info.steps = 0;
   info.model_preset = "paper";
   info.activation = rotorlab::PolicyActivation::fast_tanh;
+  // The recipe's integral action, so the cross-check runs the firmware's layout-2 path.
+  info.position_integral_gain = 0.25f;
+  info.position_integral_limit = 0.3f;
   const int sizes[] = {146, 64, 64, 4};
   for (int l = 0; l < 3; ++l) {
     rotorlab::PolicyHeaderLayer layer;
@@ -154,13 +157,21 @@ std::vector<std::vector<float>>* Recorder::observations = nullptr;
 int Recorder::observation_dim = 0;
 int Recorder::calls = 0;
 
+// The header's observation layout and integral action, so the recording runs what the
+// firmware will (headers from before integral action have layout 1).
+struct Layout {
+  int layout = ROTORLAB_OBSERVATION_LAYOUT_OFFSET;
+  float gain = 0, limit = 0;
+};
+
 std::vector<std::vector<float>> record_observations(const std::vector<std::vector<float>>& inputs, int action_history,
-                                                    int control_hz) {
+                                                    int control_hz, const Layout& layout) {
   std::vector<std::vector<float>> observations;
   Recorder::observations = &observations;
   Recorder::observation_dim = 18 + 4 * action_history;
   Recorder::calls = 0;
-  rotorlab_policy_t policy{&Recorder::eval, Recorder::observation_dim, action_history, control_hz};
+  rotorlab_policy_t policy{&Recorder::eval, Recorder::observation_dim, action_history, control_hz,
+                           layout.layout, layout.gain, layout.limit};
   rotorlab_config_t config;
   rotorlab_config_default(&config);
   rotorlab_controller_t controller;
@@ -193,6 +204,22 @@ int read_define(const std::string& text, const std::string& name) {
   std::smatch match;
   if (!std::regex_search(text, match, pattern)) throw std::runtime_error("policy header has no " + name);
   return std::stoi(match[1]);
+}
+
+float read_float_define(const std::string& text, const std::string& name) {
+  const std::regex pattern("#define " + name + " ([-+0-9.eE]+)f?");
+  std::smatch match;
+  if (!std::regex_search(text, match, pattern)) throw std::runtime_error("policy header has no " + name);
+  return std::stof(match[1]);
+}
+
+Layout read_layout(const std::string& header) {
+  Layout l;
+  if (header.find("#define ROTORLAB_POLICY_OBSERVATION_LAYOUT ") == std::string::npos) return l;
+  l.layout = read_define(header, "ROTORLAB_POLICY_OBSERVATION_LAYOUT");
+  l.gain = read_float_define(header, "ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN");
+  l.limit = read_float_define(header, "ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT");
+  return l;
 }
 
 std::string read_text(const std::string& path) {
@@ -290,7 +317,7 @@ int main(int argc, char** argv) {
     const int history = read_define(header, "ROTORLAB_POLICY_ACTION_HISTORY");
     const int control_hz = read_define(header, "ROTORLAB_POLICY_CONTROL_HZ");
     const auto inputs = synthetic_inputs(seed);
-    const auto observations = record_observations(inputs, history, control_hz);
+    const auto observations = record_observations(inputs, history, control_hz, read_layout(header));
     write_text(header_path, header);
     write_text(data_path, test_data_header(inputs, observations, 18 + 4 * history));
   } catch (const std::exception& e) {

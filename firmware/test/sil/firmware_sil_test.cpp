@@ -46,6 +46,7 @@ extern "C" {
 
 #include "core/mdp/environment.hpp"
 #include "core/mdp/initial_state.hpp"
+#include "core/mdp/position_integral.hpp"
 #include "core/rl/training_config.hpp"
 #include "core/sim/quadrotor_dynamics.hpp"
 #include "core/sim/quadrotor_model.hpp"
@@ -312,12 +313,16 @@ Flight fly(const Scenario& sc) {
 // the training's 100 Hz on the Environment's observation, same start, disturbance and noise
 // magnitudes. The Environment's target is the origin, so positions are taken relative to the
 // commander's target, and the reference's offset and velocity are subtracted from the
-// observation (clipped as deployed) the way reference §5 describes tracking.
+// observation (clipped as deployed) the way reference §5 describes tracking; integral
+// action, if the run has it, integrates that offset (as rotorlab::PolicyController does).
 Flight environment_flight(const Scenario& sc) {
   const TrainingConfig config = run_config();
   rotorlab::MdpConfig mdp = config.mdp;
   mdp.observation_noise = mdp.observation_noise && sc.noise;
   mdp.position_limit = INFINITY;  // the box is checked against the moving reference below
+  const rotorlab::PositionIntegral integral = rotorlab::position_integral(mdp, config.model.dt);
+  mdp.position_integral_gain = 0;  // integrated here, on the offset to the moving reference
+  float shift[3] = {0, 0, 0};
   rotorlab::Environment env(config.model, mdp);
   rotorlab::EpisodeStart start{sc.start, scenario_disturbance(config, sc)};
   for (int i = 0; i < 3; ++i) start.state.position()[i] -= sc.target[i];
@@ -341,10 +346,16 @@ Flight environment_flight(const Scenario& sc) {
     const double t = k * dt, h = 1e-6;
     env.observe(observation.data(), nullptr, rng);
     const std::array<double, 3> r = relative_reference(t), r_next = relative_reference(t + h);
+    float offset[3];
     for (int i = 0; i < 3; ++i) {
       const float reference_velocity = static_cast<float>((r_next[i] - r[i]) / h);
-      observation[i] = rotorlab_clip(observation[i] - static_cast<float>(r[i]), position_clip);
+      offset[i] = observation[i] - static_cast<float>(r[i]);
+      observation[i] = rotorlab_clip(offset[i], position_clip);
       observation[12 + i] = rotorlab_clip(observation[12 + i] - reference_velocity, deployed.velocity_clip_m_s);
+    }
+    if (integral.on()) {
+      rotorlab::advance_position_integral(integral, offset, shift);
+      for (int i = 0; i < 3; ++i) observation[i] += shift[i];
     }
     float action[4];
     rotorlab_compiled_policy()->eval(observation.data(), action);
@@ -491,7 +502,8 @@ TEST(firmware_sil, matches_environment) {
       ASSERT_EQ(out.policy_ran, 1) << "episode " << episode << " step " << step;
       for (int i = 0; i < dim; ++i) {
         float& expected = env_obs[static_cast<size_t>(i)];
-        if (i < 3) expected = rotorlab_clip(expected, cc.position_clip_m);
+        // p is clipped as deployed, the integral action's shift (zero without it) added after.
+        if (i < 3) expected = rotorlab_clip(expected - env.integral_shift()[i], cc.position_clip_m) + env.integral_shift()[i];
         if (i >= 12 && i < 15) expected = rotorlab_clip(expected, cc.velocity_clip_m_s);
         const float d = std::abs(controller.observation[i] - expected);
         worst_observation = std::max(worst_observation, d);
