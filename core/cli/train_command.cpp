@@ -241,7 +241,7 @@ void run_train(TrainOptions o) {
 }  // namespace
 
 void add_train_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("train", "Train a policy with TD3 (the paper's configuration by default)");
+  auto* cmd = app.add_subcommand("train", "Train a policy with TD3 (rotorlab's recipe by default; --config configs/paper.json for the paper's)");
   static TrainOptions o;
   cmd->add_option("--seed", o.seed, "Random seed")->check(seed_number())->each([](const std::string&) { o.seed_given = true; });
   cmd->add_option("--steps", o.steps, "Environment steps (the paper: 300000)")
