@@ -10,19 +10,11 @@
 #include "core/mdp/environment.hpp"
 #include "core/mdp/observation.hpp"
 #include "core/mdp/reward.hpp"
+#include "mdp_test_support.hpp"
 
 using namespace rotorlab;
 
 namespace {
-
-EpisodeStart level_start(float x = 0, float y = 0, float z = 0) {
-  EpisodeStart e{};
-  e.state.set(e.state.position(), {x, y, z});
-  e.state.set(e.state.orientation(), {1, 0, 0, 0});
-  const float rpm = static_cast<float>(hover_rpm(crazyflie_model()));
-  e.state.set(e.state.rpm(), {rpm, rpm, rpm, rpm});
-  return e;
-}
 
 MdpConfig noiseless() {
   MdpConfig c;

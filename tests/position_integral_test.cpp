@@ -8,6 +8,7 @@
 
 #include "core/mdp/environment.hpp"
 #include "core/mdp/position_integral.hpp"
+#include "mdp_test_support.hpp"
 
 using namespace rotorlab;
 
@@ -20,15 +21,6 @@ MdpConfig with_integral(float gain, float limit) {
   c.position_integral_gain = gain;
   c.position_integral_limit = limit;
   return c;
-}
-
-EpisodeStart hovering_at(float x, float y, float z) {
-  EpisodeStart e{};
-  e.state.set(e.state.position(), {x, y, z});
-  e.state.set(e.state.orientation(), {1, 0, 0, 0});
-  const float rpm = static_cast<float>(hover_rpm(crazyflie_model()));
-  e.state.set(e.state.rpm(), {rpm, rpm, rpm, rpm});
-  return e;
 }
 
 }  // namespace
@@ -56,7 +48,7 @@ TEST(PositionIntegral, TheActorSeesPositionPlusShiftAndTheCriticTheShift) {
   EXPECT_EQ(c.actor_observation_dim(), 146);  // the same layout as without: p is shifted
   EXPECT_EQ(c.critic_observation_dim(), 31);  // the paper's 28 and s
   Environment env(crazyflie_model(), c);
-  env.reset(hovering_at(0.1f, -0.02f, 0.0f));
+  env.reset(level_start(0.1f, -0.02f, 0.0f));
   std::vector<float> actor(146), critic(31);
   Rng rng(0);
   // The start's error is integrated before the first observation, as every control step's.
@@ -78,7 +70,7 @@ TEST(PositionIntegral, TheActorSeesPositionPlusShiftAndTheCriticTheShift) {
   }
   EXPECT_FLOAT_EQ(shift[0], 0.05f);  // 10 cm for 2 s at k_i = 2: the shift reached its limit
   // A new episode starts without a shift.
-  env.reset(hovering_at(0.1f, 0, 0));
+  env.reset(level_start(0.1f, 0, 0));
   env.observe(actor.data(), critic.data(), rng);
   EXPECT_FLOAT_EQ(actor[0], 0.1f + 0.02f * 0.1f);
   EXPECT_FLOAT_EQ(critic[28], 0.02f * 0.1f);
@@ -89,7 +81,7 @@ TEST(PositionIntegral, OffIsThePapersObservation) {
   EXPECT_FALSE(c.position_integral());
   EXPECT_EQ(c.critic_observation_dim(), 28);
   Environment env(crazyflie_model(), c);
-  env.reset(hovering_at(0.1f, 0, 0));
+  env.reset(level_start(0.1f, 0, 0));
   std::vector<float> actor(146);
   Rng rng(0);
   const float a[4] = {0.334f, 0.334f, 0.334f, 0.334f};
