@@ -11,6 +11,7 @@
 #include "core/cli/commands.hpp"
 #include "core/mdp/batch_environment.hpp"
 #include "core/mdp/environment.hpp"
+#include "core/nn/fma_peak.hpp"
 #include "core/rl/td3.hpp"
 
 #include <sys/resource.h>
@@ -114,6 +115,7 @@ double peak_rss_mb() {
 struct TrainBench {
   std::vector<double> seconds;
   std::vector<Td3Timing> timings;
+  double flops = 0;  // matrix-product FLOPs of one run (the same every run)
   double median_seconds() const { return median(seconds); }
   const Td3Timing& median_timing() const {
     const double s = median_seconds();
@@ -130,13 +132,17 @@ struct TrainBench {
     td3.run(steps);
     seconds.push_back(seconds_since(start));
     timings.push_back(td3.timing());
+    flops = td3.work().flops;
   }
+  double gflops() const { return flops / median_seconds() * 1e-9; }
   nlohmann::json to_json(int64_t steps) const {
     const Td3Timing& t = median_timing();
     const double s = median_seconds();
     return {{"seconds", s},
             {"steps_per_s", steps / s},
             {"runs_seconds", seconds},
+            {"flops", flops},
+            {"gflops", gflops()},
             {"breakdown_seconds",
              {{"simulation", t.simulation},
               {"action_inference", t.action_inference},
@@ -150,11 +156,16 @@ struct TrainBench {
 // see the same machine: the recipe must not cost more time than the paper's training.
 void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
   TrainBench recipe, paper;
+  std::vector<double> peaks;  // one thread's FMA peak, between the runs
   for (int r = 0; r < repeats; ++r) {
+    peaks.push_back(nn::fma_peak_gflops(3));
     recipe.run(TrainingConfig{}, steps, single_thread, static_cast<uint64_t>(r + 1));
     paper.run(paper_training_config(), steps, single_thread, static_cast<uint64_t>(r + 1));
   }
   const double ratio = recipe.median_seconds() / paper.median_seconds();
+  // The updates run on two threads (one unless parallel), so that many peaks are the limit.
+  const int threads = single_thread ? 1 : 2;
+  const double limit = threads * median(peaks);
   if (as_json) {
     nlohmann::json out = recipe.to_json(steps);  // the defaults' numbers at the top level
     out["steps"] = steps;
@@ -162,6 +173,8 @@ void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
     out["peak_rss_mb"] = peak_rss_mb();
     out["paper"] = paper.to_json(steps);
     out["recipe_to_paper_time_ratio"] = ratio;
+    out["peak_gflops_per_thread"] = median(peaks);
+    out["threads"] = threads;
     std::cout << out.dump() << "\n";
     return;
   }
@@ -176,6 +189,10 @@ void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
   row("critic updates", a.critic_updates, b.critic_updates);
   row("actor updates", a.actor_updates, b.actor_updates);
   row("curriculum", a.curriculum, b.curriculum);
+  std::printf("  %-18s %6.1f GFLOP/s %6.1f GFLOP/s   (%.2f TFLOP of matrix products per run)\n", "achieved",
+              recipe.gflops(), paper.gflops(), recipe.flops * 1e-12);
+  std::printf("  %-18s %12.0f %% %12.0f %%   of %d x %.1f GFLOP/s (one thread's FMA peak)\n", "of the limit",
+              100 * recipe.gflops() / limit, 100 * paper.gflops() / limit, threads, limit / threads);
   std::printf("  recipe / paper time %.3f; peak memory %.1f MB\n", ratio, peak_rss_mb());
 }
 }  // namespace
@@ -202,6 +219,8 @@ void add_bench_command(CLI::App& app) {
   train->add_flag("--single-thread", single_thread, "Update the twin critics one after the other");
   train->add_flag("--json", train_json, "Print one JSON object");
   train->callback([] { bench_train(train_repeats, train_steps, single_thread, train_json); });
+
+  add_bench_gemm_command(*bench);
 }
 
 }  // namespace rotorlab::cli

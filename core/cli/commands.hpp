@@ -6,6 +6,7 @@ namespace rotorlab::cli {
 
 void add_simulate_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_bench_gemm_command(CLI::App& bench);  // `bench gemm`, on the bench command
 void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_export_command(CLI::App& app);

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/mdp/observation.hpp"
+#include "core/nn/flop_count.hpp"
 
 namespace rotorlab {
 namespace {
@@ -93,6 +94,15 @@ struct Td3::CriticWorker {
     critic.backward(input, critic_ws, d_q, gradient);
     td3->critic_optimizers_[index].step(critic, gradient);
   }
+
+  // The matrix products of one update(), in the order it runs them.
+  double flops() const {
+    const int b = td3->config_.td3.batch_size;
+    const nn::Mlp<float>& critic = td3->critics_[index];
+    return nn::forward_flops(td3->actor_target_, b) + nn::forward_flops(td3->critic_targets_[0], b) +
+           nn::forward_flops(td3->critic_targets_[1], b) + nn::forward_flops(critic, b) +
+           nn::backward_flops(critic, b, true, 0);
+  }
 };
 
 // Half of the actor's batch: the loss -mean Q1(s_priv, pi(s)) is a sum over samples, so
@@ -132,6 +142,14 @@ struct Td3::ActorHalf {
     td3->critics_[0].forward(critic_input, critic_ws);
     td3->critics_[0].backward_input(critic_ws, d_q, d_action, obs_dim);
     td3->actor_.backward(observation, actor_ws, d_action, gradient);
+  }
+
+  // The matrix products of one compute(), in the order it runs them.
+  double flops() const {
+    const nn::Mlp<float>& critic = td3->critics_[0];
+    return nn::forward_flops(td3->actor_, count) + nn::forward_flops(critic, count) +
+           nn::backward_flops(critic, count, false, MdpConfig::action_dim()) +
+           nn::backward_flops(td3->actor_, count, true, 0);
   }
 };
 
@@ -218,6 +236,8 @@ int64_t Td3::run(int64_t n) {
     Eigen::Map<Eigen::Vector4f> explored(action);
     explored = actor_.forward(input, act_workspace_).col(0);
     for (float& a : action) a = std::clamp(a + exploration_sigma_ * exploration_rng_.normal(), -1.0f, 1.0f);
+    ++work_.actions;
+    work_.flops += nn::forward_flops(actor_, 1);
     auto t1 = Clock::now();
     timing_.action_inference += std::chrono::duration<double>(t1 - t0).count();
 
@@ -267,6 +287,8 @@ void Td3::update_critics() {
   critic_workers_[0]->update();
   worker_.wait();
   for (int i = 0; i < 2; ++i) nn::polyak_update(critic_targets_[i], critics_[i], config_.td3.polyak);
+  ++work_.critic_updates;
+  work_.flops += critic_workers_[0]->flops() + critic_workers_[1]->flops();
   timing_.critic_updates += since(t);
 }
 
@@ -283,6 +305,8 @@ void Td3::update_actor() {
   }
   actor_optimizer_.step(actor_, gradient);
   nn::polyak_update(actor_target_, actor_, config_.td3.polyak);
+  ++work_.actor_updates;
+  work_.flops += actor_halves_[0]->flops() + actor_halves_[1]->flops();
   timing_.actor_updates += since(t);
 }
 

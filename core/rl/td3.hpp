@@ -38,6 +38,14 @@ struct Td3Timing {
   double simulation = 0, action_inference = 0, critic_updates = 0, actor_updates = 0, curriculum = 0;
 };
 
+// What run() computed in this process (not carried by checkpoints, like Td3Timing): the
+// exploring actor's actions, the critic updates (both critics) and actor updates, and
+// their matrix-product FLOPs (nn/flop_count.hpp), for the run's achieved GFLOP/s.
+struct Td3Work {
+  int64_t actions = 0, critic_updates = 0, actor_updates = 0;
+  double flops = 0;
+};
+
 class Td3 {
  public:
   explicit Td3(const TrainingConfig& config);
@@ -62,6 +70,7 @@ class Td3 {
   float exploration_noise() const { return exploration_sigma_; }
   const ReplayBuffer& replay_buffer() const { return buffer_; }
   const Td3Timing& timing() const { return timing_; }
+  const Td3Work& work() const { return work_; }
   // The actor's current observation (e.g. as the exported header's test input).
   const std::vector<float>& observation() const { return observation_; }
   // The trained policy, deterministic, on a batch of observations (actor dim x n, column-major).
@@ -106,6 +115,7 @@ class Td3 {
   float exploration_sigma_;
   std::string divergence_;  // why training diverged; empty while it is sound
   Td3Timing timing_;
+  Td3Work work_;
 };
 
 }  // namespace rotorlab

@@ -1,0 +1,50 @@
+// The core's fp32 arithmetic limit on one thread: a loop of independent fused multiply-adds
+// on registers only, as wide as the matrix kernels' vectors (gemm.hpp: AVX-512 here,
+// SIMD128 in WebAssembly, where a multiply-add is two instructions). No loads and enough
+// independent chains to hide the FMA latency, so nothing but the FMA units limits it: the
+// number the kernels' and the trainer's GFLOP/s are compared with.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "core/nn/gemm.hpp"
+
+namespace rotorlab::nn {
+
+// Chains to cover FMA latency x FMA ports (4 x 2 on current x86), few enough to stay in
+// registers (16 of 32 zmm; 12 of 16 ymm or xmm elsewhere).
+inline constexpr int kFmaChains = gemm_detail::kSimdBytes == 64 ? 16 : 12;
+inline constexpr double kFlopsPerFmaIteration = 2.0 * kFmaChains * gemm_detail::kLanes<float>;
+
+// GFLOP/s (2 per multiply-add) of `iterations` passes over the chains.
+inline double fma_loop_gflops(std::int64_t iterations) {
+  using V = gemm_detail::Wide<float>;
+  V acc[kFmaChains];
+  for (int c = 0; c < kFmaChains; ++c) acc[c] = V{} + 1.0f + 0.001f * static_cast<float>(c);
+  // A scale just under 1 and a small addend: the values stay finite and normal forever.
+  const V scale = V{} + 0.999999f, add = V{} + 1e-6f;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::int64_t i = 0; i < iterations; ++i)
+    for (int c = 0; c < kFmaChains; ++c) acc[c] = acc[c] * scale + add;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  V sum{};
+  for (int c = 0; c < kFmaChains; ++c) sum += acc[c];
+  volatile float sink = sum[0];  // depends on every chain, so the loop stays
+  (void)sink;
+  return kFlopsPerFmaIteration * static_cast<double>(iterations) / seconds * 1e-9;
+}
+
+// Median over `repeats` loops of about 20 ms each (sized by a short one first).
+inline double fma_peak_gflops(int repeats) {
+  const double probe = fma_loop_gflops(200000);
+  const auto iterations = static_cast<std::int64_t>(0.02 * probe * 1e9 / kFlopsPerFmaIteration) + 1;
+  std::vector<double> samples;
+  for (int r = 0; r < repeats; ++r) samples.push_back(fma_loop_gflops(iterations));
+  std::sort(samples.begin(), samples.end());
+  return samples[samples.size() / 2];
+}
+
+}  // namespace rotorlab::nn
