@@ -23,6 +23,15 @@ namespace rotorlab::cli {
 namespace {
 
 using Matrix = Eigen::MatrixXf;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Kernel samples last about this long; each is paired with a peak sample as long, so a
+// shared machine's load slows both alike.
+constexpr double kSampleSeconds = 0.005;
 using Layer = nn::DenseLayer<float>;
 
 enum class Pass { forward, input_gradient, weight_gradient };
@@ -47,6 +56,7 @@ struct Kernel {
   Matrix input, pre, out, delta, weight_t, d_input, weight_grad;
   Eigen::VectorXf bias_grad;
   std::vector<double> seconds;  // per call, one sample per repeat
+  std::vector<double> of_peak;  // each sample's GFLOP/s over the peak sampled just before it
 
   double flops() const {
     const int rows = pass == Pass::input_gradient ? input_rows : static_cast<int>(layer.output_size());
@@ -82,15 +92,12 @@ struct Kernel {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / calls;
     };
     const double once = time(3);
-    const int calls = std::max(1, static_cast<int>(0.005 / std::max(once, 1e-9)));
+    const int calls = std::max(1, static_cast<int>(kSampleSeconds / std::max(once, 1e-9)));
     seconds.push_back(time(calls));
   }
-  double median_seconds() const {
-    std::vector<double> s = seconds;
-    std::sort(s.begin(), s.end());
-    return s[s.size() / 2];
-  }
+  double median_seconds() const { return median(seconds); }
   double gflops() const { return flops() / median_seconds() * 1e-9; }
+  double fraction_of_peak() const { return median(of_peak); }
 };
 
 // The kernels of TD3's updates (core/rl/td3.cpp), deduplicated, with their use counts.
@@ -140,7 +147,7 @@ class KernelSet {
         k.per_actor_update += actor_uses;
         return;
       }
-    kernels_.push_back({network, layer, pass, batch, input_rows, critic_uses, actor_uses, {}, {}, {}, {}, {}, {}, {}, {}, {}});
+    kernels_.push_back({network, layer, pass, batch, input_rows, critic_uses, actor_uses, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}});
   }
   void add_forward(const std::string& network, const nn::Mlp<float>& net, int batch, int critic_uses, int actor_uses) {
     for (int l = 0; l < net.layer_count(); ++l) add(network, net.layer(l), Pass::forward, batch, 0, critic_uses, actor_uses);
@@ -183,13 +190,13 @@ const char* simd_name() {
 void bench_gemm(const TrainingConfig& config, int repeats, bool as_json) {
   KernelSet set(config);
   std::vector<double> peaks;
-  // Peak and kernels alternate, so that both see the same machine.
-  for (int r = 0; r < repeats; ++r) {
-    peaks.push_back(nn::fma_peak_gflops(1));
-    for (Kernel& k : set.kernels()) k.sample();
-  }
-  std::sort(peaks.begin(), peaks.end());
-  const double peak = peaks[peaks.size() / 2];
+  for (int r = 0; r < repeats; ++r)
+    for (Kernel& k : set.kernels()) {
+      peaks.push_back(nn::fma_peak_sample(kSampleSeconds));
+      k.sample();
+      k.of_peak.push_back(k.flops() / k.seconds.back() * 1e-9 / peaks.back());
+    }
+  const double peak = median(peaks);
   const auto layer_name = [](const Kernel& k) {
     return std::to_string(k.layer.input_size()) + "->" + std::to_string(k.layer.output_size());
   };
@@ -203,7 +210,7 @@ void bench_gemm(const TrainingConfig& config, int repeats, bool as_json) {
       kernels.push_back({{"network", k.network}, {"layer", layer_name(k)}, {"inputs", k.layer.input_size()},
                          {"outputs", k.layer.output_size()}, {"batch", k.batch}, {"pass", pass_name(k.pass)},
                          {"input_rows", k.input_rows}, {"flops", k.flops()}, {"gflops", k.gflops()},
-                         {"fraction_of_peak", k.gflops() / peak}, {"per_critic_update", k.per_critic_update},
+                         {"fraction_of_peak", k.fraction_of_peak()}, {"per_critic_update", k.per_critic_update},
                          {"per_actor_update", k.per_actor_update}});
     std::cout << nlohmann::json{{"simd", simd_name()}, {"lanes", nn::gemm_detail::kLanes<float>},
                                 {"peak_gflops", peak}, {"repeats", repeats}, {"kernels", kernels},
@@ -215,7 +222,7 @@ void bench_gemm(const TrainingConfig& config, int repeats, bool as_json) {
   }
   std::printf("rotorlab bench gemm: fp32 kernels on the trainer's shapes, one thread (%s, %d lanes; median of %d)\n",
               simd_name(), static_cast<int>(nn::gemm_detail::kLanes<float>), repeats);
-  std::printf("  peak, register-only FMA loop: %.1f GFLOP/s\n", peak);
+  std::printf("  peak, register-only FMA loop: %.1f GFLOP/s (each kernel's share: over the peak sampled beside it)\n", peak);
   std::printf("  %-7s %-9s %6s  %-24s %8s %9s %8s  %s\n", "network", "layer", "batch", "pass", "MFLOP", "GFLOP/s",
               "of peak", "calls per critic / actor update");
   for (const Kernel& k : set.kernels()) {
@@ -223,7 +230,7 @@ void bench_gemm(const TrainingConfig& config, int repeats, bool as_json) {
                                  ? std::string(pass_name(k.pass)) + " (" + std::to_string(k.input_rows) + " rows)"
                                  : pass_name(k.pass);
     std::printf("  %-7s %-9s %6d  %-24s %8.3f %9.1f %7.0f %%  %d / %d\n", k.network.c_str(), layer_name(k).c_str(),
-                k.batch, pass.c_str(), k.flops() * 1e-6, k.gflops(), 100 * k.gflops() / peak, k.per_critic_update,
+                k.batch, pass.c_str(), k.flops() * 1e-6, k.gflops(), 100 * k.fraction_of_peak(), k.per_critic_update,
                 k.per_actor_update);
   }
   const auto line = [&](const char* name, const KernelSet::Total& t) {

@@ -25,7 +25,10 @@ inline double fma_loop_gflops(std::int64_t iterations) {
   V acc[kFmaChains];
   for (int c = 0; c < kFmaChains; ++c) acc[c] = V{} + 1.0f + 0.001f * static_cast<float>(c);
   // A scale just under 1 and a small addend: the values stay finite and normal forever.
-  const V scale = V{} + 0.999999f, add = V{} + 1e-6f;
+  // Read through volatile, so the compiler keeps them in registers instead of folding
+  // them into a memory operand of every FMA.
+  volatile float scale_value = 0.999999f, add_value = 1e-6f;
+  const V scale = V{} + scale_value, add = V{} + add_value;
   const auto start = std::chrono::steady_clock::now();
   for (std::int64_t i = 0; i < iterations; ++i)
     for (int c = 0; c < kFmaChains; ++c) acc[c] = acc[c] * scale + add;
@@ -37,12 +40,16 @@ inline double fma_loop_gflops(std::int64_t iterations) {
   return kFlopsPerFmaIteration * static_cast<double>(iterations) / seconds * 1e-9;
 }
 
-// Median over `repeats` loops of about 20 ms each (sized by a short one first).
+// One sample of about `seconds` (sized by a short loop first).
+inline double fma_peak_sample(double seconds) {
+  const double probe = fma_loop_gflops(100000);
+  return fma_loop_gflops(static_cast<std::int64_t>(seconds * probe * 1e9 / kFlopsPerFmaIteration) + 1);
+}
+
+// Median of `repeats` samples of about 20 ms.
 inline double fma_peak_gflops(int repeats) {
-  const double probe = fma_loop_gflops(200000);
-  const auto iterations = static_cast<std::int64_t>(0.02 * probe * 1e9 / kFlopsPerFmaIteration) + 1;
   std::vector<double> samples;
-  for (int r = 0; r < repeats; ++r) samples.push_back(fma_loop_gflops(iterations));
+  for (int r = 0; r < repeats; ++r) samples.push_back(fma_peak_sample(0.02));
   std::sort(samples.begin(), samples.end());
   return samples[samples.size() / 2];
 }
