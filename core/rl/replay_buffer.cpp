@@ -71,6 +71,26 @@ int64_t ReplayBuffer::sample(Rng& rng) const {
   }
 }
 
+void ReplayBuffer::prefetch_transition(int64_t i) const {
+  const int64_t n = next(i);
+  const auto lines = [](const void* start, size_t bytes) {
+    const char* p = static_cast<const char*>(start);
+    for (size_t offset = 0; offset < bytes; offset += 64) __builtin_prefetch(p + offset);
+    __builtin_prefetch(p + bytes - 1);
+  };
+  for (const int64_t r : {i, n}) {
+    lines(&actor_state_[static_cast<size_t>(r) * kStateObservationDim], kStateObservationDim * sizeof(float));
+    lines(privileged(r), static_cast<size_t>(privileged_dim_) * sizeof(float));
+    __builtin_prefetch(&episode_steps_[r]);
+    __builtin_prefetch(&kinds_[r]);
+  }
+  __builtin_prefetch(&rewards_[i]);
+  // The action history of either record: the actions of up to action_history records
+  // before the next one (not across the ring's end, which is rare).
+  const int64_t first = std::max<int64_t>(0, n - config_.action_history);
+  lines(&actions_[static_cast<size_t>(first) * 4], static_cast<size_t>(n - first + 1) * 4 * sizeof(float));
+}
+
 void ReplayBuffer::actor_observation(int64_t i, float* out) const {
   std::memcpy(out, &actor_state_[static_cast<size_t>(i) * kStateObservationDim], kStateObservationDim * sizeof(float));
   const int n = config_.action_history;

@@ -44,6 +44,11 @@ class ReplayBuffer {
   // complete (their history and next state have not been overwritten).
   int64_t sample(Rng& rng) const;
 
+  // Asks the cache for what rebuilding transition i (record i and its next record) reads,
+  // without waiting: a batch's records lie at random in megabytes of buffer, and gathering
+  // them one after the other would wait on memory for each. No effect on any value.
+  void prefetch_transition(int64_t i) const;
+
   // Actor observation of record i (dim = config.actor_observation_dim()), rebuilt.
   void actor_observation(int64_t i, float* out) const;
   // What the critic sees of record i (dim = config.critic_observation_dim()).

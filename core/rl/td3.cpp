@@ -15,6 +15,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// How many samples ahead a batch gather asks for a record's memory: enough to cover a
+// memory access with the gathering of the samples between.
+constexpr int kPrefetchAhead = 8;
+
 nn::Mlp<float> make_network(int inputs, int hidden, int outputs, nn::Activation activation,
                             nn::Activation output, Rng& rng) {
   nn::Mlp<float> net({inputs, hidden, hidden, outputs}, activation, output);
@@ -35,7 +39,7 @@ struct Td3::CriticWorker {
   Eigen::MatrixXf input, next_actor, next_input, d_q;
   Eigen::VectorXf reward, bootstrap, target, q_min;
   nn::MlpGradient<float> gradient;
-  std::vector<float> scratch;
+  std::vector<int64_t> indices;  // the batch's records
   bool loss_finite = true;  // of the last update (a read of dL/dQ: no effect on training)
 
   CriticWorker(Td3* t, int i, uint64_t seed)
@@ -54,7 +58,7 @@ struct Td3::CriticWorker {
     target.resize(b);
     q_min.resize(b);
     gradient = nn::MlpGradient<float>(t->critics_[i]);
-    scratch.resize(static_cast<size_t>(actor_dim));
+    indices.resize(static_cast<size_t>(b));
   }
 
   static void run(void* self) { static_cast<CriticWorker*>(self)->update(); }
@@ -64,9 +68,14 @@ struct Td3::CriticWorker {
     const ReplayBuffer& buffer = td3->buffer_;
     const int b = c.batch_size;
     const int obs_dim = td3->config_.mdp.critic_observation_dim();
-    // Batch: (s, a) for the critic, s' for the target policy and target critics.
+    // Batch: (s, a) for the critic, s' for the target policy and target critics. The
+    // indices first (the same draws in the same order), so that each record's memory can
+    // be asked for a few samples before it is read.
+    for (int64_t& j : indices) j = buffer.sample(rng);
+    for (int k = 0; k < kPrefetchAhead && k < b; ++k) buffer.prefetch_transition(indices[k]);
     for (int k = 0; k < b; ++k) {
-      const int64_t j = buffer.sample(rng);
+      if (k + kPrefetchAhead < b) buffer.prefetch_transition(indices[k + kPrefetchAhead]);
+      const int64_t j = indices[k];
       const int64_t next = buffer.next(j);
       buffer.critic_observation(j, input.col(k).data());
       std::memcpy(input.col(k).data() + obs_dim, buffer.action(j), 4 * sizeof(float));
@@ -130,7 +139,9 @@ struct Td3::ActorHalf {
     const ReplayBuffer& buffer = td3->buffer_;
     const MdpConfig& mdp = td3->config_.mdp;
     const int obs_dim = mdp.critic_observation_dim();
+    for (int k = 0; k < kPrefetchAhead && k < count; ++k) buffer.prefetch_transition(td3->actor_indices_[first + k]);
     for (int k = 0; k < count; ++k) {
+      if (k + kPrefetchAhead < count) buffer.prefetch_transition(td3->actor_indices_[first + k + kPrefetchAhead]);
       const int64_t j = td3->actor_indices_[first + k];
       float* actor = observation.col(k).data();
       buffer.actor_observation(j, actor);
