@@ -58,14 +58,16 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_EQ(t.critic_warmup, 15000);
   EXPECT_EQ(t.actor_warmup, 30000);
   EXPECT_EQ(t.total_steps, 300001);
+  EXPECT_FALSE(t.shared_critic_batch);  // the paper's code: a batch per critic
 }
 
-TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationAndExploration) {
+TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationExplorationAndCriticBatch) {
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(TrainingConfig{}),
               rotorlab::training_config_to_json(rotorlab::paper_training_config()), "", changed);
   EXPECT_EQ(changed, (std::set<std::string>{"mdp.linear_velocity_limit", "mdp.reward_constant",
-                                            "mdp.position_norm_weight", "td3.exploration_noise"}));
+                                            "mdp.position_norm_weight", "td3.exploration_noise",
+                                            "td3.shared_critic_batch"}));
 }
 
 TEST(ShippedConfigs, TrackingIsTheRecipeWithoutExplorationNoiseDecay) {

@@ -61,31 +61,35 @@ TEST(Td3, SameSeedSameRunParallelOrNot) {
 // The run's achieved GFLOP/s divide this count: the updates the schedule takes, each the
 // products of TD3's update written out from the network shapes.
 TEST(Td3, CountsTheUpdatesItRanAndTheirArithmetic) {
-  const TrainingConfig c = small_config(3);  // 6000 steps, critics from 1000, actor from 2000
-  Td3 td3(c);
-  td3.run(6000);
-  const Td3Work& w = td3.work();
-  EXPECT_EQ(w.actions, 6000);
-  EXPECT_EQ(w.critic_updates, (6000 - 1000) / 10 + 1);
-  EXPECT_EQ(w.actor_updates, (6000 - 2000) / 20 + 1);
+  for (const bool shared : {true, false}) {
+    TrainingConfig c = small_config(3);  // 6000 steps, critics from 1000, actor from 2000
+    c.td3.shared_critic_batch = shared;
+    Td3 td3(c);
+    td3.run(6000);
+    const Td3Work& w = td3.work();
+    EXPECT_EQ(w.actions, 6000);
+    EXPECT_EQ(w.critic_updates, (6000 - 1000) / 10 + 1);
+    EXPECT_EQ(w.actor_updates, (6000 - 2000) / 20 + 1);
 
-  const double h = c.td3.hidden_units, b = c.td3.batch_size;
-  const double actor_in = c.mdp.actor_observation_dim();
-  const double critic_in = c.mdp.critic_observation_dim() + 4;
-  const auto forward = [&](double in, double out, double n) { return 2 * n * (in * h + h * h + h * out); };
-  // Per critic: target action, both target critics, its forward, its weight gradients and
-  // the input gradients of its upper two layers.
-  const double critic = forward(actor_in, 4, b) + 3 * forward(critic_in, 1, b) +
-                        forward(critic_in, 1, b) + 2 * b * (h * h + h * 1);
-  // Per half batch: actor forward, critic forward, the critic's gradient down to its 4
-  // action inputs, the actor's weight gradients and upper input gradients.
-  const double n = b / 2;
-  const double actor = forward(actor_in, 4, n) + forward(critic_in, 1, n) +
-                       2 * n * (h * 1 + h * h + 4 * h) + forward(actor_in, 4, n) +
-                       2 * n * (h * h + h * 4);
-  const double expected = w.actions * forward(actor_in, 4, 1) + w.critic_updates * 2 * critic +
-                          w.actor_updates * 2 * actor;
-  EXPECT_NEAR(w.flops, expected, 1e-9 * expected);
+    const double h = c.td3.hidden_units, b = c.td3.batch_size;
+    const double actor_in = c.mdp.actor_observation_dim();
+    const double critic_in = c.mdp.critic_observation_dim() + 4;
+    const auto forward = [&](double in, double out, double n) { return 2 * n * (in * h + h * h + h * out); };
+    // Targets of one batch: the target action and both target critics; shared, one
+    // batch per update, else one per critic.
+    const double targets = (shared ? 1 : 2) * (forward(actor_in, 4, b) + 2 * forward(critic_in, 1, b));
+    // Per critic: its forward, its weight gradients and the input gradients of its upper
+    // two layers.
+    const double learn = forward(critic_in, 1, b) + forward(critic_in, 1, b) + 2 * b * (h * h + h * 1);
+    // Per half batch: actor forward, critic forward, the critic's gradient down to its 4
+    // action inputs, the actor's weight gradients and upper input gradients.
+    const double n = b / 2;
+    const double actor = forward(actor_in, 4, n) + forward(critic_in, 1, n) + 2 * n * (h * 1 + h * h + 4 * h) +
+                         forward(actor_in, 4, n) + 2 * n * (h * h + h * 4);
+    const double expected = w.actions * forward(actor_in, 4, 1) + w.critic_updates * (targets + 2 * learn) +
+                            w.actor_updates * 2 * actor;
+    EXPECT_NEAR(w.flops, expected, 1e-9 * expected) << (shared ? "shared batch" : "a batch per critic");
+  }
 }
 
 TEST(Td3, CurriculumAdvancesAndRewardsAreRecalculated) {

@@ -109,10 +109,17 @@ class KernelSet {
     const int critic_in = config.mdp.critic_observation_dim() + action;
     const nn::Mlp<float> actor({actor_in, h, h, action}, config.td3.activation, config.td3.activation);
     const nn::Mlp<float> critic({critic_in, h, h, 1}, config.td3.activation, nn::Activation::identity);
-    // Per critic update, for each of the two critics: the target action, both target
-    // critics, the critic forward and its backward with parameters.
-    add_forward("actor", actor, b, 2, 0);
-    add_forward("critic", critic, b, 2 * 3, 0);
+    // Per critic update: the targets (the target action and both target critics), of one
+    // shared batch in two halves or of each critic's own batch; then for each critic its
+    // forward and its backward with parameters.
+    if (config.td3.shared_critic_batch) {
+      add_forward("actor", actor, half, 2, 0);
+      add_forward("critic", critic, half, 2 * 2, 0);
+    } else {
+      add_forward("actor", actor, b, 2, 0);
+      add_forward("critic", critic, b, 2 * 2, 0);
+    }
+    add_forward("critic", critic, b, 2, 0);
     add_backward("critic", critic, b, true, 0, 2, 0);
     // Per actor update, for each half batch: actor forward, critic forward, the critic's
     // gradient to its action rows, the actor's backward with parameters.

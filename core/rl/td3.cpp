@@ -29,88 +29,124 @@ nn::Mlp<float> make_network(int inputs, int hidden, int outputs, nn::Activation 
 
 }  // namespace
 
-// One critic's update: its own batch, its own random stream and buffers, so the two
-// critics can update at the same time on two threads and still be deterministic.
+// A critic update's batch: (s, a) for the critic, s' for the target policy and target
+// critics, and the regression target y, one column per sample.
+struct Td3::CriticBatch {
+  std::vector<int64_t> indices;  // the records
+  Eigen::MatrixXf input, next_actor, next_input;
+  Eigen::VectorXf reward, bootstrap, target;
+
+  CriticBatch(const Td3& t, int b)
+      : indices(static_cast<size_t>(b)),
+        input(t.critic_input_dim_, b),
+        next_actor(t.config_.mdp.actor_observation_dim(), b),
+        next_input(t.critic_input_dim_, b),
+        reward(b),
+        bootstrap(b),
+        target(b) {}
+};
+
+// One critic's update, with its own random stream and buffers, so the two critics can
+// update at the same time on two threads and still be deterministic. With per-critic
+// batches (Td3Config::shared_critic_batch false) it samples and targets a batch of its
+// own; with a shared batch each worker computes the targets of half of it, then each
+// regresses its critic on all of it.
 struct Td3::CriticWorker {
   Td3* td3;
   int index;
   Rng rng;
   nn::MlpWorkspace<float> actor_target_ws, target_ws, critic_ws;
-  Eigen::MatrixXf input, next_actor, next_input, d_q;
-  Eigen::VectorXf reward, bootstrap, target, q_min;
+  Eigen::MatrixXf d_q;
+  Eigen::VectorXf q_min;
   nn::MlpGradient<float> gradient;
-  std::vector<int64_t> indices;  // the batch's records
+  CriticBatch own;  // empty when the batch is shared
   bool loss_finite = true;  // of the last update (a read of dL/dQ: no effect on training)
 
   CriticWorker(Td3* t, int i, uint64_t seed)
-      : td3(t), index(i), rng(seed, 10 + static_cast<uint64_t>(i)) {
+      : td3(t),
+        index(i),
+        rng(seed, 10 + static_cast<uint64_t>(i)),
+        own(*t, t->config_.td3.shared_critic_batch ? 0 : t->config_.td3.batch_size) {
     const int b = t->config_.td3.batch_size;
-    const int actor_dim = t->config_.mdp.actor_observation_dim();
     actor_target_ws = nn::MlpWorkspace<float>(t->actor_target_, b);
     target_ws = nn::MlpWorkspace<float>(t->critic_targets_[0], b);
     critic_ws = nn::MlpWorkspace<float>(t->critics_[i], b);
-    input.resize(t->critic_input_dim_, b);
-    next_actor.resize(actor_dim, b);
-    next_input.resize(t->critic_input_dim_, b);
     d_q.resize(1, b);
-    reward.resize(b);
-    bootstrap.resize(b);
-    target.resize(b);
     q_min.resize(b);
     gradient = nn::MlpGradient<float>(t->critics_[i]);
-    indices.resize(static_cast<size_t>(b));
   }
 
-  static void run(void* self) { static_cast<CriticWorker*>(self)->update(); }
+  // Per-critic batches: sample, target and learn from a batch of its own.
+  static void run_own_batch(void* self) {
+    CriticWorker& w = *static_cast<CriticWorker*>(self);
+    for (int64_t& j : w.own.indices) j = w.td3->buffer_.sample(w.rng);
+    w.targets(w.own, 0, static_cast<int>(w.own.indices.size()));
+    w.learn(w.own);
+  }
+  // Shared batch: worker i targets half i of it, then learns from all of it.
+  static void run_shared_targets(void* self) {
+    CriticWorker& w = *static_cast<CriticWorker*>(self);
+    const int b = w.td3->config_.td3.batch_size;
+    w.targets(*w.td3->shared_batch_, w.index == 0 ? 0 : b / 2, w.index == 0 ? b / 2 : b - b / 2);
+  }
+  static void run_shared_learn(void* self) {
+    CriticWorker& w = *static_cast<CriticWorker*>(self);
+    w.learn(*w.td3->shared_batch_);
+  }
 
-  void update() {
+  // Columns first .. first + count of the batch: gathered from the buffer, then their
+  // targets y = r + gamma (1 - terminated) min(Q1', Q2')(s', a').
+  void targets(CriticBatch& batch, int first, int count) {
     const Td3Config& c = td3->config_.td3;
     const ReplayBuffer& buffer = td3->buffer_;
-    const int b = c.batch_size;
     const int obs_dim = td3->config_.mdp.critic_observation_dim();
-    // Batch: (s, a) for the critic, s' for the target policy and target critics. The
-    // indices first (the same draws in the same order), so that each record's memory can
-    // be asked for a few samples before it is read.
-    for (int64_t& j : indices) j = buffer.sample(rng);
-    for (int k = 0; k < kPrefetchAhead && k < b; ++k) buffer.prefetch_transition(indices[k]);
-    for (int k = 0; k < b; ++k) {
-      if (k + kPrefetchAhead < b) buffer.prefetch_transition(indices[k + kPrefetchAhead]);
-      const int64_t j = indices[k];
+    // Each record's memory is asked for a few samples before it is read.
+    for (int k = first; k < first + kPrefetchAhead && k < first + count; ++k) buffer.prefetch_transition(batch.indices[k]);
+    for (int k = first; k < first + count; ++k) {
+      if (k + kPrefetchAhead < first + count) buffer.prefetch_transition(batch.indices[k + kPrefetchAhead]);
+      const int64_t j = batch.indices[k];
       const int64_t next = buffer.next(j);
-      buffer.critic_observation(j, input.col(k).data());
-      std::memcpy(input.col(k).data() + obs_dim, buffer.action(j), 4 * sizeof(float));
-      buffer.actor_observation(next, next_actor.col(k).data());
-      buffer.critic_observation(next, next_input.col(k).data());
-      reward[k] = buffer.reward(j);
-      bootstrap[k] = buffer.kind(next) == RecordKind::terminated ? 0.0f : c.gamma;
+      buffer.critic_observation(j, batch.input.col(k).data());
+      std::memcpy(batch.input.col(k).data() + obs_dim, buffer.action(j), 4 * sizeof(float));
+      buffer.actor_observation(next, batch.next_actor.col(k).data());
+      buffer.critic_observation(next, batch.next_input.col(k).data());
+      batch.reward[k] = buffer.reward(j);
+      batch.bootstrap[k] = buffer.kind(next) == RecordKind::terminated ? 0.0f : c.gamma;
     }
     // Target policy smoothing: a' = clamp(pi'(s') + clip(noise), -1, 1).
-    const auto next_action = td3->actor_target_.forward(next_actor, actor_target_ws);
-    for (int k = 0; k < b; ++k)
+    const auto next_action = td3->actor_target_.forward(batch.next_actor.middleCols(first, count), actor_target_ws);
+    for (int k = 0; k < count; ++k)
       for (int i = 0; i < 4; ++i) {
         const float noise = std::clamp(c.target_noise * rng.normal(), -c.target_noise_clip, c.target_noise_clip);
-        next_input(obs_dim + i, k) = std::clamp(next_action(i, k) + noise, -1.0f, 1.0f);
+        batch.next_input(obs_dim + i, first + k) = std::clamp(next_action(i, k) + noise, -1.0f, 1.0f);
       }
-    // y = r + gamma (1 - terminated) min(Q1', Q2')(s', a')
-    q_min = td3->critic_targets_[0].forward(next_input, target_ws).row(0).transpose();
-    q_min = q_min.cwiseMin(td3->critic_targets_[1].forward(next_input, target_ws).row(0).transpose());
-    target = reward + bootstrap.cwiseProduct(q_min);
-    // Mean squared error: dL/dQ = 2 (Q - y) / B.
+    const auto next_input = batch.next_input.middleCols(first, count);
+    auto q = q_min.head(count);
+    q = td3->critic_targets_[0].forward(next_input, target_ws).row(0).transpose();
+    q = q.cwiseMin(td3->critic_targets_[1].forward(next_input, target_ws).row(0).transpose());
+    batch.target.segment(first, count) = batch.reward.segment(first, count) + batch.bootstrap.segment(first, count).cwiseProduct(q);
+  }
+
+  // One Adam step of this critic on the batch's mean squared error: dL/dQ = 2 (Q - y) / B.
+  void learn(const CriticBatch& batch) {
+    const int b = td3->config_.td3.batch_size;
     nn::Mlp<float>& critic = td3->critics_[index];
-    const auto q = critic.forward(input, critic_ws);
-    d_q.row(0) = (q.row(0) - target.transpose()) * (2.0f / static_cast<float>(b));
+    const auto q = critic.forward(batch.input, critic_ws);
+    d_q.row(0) = (q.row(0) - batch.target.transpose()) * (2.0f / static_cast<float>(b));
     loss_finite = d_q.allFinite();
-    critic.backward(input, critic_ws, d_q, gradient);
+    critic.backward(batch.input, critic_ws, d_q, gradient);
     td3->critic_optimizers_[index].step(critic, gradient);
   }
 
-  // The matrix products of one update(), in the order it runs them.
-  double flops() const {
+  // The matrix products of targets(count columns) and of learn(), in the order they run.
+  double targets_flops(int count) const {
+    return nn::forward_flops(td3->actor_target_, count) + nn::forward_flops(td3->critic_targets_[0], count) +
+           nn::forward_flops(td3->critic_targets_[1], count);
+  }
+  double learn_flops() const {
     const int b = td3->config_.td3.batch_size;
     const nn::Mlp<float>& critic = td3->critics_[index];
-    return nn::forward_flops(td3->actor_target_, b) + nn::forward_flops(td3->critic_targets_[0], b) +
-           nn::forward_flops(td3->critic_targets_[1], b) + nn::forward_flops(critic, b) +
-           nn::backward_flops(critic, b, true, 0);
+    return nn::forward_flops(critic, b) + nn::backward_flops(critic, b, true, 0);
   }
 };
 
@@ -190,6 +226,7 @@ Td3::Td3(const TrainingConfig& config)
   actor_optimizer_ = nn::Adam<float>(actor_, hyper.actor_optimizer);
   for (int i = 0; i < 2; ++i) critic_optimizers_[i] = nn::Adam<float>(critics_[i], hyper.critic_optimizer);
   for (int i = 0; i < 2; ++i) critic_workers_[i] = std::make_unique<CriticWorker>(this, i, config.seed);
+  shared_batch_ = std::make_unique<CriticBatch>(*this, hyper.shared_critic_batch ? hyper.batch_size : 0);
 
   const int b = hyper.batch_size;
   act_workspace_ = nn::MlpWorkspace<float>(actor_, std::max(b, 256));
@@ -294,12 +331,29 @@ int64_t Td3::run(int64_t n) {
 
 void Td3::update_critics() {
   auto t = Clock::now();
-  worker_.start(&CriticWorker::run, critic_workers_[1].get());
-  critic_workers_[0]->update();
-  worker_.wait();
-  for (int i = 0; i < 2; ++i) nn::polyak_update(critic_targets_[i], critics_[i], config_.td3.polyak);
+  CriticWorker& first = *critic_workers_[0];
+  CriticWorker& second = *critic_workers_[1];
+  const int b = config_.td3.batch_size;
+  if (config_.td3.shared_critic_batch) {
+    // One batch for both critics: its records drawn here, the targets in two halves, one
+    // per thread, then each critic's step on the whole batch.
+    for (int64_t& j : shared_batch_->indices) j = buffer_.sample(first.rng);
+    worker_.start(&CriticWorker::run_shared_targets, &second);
+    CriticWorker::run_shared_targets(&first);
+    worker_.wait();
+    worker_.start(&CriticWorker::run_shared_learn, &second);
+    CriticWorker::run_shared_learn(&first);
+    worker_.wait();
+    work_.flops += first.targets_flops(b / 2) + second.targets_flops(b - b / 2);
+  } else {
+    worker_.start(&CriticWorker::run_own_batch, &second);
+    CriticWorker::run_own_batch(&first);
+    worker_.wait();
+    work_.flops += first.targets_flops(b) + second.targets_flops(b);
+  }
+  work_.flops += first.learn_flops() + second.learn_flops();
   ++work_.critic_updates;
-  work_.flops += critic_workers_[0]->flops() + critic_workers_[1]->flops();
+  for (int i = 0; i < 2; ++i) nn::polyak_update(critic_targets_[i], critics_[i], config_.td3.polyak);
   timing_.critic_updates += since(t);
 }
 

@@ -3,8 +3,9 @@
 // optimisers, replay buffer, environment and the loop; run(n) takes n environment
 // steps, training as it goes. Built from a TrainingConfig (its hyperparameters:
 // Td3Config, td3_config.hpp).
-// Twin critics see the privileged observation (asymmetric actor-critic); each critic
-// samples its own batch and the two critic updates run on two threads. The actor is
+// Twin critics see the privileged observation (asymmetric actor-critic); they learn from
+// one batch and one target (Td3Config::shared_critic_batch) or each from its own, as the
+// paper's code does, and the two critic updates run on two threads. The actor is
 // updated every second critic update (policy delay), targets by Polyak averaging.
 #include <cstdint>
 #include <functional>
@@ -81,6 +82,7 @@ class Td3 {
   void for_each_state(const std::function<void(void*, size_t)>& visit);
 
  private:
+  struct CriticBatch;
   struct CriticWorker;
   struct ActorHalf;
   void reset_episode();
@@ -102,6 +104,7 @@ class Td3 {
   Rng env_rng_, exploration_rng_, actor_batch_rng_;
   std::unique_ptr<CriticWorker> critic_workers_[2];
   WorkerThread worker_;
+  std::unique_ptr<CriticBatch> shared_batch_;  // the critics' batch when they share one
 
   // Acting.
   mutable nn::MlpWorkspace<float> act_workspace_;

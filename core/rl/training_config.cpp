@@ -94,6 +94,7 @@ void visit(Td3Config& c, V&& v) {
   v("actor_warmup", c.actor_warmup);
   v("total_steps", c.total_steps);
   v("parallel_critics", c.parallel_critics);
+  v("shared_critic_batch", c.shared_critic_batch);
   v("deploy_polyak_actor", c.deploy_polyak_actor);
 }
 
