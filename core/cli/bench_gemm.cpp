@@ -4,7 +4,6 @@
 // (nn/fma_peak.hpp), and the same for a whole critic and actor update's products,
 // each kernel weighted by how often an update runs it.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <iostream>
@@ -18,6 +17,7 @@
 #include "core/nn/fma_peak.hpp"
 #include "core/nn/mlp.hpp"
 #include "core/rl/training_config.hpp"
+#include "core/util/cpu_clock.hpp"
 
 namespace rotorlab::cli {
 namespace {
@@ -29,8 +29,9 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Kernel samples last about this long; each is paired with a peak sample as long, so a
-// shared machine's load slows both alike.
+// Kernel samples last about this long, in this thread's CPU time; each is paired with a
+// peak sample as long, so what a shared machine's neighbours still cost (caches, a
+// shared core) weighs on both alike.
 constexpr double kSampleSeconds = 0.005;
 using Layer = nn::DenseLayer<float>;
 
@@ -84,12 +85,12 @@ struct Kernel {
       case Pass::weight_gradient: layer.parameter_gradient(input, delta, weight_grad, bias_grad); return;
     }
   }
-  // Seconds per call over about 5 ms of calls.
+  // CPU seconds per call (util/cpu_clock.hpp) over about 5 ms of calls.
   void sample() {
     const auto time = [&](int calls) {
-      const auto start = std::chrono::steady_clock::now();
+      const double start = thread_cpu_seconds();
       for (int i = 0; i < calls; ++i) call();
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / calls;
+      return (thread_cpu_seconds() - start) / calls;
     };
     const double once = time(3);
     const int calls = std::max(1, static_cast<int>(kSampleSeconds / std::max(once, 1e-9)));

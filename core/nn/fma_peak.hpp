@@ -6,11 +6,11 @@
 #pragma once
 
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
 #include <vector>
 
 #include "core/nn/gemm.hpp"
+#include "core/util/cpu_clock.hpp"
 
 namespace rotorlab::nn {
 
@@ -19,7 +19,8 @@ namespace rotorlab::nn {
 inline constexpr int kFmaChains = gemm_detail::kSimdBytes == 64 ? 16 : 12;
 inline constexpr double kFlopsPerFmaIteration = 2.0 * kFmaChains * gemm_detail::kLanes<float>;
 
-// GFLOP/s (2 per multiply-add) of `iterations` passes over the chains.
+// GFLOP/s (2 per multiply-add) of `iterations` passes over the chains, per second of
+// this thread's CPU time (util/cpu_clock.hpp).
 inline double fma_loop_gflops(std::int64_t iterations) {
   using V = gemm_detail::Wide<float>;
   V acc[kFmaChains];
@@ -29,10 +30,10 @@ inline double fma_loop_gflops(std::int64_t iterations) {
   // them into a memory operand of every FMA.
   volatile float scale_value = 0.999999f, add_value = 1e-6f;
   const V scale = V{} + scale_value, add = V{} + add_value;
-  const auto start = std::chrono::steady_clock::now();
+  const double start = thread_cpu_seconds();
   for (std::int64_t i = 0; i < iterations; ++i)
     for (int c = 0; c < kFmaChains; ++c) acc[c] = acc[c] * scale + add;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = thread_cpu_seconds() - start;
   V sum{};
   for (int c = 0; c < kFmaChains; ++c) sum += acc[c];
   volatile float sink = sum[0];  // depends on every chain, so the loop stays
