@@ -3,8 +3,9 @@
 // optimisers, replay buffer, environment and the loop; run(n) takes n environment
 // steps, training as it goes. Built from a TrainingConfig (its hyperparameters:
 // Td3Config, td3_config.hpp).
-// Twin critics see the privileged observation (asymmetric actor-critic); each critic
-// samples its own batch and the two critic updates run on two threads. The actor is
+// Twin critics see the privileged observation (asymmetric actor-critic); they learn from
+// one batch and one target (Td3Config::shared_critic_batch) or each from its own, as the
+// paper's code does, and the two critic updates run on two threads. The actor is
 // updated every second critic update (policy delay), targets by Polyak averaging.
 #include <cstdint>
 #include <functional>
@@ -38,6 +39,14 @@ struct Td3Timing {
   double simulation = 0, action_inference = 0, critic_updates = 0, actor_updates = 0, curriculum = 0;
 };
 
+// What run() computed in this process (not carried by checkpoints, like Td3Timing): the
+// exploring actor's actions, the critic updates (both critics) and actor updates, and
+// their matrix-product FLOPs (nn/flop_count.hpp), for the run's achieved GFLOP/s.
+struct Td3Work {
+  int64_t actions = 0, critic_updates = 0, actor_updates = 0;
+  double flops = 0;
+};
+
 class Td3 {
  public:
   explicit Td3(const TrainingConfig& config);
@@ -62,6 +71,7 @@ class Td3 {
   float exploration_noise() const { return exploration_sigma_; }
   const ReplayBuffer& replay_buffer() const { return buffer_; }
   const Td3Timing& timing() const { return timing_; }
+  const Td3Work& work() const { return work_; }
   // The actor's current observation (e.g. as the exported header's test input).
   const std::vector<float>& observation() const { return observation_; }
   // The trained policy, deterministic, on a batch of observations (actor dim x n, column-major).
@@ -72,6 +82,7 @@ class Td3 {
   void for_each_state(const std::function<void(void*, size_t)>& visit);
 
  private:
+  struct CriticBatch;
   struct CriticWorker;
   struct ActorHalf;
   void reset_episode();
@@ -93,6 +104,7 @@ class Td3 {
   Rng env_rng_, exploration_rng_, actor_batch_rng_;
   std::unique_ptr<CriticWorker> critic_workers_[2];
   WorkerThread worker_;
+  std::unique_ptr<CriticBatch> shared_batch_;  // the critics' batch when they share one
 
   // Acting.
   mutable nn::MlpWorkspace<float> act_workspace_;
@@ -106,6 +118,7 @@ class Td3 {
   float exploration_sigma_;
   std::string divergence_;  // why training diverged; empty while it is sound
   Td3Timing timing_;
+  Td3Work work_;
 };
 
 }  // namespace rotorlab
