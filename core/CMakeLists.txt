@@ -8,7 +8,19 @@ file(GLOB ROTORLAB_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/mdp/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rl/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cpp)
-add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES})
+# The airframe presets (models/*.json) compiled in as text: core/sim/model_presets.hpp.
+file(GLOB ROTORLAB_MODEL_PRESET_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/models/*.json)
+list(SORT ROTORLAB_MODEL_PRESET_FILES)
+string(REPLACE ";" "|" rotorlab_preset_argument "${ROTORLAB_MODEL_PRESET_FILES}")
+set(ROTORLAB_MODEL_PRESET_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/model_preset_files.cpp)
+add_custom_command(
+  OUTPUT ${ROTORLAB_MODEL_PRESET_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ROTORLAB_MODEL_PRESET_SOURCE} -DFILES=${rotorlab_preset_argument}
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_model_presets.cmake
+  DEPENDS ${ROTORLAB_MODEL_PRESET_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_model_presets.cmake
+  COMMENT "Embedding the airframe presets (models/*.json)"
+  VERBATIM)
+add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES} ${ROTORLAB_MODEL_PRESET_SOURCE})
 target_include_directories(rotorlab_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rotorlab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 

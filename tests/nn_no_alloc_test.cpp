@@ -17,6 +17,8 @@
 
 #include "core/nn/adam.hpp"
 #include "core/nn/mlp.hpp"
+#include "core/mdp/environment.hpp"
+#include "core/sim/model_presets.hpp"
 
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
@@ -162,6 +164,31 @@ TEST(NnNoAllocation, TrainingRoundMakesNoHeapCalls) {
     EXPECT_EQ(counter.calls(), 0);
   }
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+// The same for the environment of the training loop with domain randomisation: each reset
+// draws a model and rebuilds the integrator's constants in place.
+TEST(NnNoAllocation, RandomisedEnvironmentEpisodesMakeNoHeapCalls) {
+  SKIP_WITHOUT_COUNTER();
+  MdpConfig c;
+  c.randomisation = {0.2f, 0.2f, 0.2f, 0.2f, 0.2f, 0.2f, true};
+  Environment env(model_preset("crazyflie_brushless"), c);
+  Rng rng(4);
+  std::vector<float> actor(c.actor_observation_dim()), critic(c.critic_observation_dim());
+  env.reset(rng);
+  float sink = 0;
+  {
+    HeapCallCounter counter;
+    for (int t = 0; t < 3000; ++t) {
+      if (t % 100 == 0) env.reset(rng);
+      env.observe(actor.data(), critic.data(), rng);
+      const float a[4] = {0.2f, 0.1f, 0.3f, 0.2f};
+      sink += env.step(a, c.reward_weights.target).reward;
+    }
+    EXPECT_EQ(counter.calls(), 0);
+  }
+  volatile float keep = sink;  // the steps are not optimised away
+  (void)keep;
 }
 
 }  // namespace

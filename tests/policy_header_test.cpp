@@ -75,7 +75,7 @@ PolicyHeaderInfo random_policy(PolicyActivation activation, std::uint32_t seed) 
   info.observation_dim = 18 + 4 * 32;
   info.seed = seed;
   info.steps = 300000;
-  info.model_preset = "paper";
+  info.airframe = "crazyflie";
   info.activation = activation;
   info.layers.push_back(random_layer(rng, 146, 64));
   info.layers.push_back(random_layer(rng, 64, 64));
@@ -279,7 +279,9 @@ TEST(PolicyHeader, DocumentsContractInHeader) {
                              "#define ROTORLAB_POLICY_ACTION_HISTORY 32", "#define ROTORLAB_POLICY_CONTROL_HZ 100",
                              "static inline void rotorlab_policy_eval(const float *obs, float *action)",
                              "static const float rotorlab_policy_test_obs[", "static const float rotorlab_policy_test_action[",
-                             "seed 3, 300000 steps, model preset \"paper\"", "(a + 1) / 2 * 21702", "(a + 1) / 2 * 65535",
+                             "seed 3, 300000 steps, airframe \"crazyflie\"", "#define ROTORLAB_POLICY_AIRFRAME \"crazyflie\"",
+                             "#define ROTORLAB_POLICY_RPM_MIN 0.0f", "#define ROTORLAB_POLICY_RPM_MAX 21702.0f",
+                             "RPM_MIN + (a + 1) / 2 * (RPM_MAX - RPM_MIN)", "setpoint / RPM_MAX * 65535",
                              "front-right", "oldest first, newest last", "body frame", "world frame", "#ifndef ROTORLAB_POLICY_H"}) {
     EXPECT_NE(text.find(needle), std::string::npos) << "missing: " << needle;
   }
@@ -375,12 +377,15 @@ TEST(PolicyHeader, RejectsTestPairThatDisagreesWithNetwork) {
   expect_invalid(info, "test_action");
 }
 
-TEST(PolicyHeader, RejectsPresetThatWouldBreakTheComment) {
+TEST(PolicyHeader, RejectsAirframeThatWouldBreakTheCommentAndAnEmptyRpmRange) {
   PolicyHeaderInfo info = random_policy(PolicyActivation::fast_tanh, 14);
-  info.model_preset = "paper */ int x;";
-  expect_invalid(info, "model_preset");
-  info.model_preset = "";
-  expect_invalid(info, "model_preset");
+  info.airframe = "paper */ int x;";
+  expect_invalid(info, "airframe");
+  info.airframe = "";
+  expect_invalid(info, "airframe");
+  info = random_policy(PolicyActivation::fast_tanh, 14);
+  info.rpm_min = 22000;
+  expect_invalid(info, "rpm_min, rpm_max");
 }
 
 TEST(PolicyHeader, SaveWritesTheSameTextAtomically) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/mdp/environment.hpp"
+#include "core/mdp/mdp_for_model.hpp"
 #include "core/mdp/observation.hpp"
 #include "core/mdp/reward.hpp"
 #include "core/rl/replay_buffer.hpp"
@@ -61,7 +62,7 @@ Recorded fill(ReplayBuffer& buffer, const MdpConfig& c, int steps, const RewardW
 TEST(ReplayBuffer, RebuiltObservationsEqualTheEnvironments) {
   MdpConfig c;
   c.action_history = 32;
-  ReplayBuffer buffer(c, 5000);
+  ReplayBuffer buffer(resolved_for_model(c, crazyflie_model()), 5000);
   const Recorded rec = fill(buffer, c, 3000, c.reward_weights.initial, 1);
   ASSERT_EQ(static_cast<size_t>(buffer.size()), rec.observations.size());
   EXPECT_EQ(buffer.transitions(), 3000);
@@ -77,7 +78,7 @@ TEST(ReplayBuffer, CriticSeesWhatTheEnvironmentShowsIt) {
   for (const bool asymmetric : {true, false}) {
     MdpConfig c;
     c.asymmetric_critic = asymmetric;
-    ReplayBuffer buffer(c, 3000);
+    ReplayBuffer buffer(resolved_for_model(c, crazyflie_model()), 3000);
     const Recorded rec = fill(buffer, c, 2000, c.reward_weights.initial, 4);
     std::vector<float> critic(c.critic_observation_dim());
     for (int64_t i = 0; i < buffer.size(); ++i) {
@@ -90,7 +91,7 @@ TEST(ReplayBuffer, CriticSeesWhatTheEnvironmentShowsIt) {
 TEST(ReplayBuffer, RebuildsAcrossTheRingsEnd) {
   MdpConfig c;
   c.action_history = 5;
-  ReplayBuffer buffer(c, 301);  // wraps several times
+  ReplayBuffer buffer(resolved_for_model(c, crazyflie_model()), 301);  // wraps several times
   const Recorded rec = fill(buffer, c, 1000, c.reward_weights.initial, 2);
   std::vector<float> rebuilt(c.actor_observation_dim());
   Rng rng(0);
@@ -106,7 +107,7 @@ TEST(ReplayBuffer, RebuildsAcrossTheRingsEnd) {
 }
 
 TEST(ReplayBuffer, RewardRecalculationEqualsRecomputingFromScratch) {
-  const MdpConfig c;
+  const MdpConfig c = resolved_for_model(MdpConfig{}, crazyflie_model());
   ReplayBuffer buffer(c, 4000);
   const Recorded rec = fill(buffer, c, 2000, c.reward_weights.initial, 3);
   const RewardWeights w = c.reward_weights.target;
@@ -126,7 +127,7 @@ TEST(ReplayBuffer, RecalculatedRewardsEqualTheEnvironmentsWithNewWeights) {
   // Replaying the same episodes with the new weights from the start gives the same rewards.
   MdpConfig c;
   c.observation_noise = false;  // the replay must not depend on the noise stream
-  ReplayBuffer a(c, 3000), b(c, 3000);
+  ReplayBuffer a(resolved_for_model(c, crazyflie_model()), 3000), b(resolved_for_model(c, crazyflie_model()), 3000);
   fill(a, c, 1500, c.reward_weights.initial, 4);
   fill(b, c, 1500, c.reward_weights.target, 4);
   a.recalculate_rewards(c.reward_weights.target);
@@ -136,9 +137,14 @@ TEST(ReplayBuffer, RecalculatedRewardsEqualTheEnvironmentsWithNewWeights) {
   }
 }
 
+TEST(ReplayBuffer, RefusesAnUnresolvedActionBaseline) {
+  // "hover" is resolved by the environment from its model; the buffer alone would use 0.
+  EXPECT_THROW(ReplayBuffer(MdpConfig{}, 100), std::invalid_argument);
+}
+
 TEST(ReplayBuffer, SamplesUniformlyAmongTransitions) {
   const MdpConfig c;
-  ReplayBuffer buffer(c, 2000);
+  ReplayBuffer buffer(resolved_for_model(c, crazyflie_model()), 2000);
   fill(buffer, c, 1000, c.reward_weights.initial, 5);
   std::vector<int> hits(buffer.size(), 0);
   Rng rng(9);

@@ -39,6 +39,7 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_FLOAT_EQ(m.position_norm_weight, 0.0f);
   EXPECT_FLOAT_EQ(m.linear_velocity_limit, 1000.0f);
   EXPECT_FLOAT_EQ(m.position_limit, 0.6f);
+  EXPECT_TRUE(m.action_baseline == (rotorlab::ActionBaseline{false, 0.334f}));
   EXPECT_TRUE(m.reward_weights.initial == (rotorlab::RewardWeights{5, 5, 0.01f, 0, 0.01f}));
   EXPECT_TRUE(m.reward_weights.target == (rotorlab::RewardWeights{40, 5, 1, 0, 1}));
   EXPECT_TRUE(m.reward_weights.factor == (rotorlab::RewardWeights{1.2f, 1, 1.4f, 1, 1.4f}));
@@ -64,8 +65,11 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationAndExplo
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(TrainingConfig{}),
               rotorlab::training_config_to_json(rotorlab::paper_training_config()), "", changed);
+  // action_baseline: the recipe centres the action cost on the model's hover action
+  // ("hover", 0.33403 for the Crazyflie), the paper on its rounded 0.334.
   EXPECT_EQ(changed, (std::set<std::string>{"mdp.linear_velocity_limit", "mdp.reward_constant",
-                                            "mdp.position_norm_weight", "td3.exploration_noise"}));
+                                            "mdp.position_norm_weight", "mdp.action_baseline",
+                                            "td3.exploration_noise"}));
 }
 
 TEST(ShippedConfigs, TrackingIsTheRecipeWithoutExplorationNoiseDecay) {
@@ -73,4 +77,16 @@ TEST(ShippedConfigs, TrackingIsTheRecipeWithoutExplorationNoiseDecay) {
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
   EXPECT_EQ(changed, (std::set<std::string>{"mdp.exploration_noise_decay"}));  // the paper's tracking choice
+}
+
+TEST(ShippedConfigs, RandomisedIsTheRecipeWithEveryParameterDrawnWithin20Percent) {
+  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "randomised.json");
+  std::set<std::string> changed;
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
+  EXPECT_EQ(changed, (std::set<std::string>{"mdp.randomisation.mass", "mdp.randomisation.inertia",
+                                            "mdp.randomisation.thrust_curve", "mdp.randomisation.torque_constant",
+                                            "mdp.randomisation.motor_time_constant",
+                                            "mdp.randomisation.rotor_position"}));
+  EXPECT_FLOAT_EQ(c.mdp.randomisation.mass, 0.2f);
+  EXPECT_TRUE(c.mdp.critic_sees_model());
 }

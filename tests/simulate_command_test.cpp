@@ -166,7 +166,9 @@ TEST(SimulateCommand, NamesLineAndFieldOfBadInput) {
 
   r = run("simulate --model /nonexistent.json", good + "\n");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("cannot open model file /nonexistent.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("model \"/nonexistent.json\" is neither a preset (crazyflie, crazyflie_brushless) nor a model JSON file"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(SimulateCommand, OtherAirframeFromModelFile) {

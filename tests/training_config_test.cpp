@@ -37,12 +37,19 @@ namespace {
   X(episode_steps, 321)                                                             \
   X(reward_scale, 0.75f)                                                            \
   X(reward_constant, 1.5f)                                                          \
-  X(action_baseline, 0.25f)                                                         \
+  X(action_baseline, (ActionBaseline{false, 0.25f}))                                \
   X(position_norm_weight, 0.5f)                                                     \
   X(reward_weights.initial, (RewardWeights{1.5f, 2.5f, 0.5f, 0.25f, 0.125f}))       \
   X(reward_weights.target, (RewardWeights{30.0f, 6.0f, 2.0f, 0.5f, 3.0f}))          \
   X(reward_weights.factor, (RewardWeights{1.1f, 1.3f, 1.5f, 1.7f, 1.9f}))           \
-  X(reward_weights.interval, 50000)
+  X(reward_weights.interval, 50000)                                                 \
+  X(randomisation.mass, 0.1f)                                                       \
+  X(randomisation.inertia, 0.2f)                                                    \
+  X(randomisation.thrust_curve, 0.05f)                                              \
+  X(randomisation.torque_constant, 0.15f)                                           \
+  X(randomisation.motor_time_constant, 0.3f)                                        \
+  X(randomisation.rotor_position, 0.04f)                                            \
+  X(randomisation.privileged, false)
 
 #define ROTORLAB_TD3_FIELDS(X)                     \
   X(hidden_units, 48)                              \
@@ -123,9 +130,9 @@ TEST(TrainingConfig, WritesEveryFieldItReads) {
   ROTORLAB_TD3_FIELDS(ROTORLAB_COUNT)
 #undef ROTORLAB_COUNT
   // Nested objects: reward_weights has initial/target/factor (5 weights each) and interval;
-  // each optimiser has 5 values.
+  // randomisation its spreads; each optimiser has 5 values.
   const auto& w = j["mdp"]["reward_weights"];
-  EXPECT_EQ(leaves(j["mdp"]) + 3 + leaves(w), mdp);
+  EXPECT_EQ(leaves(j["mdp"]) + 3 + leaves(w) + leaves(j["mdp"]["randomisation"]), mdp);
   EXPECT_EQ(leaves(w["initial"]), 5);
   EXPECT_EQ(leaves(j["td3"]) + leaves(j["td3"]["actor_optimizer"]) + leaves(j["td3"]["critic_optimizer"]), td3);
 }

@@ -9,6 +9,7 @@
 #include "core/cli/output_file.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
+#include "core/rl/perturbed_evaluation.hpp"
 #include "core/rl/policy_export.hpp"
 #include "core/util/atomic_file.hpp"
 
@@ -21,44 +22,78 @@ std::unique_ptr<Td3> open_checkpoint(const std::string& where) {
   return load_checkpoint(std::filesystem::is_directory(p) ? (p / "checkpoint").string() : where);
 }
 
-void run_eval(const std::string& checkpoint, int episodes, uint64_t seed, bool as_json, const std::string& overrides) {
-  const auto td3 = open_checkpoint(checkpoint);
+struct EvalOptions {
+  std::string checkpoint, overrides, model;
+  int episodes = 256;
+  uint64_t seed = 12345;
+  bool as_json = false;
+  std::vector<double> perturb;  // relative spreads
+  int perturb_models = 32, perturb_episodes = 16;
+};
+
+void run_eval(const EvalOptions& o) {
+  const auto td3 = open_checkpoint(o.checkpoint);
   // --eval-overrides: the same JSON as `rotorlab train --eval-overrides`.
-  const auto o = overrides.empty() ? nlohmann::json::object() : read_json_file(overrides);
-  const EvaluationSetting s = evaluation_setting(td3->config(), o);
-  const EvaluationResult e = evaluate_policy(td3->policy(), s.model, s.mdp, episodes, seed);
-  const HoverResult h = hover_test(td3->policy(), s.model, s.mdp, episodes, seed + 1);
-  if (as_json) {
+  const auto overrides = o.overrides.empty() ? nlohmann::json::object() : read_json_file(o.overrides);
+  EvaluationSetting s = evaluation_setting(td3->config(), overrides);
+  if (!o.model.empty()) s.model = model_option(o.model);  // the policy flown on another airframe
+  const EvaluationResult e = evaluate_policy(td3->policy(), s.model, s.mdp, o.episodes, o.seed);
+  const HoverResult h = hover_test(td3->policy(), s.model, s.mdp, o.episodes, o.seed + 1);
+  std::vector<PerturbedEvaluation> perturbed;
+  for (double spread : o.perturb)
+    perturbed.push_back(evaluate_perturbed(td3->policy(), s.model, s.mdp, spread, o.perturb_models,
+                                           o.perturb_episodes, o.seed + 2));
+  if (o.as_json) {
     nlohmann::json out = evaluation_to_json(e);
     out.update({{"step", td3->step()},
+                {"model", s.model.name},
                 {"hover_survival", h.survival},
                 {"hover_position_error_m", h.position_error_m},
                 {"hover_position_error_xy_m", h.position_error_xy_m}});
+    if (!perturbed.empty()) {
+      out["perturbed"] = nlohmann::json::array();
+      for (const auto& p : perturbed) out["perturbed"].push_back(perturbed_evaluation_to_json(p));
+    }
     std::cout << out.dump() << "\n";
     return;
   }
-  std::printf("policy after %lld steps, %d episodes\n", static_cast<long long>(td3->step()), episodes);
+  std::printf("policy after %lld steps on %s, %d episodes\n", static_cast<long long>(td3->step()), s.model.name.c_str(),
+              o.episodes);
   std::printf("  episode length  %.1f +- %.1f of %d\n", e.length_mean, e.length_std, td3->mdp().episode_steps);
   std::printf("  return          %.1f +- %.1f\n", e.return_mean, e.return_std);
   std::printf("  hover 20 s      %.1f %% survive, mean position error %.3f m, %.3f m in xy (last 10 s)\n",
               100 * h.survival, h.position_error_m, h.position_error_xy_m);
+  for (const auto& p : perturbed)
+    std::printf("  perturbed +-%.0f %% (%d models x %d): hover %.1f %% survive (worst model %.1f %%), error %.3f m, "
+                "%.3f m in xy; episode length %.1f\n",
+                100 * p.spread, p.models, p.episodes_per_model, 100 * p.hover_survival,
+                100 * p.worst_model_hover_survival, p.hover_position_error_m, p.hover_position_error_xy_m,
+                p.episode_length_mean);
 }
 
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("eval", "Evaluate a trained policy: episodes from the training distribution and a hover test");
-  static std::string checkpoint;
-  static int episodes = 256;
-  static uint64_t seed = 12345;
-  static bool as_json = false;
-  static std::string overrides;
-  cmd->add_option("--checkpoint", checkpoint, "Run directory or checkpoint file")->required();
-  cmd->add_option("--episodes", episodes, "Episodes")->check(whole_number(1, kMaxEvaluationEpisodes));
-  cmd->add_option("--seed", seed, "Evaluation seed")->check(seed_number());
-  cmd->add_flag("--json", as_json, "Print one JSON object");
-  cmd->add_option("--eval-overrides", overrides, "JSON overrides of the MDP/model to fly under (as train's)");
-  cmd->callback([] { run_eval(checkpoint, episodes, seed, as_json, overrides); });
+  static EvalOptions o;
+  cmd->add_option("--checkpoint", o.checkpoint, "Run directory or checkpoint file")->required();
+  cmd->add_option("--episodes", o.episodes, "Episodes")->check(whole_number(1, kMaxEvaluationEpisodes));
+  cmd->add_option("--seed", o.seed, "Evaluation seed")->check(seed_number());
+  cmd->add_flag("--json", o.as_json, "Print one JSON object");
+  cmd->add_option("--eval-overrides", o.overrides, "JSON overrides of the MDP/model to fly under (as train's)");
+  cmd->add_option("--model", o.model, "Fly on this airframe: a preset or a model JSON file (default: the trained one)");
+  cmd->add_option("--perturb", o.perturb,
+                  "Also fly models perturbed by these relative spreads, e.g. 0.1,0.2 (every parameter times a "
+                  "factor in [1 - S, 1 + S])")
+      ->delimiter(',')
+      ->check(number_in(0, 0.99));
+  cmd->add_option("--perturb-models", o.perturb_models, "Perturbed models per spread (fixed seed)")
+      ->check(whole_number(1, kMaxPerturbedModels))
+      ->capture_default_str();
+  cmd->add_option("--perturb-episodes", o.perturb_episodes, "Hover flights and episodes per perturbed model")
+      ->check(whole_number(1, kMaxEvaluationEpisodes))
+      ->capture_default_str();
+  cmd->callback([] { run_eval(o); });
 }
 
 void add_export_command(CLI::App& app) {

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   rotorlab::cli::add_track_command(app);
   rotorlab::cli::add_sweep_command(app);
   rotorlab::cli::add_bench_command(app);
+  rotorlab::cli::add_model_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -103,7 +103,7 @@ std::string simulate_line(const std::string& line, const DynamicsConstants<float
 namespace {
 
 int run_simulate(const std::string& input, const std::string& model_path) {
-  const QuadrotorModel model = model_path.empty() ? crazyflie_model() : load_model_file(model_path);
+  const QuadrotorModel model = model_path.empty() ? crazyflie_model() : model_option(model_path);
   const DynamicsConstants<float> constants(model);
   std::ifstream file;
   if (!input.empty() && input != "-") {
@@ -134,7 +134,7 @@ void add_simulate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "Replay action sequences from given states (JSON Lines in, JSON Lines out)");
   static std::string input, model;
   cmd->add_option("input", input, "JSON Lines file (default: standard input)");
-  cmd->add_option("--model", model, "Airframe model JSON (default: the paper's Crazyflie)");
+  cmd->add_option("--model", model, "Airframe: a preset (rotorlab model list) or a model JSON file (default: crazyflie)");
   cmd->callback([] { run_simulate(input, model); });
 }
 

@@ -21,7 +21,7 @@ namespace rotorlab::cli {
 namespace {
 
 struct TrackOptions {
-  std::string controller, trajectory = "lissajous:5.5", gains, out, plot;
+  std::string controller, trajectory = "lissajous:5.5", gains, out, plot, model;
   std::vector<std::string> policies;
   std::vector<double> periods = {15.0, 5.5, 3.5};
   int cycles = 4, seeds = 1;
@@ -81,7 +81,8 @@ std::string flights_csv(const FlightSummary& summary) {
 void run_single(const TrackOptions& o) {
   if (o.controller.empty()) throw CommandError("--controller is required (or --table / --plot)");
   if (!o.out.empty()) check_replaceable(o.out, "--out", "flight CSV", kFlightsCsvHeader);
-  const Pilot pilot = parse_pilot(o.controller, o.gains);
+  Pilot pilot = parse_pilot(o.controller, o.gains);
+  if (!o.model.empty()) pilot.model = model_option(o.model);
   const auto trajectory = parse_trajectory(o);
   const FlightSummary s = fly(pilot, *trajectory, o.clip, o.conditions, o.seeds);
   if (!o.out.empty()) write_file_atomically(o.out, flights_csv(s));
@@ -110,6 +111,8 @@ void run_comparison_command(const TrackOptions& o) {
   std::vector<Pilot> pilots;
   for (const char* name : kClassicalControllers) pilots.push_back(classical_pilot(name));
   for (const std::string& dir : o.policies) pilots.push_back(policy_pilot(dir));
+  if (!o.model.empty())
+    for (Pilot& p : pilots) p.model = model_option(o.model);
   for (double t : o.periods)
     if (!(t > 0) || !std::isfinite(t)) throw CommandError("--periods must be positive seconds");
   const Comparison c = run_comparison(std::move(pilots), o.periods, o.cycles, o.seeds, o.clip, o.conditions);
@@ -126,6 +129,9 @@ void add_track_command(CLI::App& app) {
   cmd->add_option("--controller", o.controller, "policy:DIR | pid | geometric | nonlinear | indi");
   cmd->add_option("--trajectory", o.trajectory, "lissajous:T | hover | waypoints:FILE | steps:FILE (lines \"t x y z\")")
       ->capture_default_str();
+  cmd->add_option("--model", o.model,
+                  "Airframe every controller flies: a preset or a model JSON file (default: a policy's own, the "
+                  "classical controllers crazyflie)");
   cmd->add_option("--gains", o.gains, "Gains JSON for a classical controller (see --print-gains)");
   cmd->add_flag("--print-gains", o.print_gains, "Print the default gains of --controller as JSON and exit");
   cmd->add_option("--seeds", o.seeds, "Flights per controller (noise seeds 1..N)")->check(whole_number(1, kMaxFlights))->capture_default_str();

@@ -41,7 +41,7 @@ void on_interrupt(int) { interrupted = true; }
 struct TrainOptions {
   uint64_t seed = 1;
   int64_t steps = Td3Config{}.total_steps;
-  std::string out, config, resume, eval_overrides_file;
+  std::string out, config, resume, eval_overrides_file, model;
   nlohmann::json eval_overrides = nlohmann::json::object();
   int64_t eval_interval = kDefaultEvaluationInterval;
   int eval_episodes = 256;
@@ -130,9 +130,11 @@ void run_train(TrainOptions o) {
   double wall_offset = 0;
   if (!o.resume.empty()) {
     dir = o.resume;
-    if (o.steps_given || o.seed_given || !o.config.empty() || !o.out.empty() || !o.eval_overrides_file.empty())
+    if (o.steps_given || o.seed_given || !o.config.empty() || !o.out.empty() || !o.eval_overrides_file.empty() ||
+        !o.model.empty())
       throw CommandError(
-          "--resume continues the run as configured; --steps, --seed, --config, --eval-overrides and --out cannot change it");
+          "--resume continues the run as configured; --steps, --seed, --config, --model, --eval-overrides and --out "
+          "cannot change it");
     if (!fs::exists(dir / "checkpoint")) throw CommandError("nothing to resume: " + (dir / "checkpoint").string() + " does not exist");
     folder = std::make_unique<RunFolder>(dir);
     folder->remove_stale_temporaries();
@@ -160,6 +162,7 @@ void run_train(TrainOptions o) {
     if (o.seed_given || o.config.empty()) config.seed = o.seed;
     if (o.steps_given || o.config.empty()) config.td3.total_steps = o.steps;
     if (o.single_thread) config.td3.parallel_critics = false;
+    if (!o.model.empty()) config.model = model_option(o.model);  // over the config file's
     validate(config);
     if (!o.eval_overrides_file.empty()) o.eval_overrides = read_json_file(o.eval_overrides_file);
     evaluation_setting(config, o.eval_overrides);  // reject bad overrides before anything is written
@@ -249,6 +252,7 @@ void add_train_command(CLI::App& app) {
       ->each([](const std::string&) { o.steps_given = true; });
   cmd->add_option("--out", o.out, "Run directory to create");
   cmd->add_option("--config", o.config, "Training configuration JSON (model, mdp, td3, seed)");
+  cmd->add_option("--model", o.model, "Airframe: a preset (rotorlab model list) or a model JSON file; over --config's");
   cmd->add_option("--resume", o.resume, "Continue the run in this directory from its checkpoint");
   cmd->add_option("--eval-interval", o.eval_interval, "Steps between evaluations")->check(whole_number(1, kMaxTotalSteps));
   cmd->add_option("--eval-episodes", o.eval_episodes, "Episodes per evaluation")->check(whole_number(1, kMaxEvaluationEpisodes));

@@ -2,17 +2,33 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
+#include "core/mdp/mdp_for_model.hpp"
 #include "core/mdp/observation.hpp"
 #include "core/mdp/reward.hpp"
 #include "core/sim/simd_pack.hpp"
 
 namespace rotorlab {
+namespace {
+
+// The batch steps every environment with one model's constants: per-episode models are the
+// single Environment's (training); evaluations fly the exact model, or perturbed ones each
+// in its own batch (rotorlab eval --perturb).
+const MdpConfig& checked_for_batch(const MdpConfig& c) {
+  if (c.randomisation.any())
+    throw std::invalid_argument(
+        "mdp.randomisation: the batch environment flies one model; evaluate perturbed models with "
+        "rotorlab eval --perturb");
+  return c;
+}
+
+}  // namespace
 
 BatchEnvironment::BatchEnvironment(const QuadrotorModel& model, const MdpConfig& config, int size, uint64_t seed,
                                    uint64_t stream)
     : model_(model),
-      config_(config),
+      config_(checked_for_batch(resolved_for_model(config, model))),
       constants_(model, config.rotor_delay),
       size_(size),
       width_((size + 15) / 16 * 16),

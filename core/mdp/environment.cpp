@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "core/mdp/mdp_for_model.hpp"
 #include "core/mdp/observation.hpp"
 #include "core/mdp/reward.hpp"
 
@@ -10,13 +11,24 @@ namespace rotorlab {
 
 Environment::Environment(const QuadrotorModel& model, const MdpConfig& config)
     : model_(model),
-      config_(config),
+      config_(resolved_for_model(config, model)),
+      spreads_(randomisation_spreads(config.randomisation)),
+      episode_model_(model),
       constants_(model, config.rotor_delay),
       history_(static_cast<size_t>(2 * std::max(config.action_history, 1) * 4), 0.0f) {
   for (int i = 0; i < kStateObservationDim; ++i) noise_std_[i] = observation_noise_std(config, i);
+  factors_.fill(1.0f);
 }
 
-void Environment::reset(Rng& rng) { reset(sample_episode_start(model_, config_, rng)); }
+void Environment::reset(Rng& rng) {
+  if (config_.randomisation.any()) {
+    factors_ = draw_model_factors(spreads_, rng);
+    apply_model_factors(model_, factors_, episode_model_);
+    constants_ = DynamicsConstants<float>(episode_model_, config_.rotor_delay);
+  }
+  // The start (rotor speeds, disturbance scale) follows the episode's model.
+  reset(sample_episode_start(episode_model_, config_, rng));
+}
 
 void Environment::reset(const EpisodeStart& start) {
   state_ = start.state;
@@ -55,6 +67,8 @@ void Environment::observe(float* actor, float* critic, Rng& rng) const {
 
 void Environment::write_privileged(float* out) const {
   write_privileged_observation(state_, disturbance_, config_, constants_.rpm_min, constants_.rpm_max, out);
+  if (config_.critic_sees_model())
+    write_model_factors(spreads_, factors_, out + config_.privileged_observation_dim() - kRandomisedFactors);
 }
 
 StepResult Environment::step(const float action[4], const RewardWeights& weights) {
@@ -75,6 +89,11 @@ void Environment::for_each_state(const std::function<void(void*, size_t)>& visit
   visit(&steps_, sizeof steps_);
   visit(history_.data(), history_.size() * sizeof(float));
   visit(&head_, sizeof head_);
+  if (config_.randomisation.any()) {  // only then: checkpoints of other runs keep their layout
+    visit(factors_.data(), sizeof factors_);
+    apply_model_factors(model_, factors_, episode_model_);  // after a load: the loaded draw
+    constants_ = DynamicsConstants<float>(episode_model_, config_.rotor_delay);
+  }
 }
 
 }  // namespace rotorlab

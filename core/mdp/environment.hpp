@@ -6,6 +6,7 @@
 
 #include "core/mdp/initial_state.hpp"
 #include "core/mdp/mdp_config.hpp"
+#include "core/mdp/model_randomisation.hpp"
 #include "core/sim/quadrotor_dynamics.hpp"
 #include "core/sim/quadrotor_model.hpp"
 #include "core/util/random.hpp"
@@ -22,15 +23,19 @@ class Environment {
  public:
   Environment(const QuadrotorModel& model, const MdpConfig& config);
 
+  // The configuration resolved for the model (mdp_for_model.hpp).
   const MdpConfig& config() const { return config_; }
+  // The nominal model; with randomisation, the episode flies `episode_model()`.
   const QuadrotorModel& model() const { return model_; }
+  const QuadrotorModel& episode_model() const { return episode_model_; }
   int actor_observation_dim() const { return config_.actor_observation_dim(); }
   int critic_observation_dim() const { return config_.critic_observation_dim(); }
 
-  // Samples a new episode start; the action history is filled with the normalised
-  // initial rotor speed.
+  // Samples a new episode start (and, with randomisation, the episode's model); the action
+  // history is filled with the normalised initial rotor speed.
   void reset(Rng& rng);
-  // Starts an episode from a given state and disturbance (simulate, tests, tracking).
+  // Starts an episode from a given state and disturbance (simulate, tests, tracking), on
+  // the model of the last draw (the nominal one without randomisation).
   void reset(const EpisodeStart& start);
 
   // Actor observation (noisy when configured) and, if `critic` is not null, the critic's
@@ -59,6 +64,8 @@ class Environment {
 
   QuadrotorModel model_;
   MdpConfig config_;
+  ModelFactors spreads_, factors_;  // randomisation: the spreads and this episode's draw
+  QuadrotorModel episode_model_;    // model_ with factors_ applied
   DynamicsConstants<float> constants_;
   QuadrotorState<float> state_{};
   Disturbance<float> disturbance_{};

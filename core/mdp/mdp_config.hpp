@@ -27,6 +27,32 @@ struct CurriculumConfig {
 
 enum class DisturbanceDistribution { normal, uniform };
 
+// The action the reward's action cost is centred on: the model's hover action (JSON
+// "hover"; the default, so another airframe is not pulled towards the Crazyflie's 0.334),
+// or a fixed value (the paper's 0.334, JSON a number). Environments resolve it with
+// resolved_for_model (mdp_config_model.hpp) from their model.
+struct ActionBaseline {
+  bool hover = true;
+  float value = 0.0f;  // when !hover
+  bool operator==(const ActionBaseline& o) const { return hover == o.hover && (hover || value == o.value); }
+};
+
+// Domain randomisation: per episode, each parameter of the model is multiplied by its own
+// factor drawn uniformly from [1 - spread, 1 + spread] (inertia: one factor per axis;
+// thrust curve: all coefficients; rotor positions: all arms together). Spreads 0: the
+// exact model. With `privileged`, the critic sees the drawn factors (the actor never does).
+struct RandomisationConfig {
+  float mass = 0, inertia = 0, thrust_curve = 0, torque_constant = 0, motor_time_constant = 0, rotor_position = 0;
+  bool privileged = true;
+  bool any() const {
+    return mass > 0 || inertia > 0 || thrust_curve > 0 || torque_constant > 0 || motor_time_constant > 0 ||
+           rotor_position > 0;
+  }
+};
+// Factors drawn per episode: mass, inertia x, y, z, thrust curve, torque constant, motor
+// time constant, rotor positions.
+constexpr int kRandomisedFactors = 8;
+
 struct MdpConfig {
   // Ablation switches (reference §4).
   bool observation_noise = true;
@@ -66,16 +92,22 @@ struct MdpConfig {
   // reward = -reward_scale * cost + reward_constant, cost with |a - action_baseline|^2.
   float reward_scale = 0.5f;
   float reward_constant = 3.0f;
-  float action_baseline = 0.334f;
+  ActionBaseline action_baseline;
   // cost += w |p|: |p|^2 has no gradient at the setpoint, so a 10 cm offset costs almost
   // nothing; the norm keeps pulling until the drone is on it. 0: the paper's reward.
   float position_norm_weight = 5.0f;
   CurriculumConfig reward_weights;
 
+  RandomisationConfig randomisation;
+
   int actor_observation_dim() const { return 18 + 4 * action_history; }
   // The privileged values: the actor's 18 state values noise-free, disturbance force
-  // and torque, and (with rotor delay) the normalised rotor speeds (the paper's 28).
-  int privileged_observation_dim() const { return 18 + 6 + (rotor_delay ? 4 : 0); }
+  // and torque, (with rotor delay) the normalised rotor speeds (the paper's 28), and the
+  // model's randomised factors when the critic sees them.
+  int privileged_observation_dim() const {
+    return 18 + 6 + (rotor_delay ? 4 : 0) + (critic_sees_model() ? kRandomisedFactors : 0);
+  }
+  bool critic_sees_model() const { return randomisation.any() && randomisation.privileged; }
   // What the critic sees (observation.hpp, write_critic_observation): the privileged
   // values with the asymmetric critic, else the actor's own observation.
   int critic_observation_dim() const {
@@ -93,12 +125,14 @@ struct MdpConfig {
     c.linear_velocity_limit = 1000.0f;
     c.reward_constant = 2.0f;
     c.position_norm_weight = 0.0f;
+    c.action_baseline = {false, 0.334f};
     return c;
   }
 };
 
 // `trained` flown under the paper's conditions: its initial distribution, observation
-// noise, disturbances, rotor delay, position box and no velocity limit; the policy's
+// noise, disturbances, rotor delay, position box, no velocity limit and the exact model
+// (no randomisation; `rotorlab eval --perturb` flies perturbed ones); the policy's
 // observation and the reward stay `trained`'s. Every policy is judged under these, so
 // numbers compare with the paper's whatever the recipe trained with.
 inline MdpConfig under_paper_conditions(const MdpConfig& trained) {
@@ -123,6 +157,8 @@ inline MdpConfig under_paper_conditions(const MdpConfig& trained) {
   c.linear_velocity_limit = p.linear_velocity_limit;
   c.angular_velocity_limit = p.angular_velocity_limit;
   c.episode_steps = p.episode_steps;
+  // The critic's input is not flown, so only the draws go: what the actor sees stays.
+  c.randomisation = RandomisationConfig{};
   return c;
 }
 

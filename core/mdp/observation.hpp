@@ -37,8 +37,9 @@ inline float observation_noise_std(const MdpConfig& c, int i) {
 // The privileged values, MdpConfig::privileged_observation_dim() of them: the 18 state
 // values noise-free, disturbance force and torque, then (with rotor delay) rotor speeds
 // normalised to [-1, 1]. The replay buffer stores them whatever the critic sees, so
-// rewards can be recomputed from the true state.
-constexpr int kPrivilegedObservationMaxDim = kStateObservationDim + 10;
+// rewards can be recomputed from the true state. With randomisation the environment
+// appends the model's drawn factors (model_randomisation.hpp) after these.
+constexpr int kPrivilegedObservationMaxDim = kStateObservationDim + 10 + kRandomisedFactors;
 template <typename T>
 inline void write_privileged_observation(const QuadrotorState<T>& s, const Disturbance<T>& d, const MdpConfig& c,
                                          T rpm_min, T rpm_max, T* out) {

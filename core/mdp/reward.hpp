@@ -4,7 +4,8 @@
 //   cost = Cp |p|^2 + Cq (1 - q_w^2) + Cv |v|^2 + Cw |w|^2 + Ca |a - baseline|^2
 // plus rotorlab's optional Cp1 |p| (MdpConfig::position_norm_weight; the paper has none).
 // q_w^2 is taken as an argument so that the replay buffer can recompute rewards from a
-// stored rotation matrix: q_w^2 = (1 + trace R) / 4.
+// stored rotation matrix: q_w^2 = (1 + trace R) / 4. `c` is resolved for the model
+// (mdp_for_model.hpp): its baseline is a value.
 #include <cmath>
 
 #include "core/mdp/mdp_config.hpp"
@@ -21,7 +22,7 @@ inline T reward(const RewardWeights& w, const MdpConfig& c, const T p[3], T qw_s
     ww += omega[i] * omega[i];
   }
   for (int i = 0; i < 4; ++i) {
-    const T a = action[i] - T(c.action_baseline);
+    const T a = action[i] - T(c.action_baseline.value);
     aa += a * a;
   }
   T cost = T(w.position) * pp + T(w.orientation) * (T(1) - qw_squared) + T(w.linear_velocity) * vv +

@@ -33,15 +33,15 @@ void check_finite(const std::vector<float>& values, const std::string& field) {
   }
 }
 
-void validate_preset(const std::string& preset) {
-  if (preset.empty()) fail("model_preset is empty");
-  if (preset.size() > 64) fail("model_preset is longer than 64 characters");
+void validate_airframe(const std::string& preset) {
+  if (preset.empty()) fail("airframe is empty");
+  if (preset.size() > 64) fail("airframe is longer than 64 characters");
   // It lands inside a comment and a string literal: keep it to characters that can break
   // neither ("*/", quotes, backslashes and newlines would).
   for (char c : preset) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                     c == '_' || c == '-' || c == '.';
-    if (!ok) fail("model_preset \"" + preset + "\" may only contain letters, digits, '_', '-' and '.'");
+    if (!ok) fail("airframe \"" + preset + "\" may only contain letters, digits, '_', '-' and '.'");
   }
 }
 
@@ -68,7 +68,10 @@ void validate(const PolicyHeaderInfo& info) {
     fail("observation_dim (" + std::to_string(info.observation_dim) + ") must be 18 + action_dim * action_history = " +
          std::to_string(expected_obs));
   }
-  validate_preset(info.model_preset);
+  validate_airframe(info.airframe);
+  if (!(std::isfinite(info.rpm_min) && std::isfinite(info.rpm_max) && info.rpm_min >= 0 && info.rpm_max > info.rpm_min))
+    fail("rpm_min, rpm_max must be finite with 0 <= rpm_min < rpm_max (got " + std::to_string(info.rpm_min) + ", " +
+         std::to_string(info.rpm_max) + ")");
   if (info.activation != PolicyActivation::fast_tanh && info.activation != PolicyActivation::tanh) {
     fail("activation is not a known PolicyActivation");
   }
@@ -173,7 +176,7 @@ void write_comment_block(std::ostream& out, const PolicyHeaderInfo& info, long p
   out << (info.activation == PolicyActivation::tanh ? " (math.h for tanhf).\n" : ".\n");
   out << " *\n"
          " * Training run: seed "
-      << info.seed << ", " << info.steps << " steps, model preset \"" << info.model_preset << "\".\n";
+      << info.seed << ", " << info.steps << " steps, airframe \"" << info.airframe << "\".\n";
   out << " * Network: ";
   out << info.layers.front().inputs;
   for (const PolicyHeaderLayer& layer : info.layers) out << " -> " << layer.outputs;
@@ -207,14 +210,18 @@ void write_comment_block(std::ostream& out, const PolicyHeaderInfo& info, long p
          " * Action, ROTORLAB_POLICY_ACTION_DIM = "
       << ad << " floats in [-1, 1], one per rotor, at " << info.control_hz
       << " Hz:\n"
-         " *   rotor speed setpoint [RPM] = (a + 1) / 2 * 21702   (Crazyflie 2.x model, range [0, 21702] RPM)\n"
-         " *   on the Crazyflie: motor PWM ratio = (a + 1) / 2 * 65535   (RPM assumed linear in PWM)\n"
+         " *   rotor speed setpoint [RPM] = RPM_MIN + (a + 1) / 2 * (RPM_MAX - RPM_MIN), range ["
+      << c_float(info.rpm_min) << ", " << c_float(info.rpm_max)
+      << "] RPM\n"
+         " *   on the Crazyflie: motor PWM ratio = setpoint / RPM_MAX * 65535   (RPM assumed proportional to PWM)\n"
+         " *   The firmware (firmware/) refuses at boot a header whose ROTORLAB_POLICY_AIRFRAME is not the\n"
+         " *   airframe it was built for.\n"
          " *\n"
-         " * Rotor order (body frame, m), thrust along +z, yaw torque direction:\n"
-         " *   a[0]  r0 (+0.028, -0.028)  front-right  yaw -z   Crazyflie M1\n"
-         " *   a[1]  r1 (-0.028, -0.028)  back-right   yaw +z   Crazyflie M2\n"
-         " *   a[2]  r2 (-0.028, +0.028)  back-left    yaw -z   Crazyflie M3\n"
-         " *   a[3]  r3 (+0.028, +0.028)  front-left   yaw +z   Crazyflie M4\n"
+         " * Rotor order (body frame), thrust along +z, yaw torque direction:\n"
+         " *   a[0]  r0  front-right (+x, -y)  yaw -z   Crazyflie M1\n"
+         " *   a[1]  r1  back-right  (-x, -y)  yaw +z   Crazyflie M2\n"
+         " *   a[2]  r2  back-left   (-x, +y)  yaw -z   Crazyflie M3\n"
+         " *   a[3]  r3  front-left  (+x, +y)  yaw +z   Crazyflie M4\n"
          " *\n"
          " * Use: float action[ROTORLAB_POLICY_ACTION_DIM]; rotorlab_policy_eval(obs, action);\n"
          " * rotorlab_policy_self_test(1e-5f) checks rotorlab_policy_test_obs against\n"
@@ -276,7 +283,9 @@ std::string write_policy_header(const PolicyHeaderInfo& info) {
       << "#define ROTORLAB_POLICY_FAST_TANH " << (info.activation == PolicyActivation::fast_tanh ? 1 : 0) << "\n"
       << "#define ROTORLAB_POLICY_SEED " << info.seed << "ULL\n"
       << "#define ROTORLAB_POLICY_STEPS " << info.steps << "LL\n"
-      << "#define ROTORLAB_POLICY_MODEL_PRESET \"" << info.model_preset << "\"\n\n";
+      << "#define ROTORLAB_POLICY_AIRFRAME \"" << info.airframe << "\"\n"
+      << "#define ROTORLAB_POLICY_RPM_MIN " << c_float(info.rpm_min) << "\n"
+      << "#define ROTORLAB_POLICY_RPM_MAX " << c_float(info.rpm_max) << "\n\n";
 
   // C warns about unused static const arrays (-Wunused-const-variable is part of -Wall for C),
   // and a file that only needs the test pair, or only eval, must still build with -Werror.

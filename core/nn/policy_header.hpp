@@ -34,7 +34,8 @@ struct PolicyHeaderInfo {
   int control_hz = 100;     // rate the policy was trained at (the history's rate)
   uint64_t seed = 0;
   int64_t steps = 0;
-  std::string model_preset;  // e.g. "paper"; letters, digits, '_', '-', '.'
+  std::string airframe;      // the model's name, e.g. "crazyflie_brushless"; letters, digits, '_', '-', '.'
+  float rpm_min = 0, rpm_max = 21702;  // the model's rotor speed range: a = -1 and a = 1 command these
   PolicyActivation activation = PolicyActivation::fast_tanh;
   std::vector<PolicyHeaderLayer> layers;  // first takes observation_dim, last gives action_dim
   std::vector<float> test_observation;    // a real observation ...

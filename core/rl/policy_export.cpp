@@ -13,7 +13,9 @@ PolicyHeaderInfo policy_header_info(const Td3& td3) {
   info.control_hz = static_cast<int>(std::lround(1.0 / td3.model().dt));
   info.seed = td3.seed();
   info.steps = td3.step();
-  info.model_preset = td3.model().name;
+  info.airframe = td3.model().name;
+  info.rpm_min = static_cast<float>(td3.model().rpm_min);
+  info.rpm_max = static_cast<float>(td3.model().rpm_max);
   info.activation = td3.config().td3.activation == nn::Activation::tanh ? PolicyActivation::tanh : PolicyActivation::fast_tanh;
   const nn::Mlp<float>& actor = td3.policy();
   for (int l = 0; l < actor.layer_count(); ++l) {

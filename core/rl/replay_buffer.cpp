@@ -12,6 +12,9 @@ namespace rotorlab {
 ReplayBuffer::ReplayBuffer(const MdpConfig& config, int64_t capacity)
     : config_(config), capacity_(capacity), privileged_dim_(config.privileged_observation_dim()) {
   if (capacity < 2) throw std::invalid_argument("replay buffer capacity must be at least 2");
+  // Recalculated rewards must equal the environment's: the baseline it resolved, not "hover".
+  if (config.action_baseline.hover)
+    throw std::invalid_argument("replay buffer: the MDP's action baseline must be resolved for the model (Environment::config())");
   const auto n = static_cast<size_t>(capacity);
   actor_state_.assign(n * kStateObservationDim, 0.0f);
   privileged_.assign(n * static_cast<size_t>(privileged_dim_), 0.0f);

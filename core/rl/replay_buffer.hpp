@@ -25,7 +25,8 @@ enum class RecordKind : uint8_t { transition = 0, terminated = 1, truncated = 2 
 
 class ReplayBuffer {
  public:
-  // `capacity` records, each with config.privileged_observation_dim() privileged values.
+  // `capacity` records, each with config.privileged_observation_dim() privileged values;
+  // `config` as the environment resolved it (Environment::config()), for the rewards.
   ReplayBuffer(const MdpConfig& config, int64_t capacity);
 
   // Appends the state at `episode_step` of the current episode with the action taken there

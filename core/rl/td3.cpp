@@ -142,7 +142,7 @@ Td3::Td3(const TrainingConfig& config)
       curriculum_(config.mdp),
       // Room for every transition plus one final state per episode (episodes of at least
       // four steps on average); beyond that the ring overwrites the oldest records.
-      buffer_(config.mdp, config.td3.total_steps + config.td3.total_steps / 4 + 2),
+      buffer_(env_.config(), config.td3.total_steps + config.td3.total_steps / 4 + 2),
       env_rng_(config.seed, 0),
       exploration_rng_(config.seed, 1),
       actor_batch_rng_(config.seed, 2),

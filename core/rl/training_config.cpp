@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 
+#include "core/sim/model_presets.hpp"
 #include "core/sim/quadrotor_model_json.hpp"
 
 namespace rotorlab {
@@ -29,6 +30,17 @@ void visit(CurriculumConfig& c, V&& v) {
   v("target", c.target);
   v("factor", c.factor);
   v("interval", c.interval);
+}
+
+template <class V>
+void visit(RandomisationConfig& c, V&& v) {
+  v("mass", c.mass);
+  v("inertia", c.inertia);
+  v("thrust_curve", c.thrust_curve);
+  v("torque_constant", c.torque_constant);
+  v("motor_time_constant", c.motor_time_constant);
+  v("rotor_position", c.rotor_position);
+  v("privileged", c.privileged);
 }
 
 template <class V>
@@ -62,6 +74,7 @@ void visit(MdpConfig& c, V&& v) {
   v("action_baseline", c.action_baseline);
   v("position_norm_weight", c.position_norm_weight);
   v("reward_weights", c.reward_weights);
+  v("randomisation", c.randomisation);
 }
 
 template <class V>
@@ -101,7 +114,7 @@ void visit(Td3Config& c, V&& v) {
 template <class T>
 struct is_struct
     : std::bool_constant<std::is_same_v<T, RewardWeights> || std::is_same_v<T, CurriculumConfig> ||
-                         std::is_same_v<T, MdpConfig> || std::is_same_v<T, nn::AdamConfig> ||
+                         std::is_same_v<T, MdpConfig> || std::is_same_v<T, RandomisationConfig> || std::is_same_v<T, nn::AdamConfig> ||
                          std::is_same_v<T, Td3Config>> {};
 
 const char* name_of(DisturbanceDistribution d) { return d == DisturbanceDistribution::normal ? "normal" : "uniform"; }
@@ -119,6 +132,8 @@ struct Writer {
       out[name] = nested;
     } else if constexpr (std::is_enum_v<T>) {
       out[name] = name_of(value);
+    } else if constexpr (std::is_same_v<T, ActionBaseline>) {
+      out[name] = value.hover ? json("hover") : json(value.value);
     } else {
       out[name] = value;
     }
@@ -157,6 +172,14 @@ struct Reader {
     } else if constexpr (std::is_same_v<T, bool>) {
       if (!v.is_boolean()) fail(field, "must be true or false, got " + v.dump());
       value = v.get<bool>();
+    } else if constexpr (std::is_same_v<T, ActionBaseline>) {
+      if (v == "hover") {
+        value = {true, 0.0f};
+      } else {
+        float x = 0;
+        (*this)(name, x);  // the number checks below
+        value = {false, x};
+      }
     } else if constexpr (std::is_same_v<T, DisturbanceDistribution>) {
       if (v == "normal") value = DisturbanceDistribution::normal;
       else if (v == "uniform") value = DisturbanceDistribution::uniform;
@@ -203,10 +226,11 @@ TrainingConfig training_config_from_json(const json& j) {
     c.seed = j["seed"].get<uint64_t>();
   }
   if (j.contains("model")) {
+    // A preset's name ("crazyflie_brushless") or a complete model object.
     try {
-      c.model = model_from_json(j["model"]);
+      c.model = j["model"].is_string() ? model_preset(j["model"].get<std::string>()) : model_from_json(j["model"]);
     } catch (const ModelError& e) {
-      throw ConfigError(e.what());
+      throw ConfigError(e.what(), "model");
     }
   }
   if (j.contains("mdp")) Reader::read(j["mdp"], "mdp", c.mdp);
@@ -271,6 +295,15 @@ void validate(const TrainingConfig& c) {
   non_negative("mdp.disturbance_force", c.mdp.disturbance_force);
   non_negative("mdp.disturbance_torque", c.mdp.disturbance_torque);
   non_negative("mdp.position_norm_weight", c.mdp.position_norm_weight);
+  // A factor 1 - spread must stay positive: mass, inertia and time constant must.
+  const RandomisationConfig& r = c.mdp.randomisation;
+  for (const auto& [field, spread] : {std::pair<const char*, float>{"mdp.randomisation.mass", r.mass},
+                                      {"mdp.randomisation.inertia", r.inertia},
+                                      {"mdp.randomisation.thrust_curve", r.thrust_curve},
+                                      {"mdp.randomisation.torque_constant", r.torque_constant},
+                                      {"mdp.randomisation.motor_time_constant", r.motor_time_constant},
+                                      {"mdp.randomisation.rotor_position", r.rotor_position}})
+    if (!(spread >= 0 && spread < 1)) fail(field, "must be a relative spread in [0, 1), got " + std::to_string(spread));
   positive("td3.hidden_units", c.td3.hidden_units);
   at_most("td3.hidden_units", c.td3.hidden_units, kMaxHiddenUnits);
   positive("td3.batch_size", c.td3.batch_size);

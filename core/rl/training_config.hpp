@@ -34,7 +34,8 @@ struct ConfigError : std::runtime_error {
 
 // Every field is written. Reading starts from the defaults and overrides what the JSON
 // names: {"seed": 3, "mdp": {"action_history": 0}, "td3": {"total_steps": 100000}};
-// "model" must be a complete model (see quadrotor_model_json.hpp). Unknown fields, wrong
+// "model" is a preset's name ("crazyflie_brushless", model_presets.hpp) or a complete
+// model (quadrotor_model_json.hpp); it is written as the complete model. Unknown fields, wrong
 // types and invalid values throw ConfigError naming the field.
 nlohmann::json training_config_to_json(const TrainingConfig& config);
 TrainingConfig training_config_from_json(const nlohmann::json& json);

@@ -17,7 +17,8 @@ struct RotorGeometry {
 };
 
 struct QuadrotorModel {
-  std::string name;
+  std::string name;                   // letters, digits, '_', '-', '.' (it names the firmware header's airframe)
+  std::string source;                 // where the numbers come from, free text (optional in JSON)
   double mass;                        // kg
   Eigen::Matrix3d inertia;            // kg m^2, body frame
   Eigen::Vector3d gravity;            // m/s^2, world frame (z up)
@@ -40,10 +41,12 @@ struct QuadrotorModel {
   }
 };
 
-// The paper's Crazyflie 2.x (reference §1).
+// The paper's Crazyflie 2.x (reference §1): the preset models/crazyflie.json.
 QuadrotorModel crazyflie_model();
 
 // Per-rotor speed at which total thrust along the body z axis equals the weight.
 double hover_rpm(const QuadrotorModel& model);
+// The action that commands hover_rpm (the paper's ~0.334 for its Crazyflie).
+double hover_action(const QuadrotorModel& model);
 
 }  // namespace rotorlab

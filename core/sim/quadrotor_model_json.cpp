@@ -1,6 +1,7 @@
 #include "core/sim/quadrotor_model_json.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -19,12 +20,24 @@ using nlohmann::json;
 
 std::string show(const json& value) { return value.dump(); }
 
-void expect_fields(const json& object, const std::string& where, const std::set<std::string>& fields) {
+void expect_fields(const json& object, const std::string& where, const std::set<std::string>& fields,
+                   const std::set<std::string>& optional = {}) {
   if (!object.is_object()) fail(where, "must be an object, got " + show(object));
   for (const auto& [key, value] : object.items())
-    if (!fields.count(key)) fail(where.empty() ? key : where + "." + key, "unknown field");
+    if (!fields.count(key) && !optional.count(key)) fail(where.empty() ? key : where + "." + key, "unknown field");
   for (const auto& f : fields)
     if (!object.contains(f)) fail(where.empty() ? f : where + "." + f, "missing");
+}
+
+// The name ends up in the firmware header's comment and string literal and in file names.
+void check_name(const json& value) {
+  if (!value.is_string()) fail("name", "must be a string, got " + show(value));
+  const std::string name = value.get<std::string>();
+  const bool allowed = !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '.';
+  });
+  if (!allowed) fail("name", "must be 1 to 64 letters, digits, '_', '-' or '.', got " + show(value));
 }
 
 double number(const json& object, const std::string& key, const std::string& field) {
@@ -64,7 +77,7 @@ json model_to_json(const QuadrotorModel& m) {
                       {"torque_direction", to_array(r.torque_direction)}});
   json inertia = json::array();
   for (int i = 0; i < 3; ++i) inertia.push_back(to_array(m.inertia.row(i).transpose()));
-  return {{"name", m.name},
+  json out = {{"name", m.name},
           {"mass", m.mass},
           {"inertia", inertia},
           {"gravity", to_array(m.gravity)},
@@ -74,14 +87,21 @@ json model_to_json(const QuadrotorModel& m) {
           {"rpm_range", {m.rpm_min, m.rpm_max}},
           {"motor_time_constant", m.motor_time_constant},
           {"dt", m.dt}};
+  if (!m.source.empty()) out["source"] = m.source;
+  return out;
 }
 
 QuadrotorModel model_from_json(const json& j) {
   expect_fields(j, "", {"name", "mass", "inertia", "gravity", "rotors", "thrust_curve", "torque_constant",
-                        "rpm_range", "motor_time_constant", "dt"});
+                        "rpm_range", "motor_time_constant", "dt"},
+                {"source"});
   QuadrotorModel m;
-  if (!j.at("name").is_string()) fail("name", "must be a string, got " + show(j.at("name")));
+  check_name(j.at("name"));
   m.name = j.at("name").get<std::string>();
+  if (j.contains("source")) {
+    if (!j.at("source").is_string()) fail("source", "must be a string, got " + show(j.at("source")));
+    m.source = j.at("source").get<std::string>();
+  }
 
   const auto positive = [&](const char* key) {
     const double x = number(j, key, key);

@@ -1,8 +1,9 @@
 #pragma once
 // Loading and saving QuadrotorModel as JSON. Loading is strict: a missing or unknown
-// field, a non-finite number, or a physically impossible value (non-positive mass, an
-// inertia that is not symmetric positive definite, an empty RPM range, a non-positive
-// time constant or dt) throws ModelError naming the field and the value.
+// field, a non-finite number, a name other than 1-64 letters, digits, '_', '-', '.', or a
+// physically impossible value (non-positive mass, an inertia that is not symmetric
+// positive definite, an empty RPM range, a non-positive time constant or dt) throws
+// ModelError naming the field and the value. "source" (free text) is the one optional field.
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
