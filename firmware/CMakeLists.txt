@@ -10,6 +10,7 @@
 
 set(ROTORLAB_FIRMWARE_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(ROTORLAB_FIRMWARE_PORTABLE_SOURCES
+  ${ROTORLAB_FIRMWARE_SRC}/rotorlab_airframe.c
   ${ROTORLAB_FIRMWARE_SRC}/rotorlab_controller.c
   ${ROTORLAB_FIRMWARE_SRC}/rotorlab_figure_eight.c
   ${ROTORLAB_FIRMWARE_SRC}/rotorlab_history.c
@@ -51,6 +52,18 @@ add_custom_command(
   COMMENT "Writing the firmware test policy header and recorded data"
   VERBATIM)
 
+# The same for the Crazyflie 2.1 Brushless: a random header trained "for" it and its recording,
+# for the Brushless build's cross-check (firmware_qemu_matches_host_brushless).
+set(ROTORLAB_FIRMWARE_BRUSHLESS_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_policy_brushless)
+add_custom_command(
+  OUTPUT ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_policy.h ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_test_data.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}
+  COMMAND rotorlab_firmware_make_test_data --airframe crazyflie_brushless
+          --header ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_policy.h --data ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_test_data.h
+  DEPENDS rotorlab_firmware_make_test_data
+  COMMENT "Writing the Brushless firmware test policy header and recorded data"
+  VERBATIM)
+
 add_library(rotorlab_firmware_test_policy STATIC ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c
   ${ROTORLAB_FIRMWARE_TEST_HEADER})
 set_target_properties(rotorlab_firmware_test_policy PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
@@ -81,6 +94,17 @@ target_include_directories(rotorlab_firmware_scenario_host PRIVATE ${CMAKE_CURRE
 target_compile_options(rotorlab_firmware_scenario_host PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
 target_link_libraries(rotorlab_firmware_scenario_host PRIVATE rotorlab_firmware_test_policy)
 
+# The Brushless build of it: the portable code compiled again with the airframe's define.
+add_executable(rotorlab_firmware_scenario_host_brushless qemu/scenario.c qemu/platform_host.c
+  ${ROTORLAB_FIRMWARE_PORTABLE_SOURCES} ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c
+  ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_policy.h ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_test_data.h)
+set_target_properties(rotorlab_firmware_scenario_host_brushless PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(rotorlab_firmware_scenario_host_brushless PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/qemu
+  ${ROTORLAB_FIRMWARE_SRC} ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR})
+target_compile_definitions(rotorlab_firmware_scenario_host_brushless PRIVATE ROTORLAB_AIRFRAME_CRAZYFLIE_BRUSHLESS)
+target_compile_options(rotorlab_firmware_scenario_host_brushless PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
+target_link_libraries(rotorlab_firmware_scenario_host_brushless PRIVATE m)
+
 add_executable(rotorlab_firmware_compare tools/compare_outputs.cpp)
 
 # --- Cortex-M4F cross-compile and QEMU ----------------------------------------------------
@@ -92,7 +116,6 @@ set(ROTORLAB_ARM_DIR ${CMAKE_CURRENT_BINARY_DIR}/arm)
 set(ROTORLAB_ARM_CPU -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)
 set(ROTORLAB_ARM_COMMON_FLAGS ${ROTORLAB_ARM_CPU} ${ROTORLAB_FIRMWARE_C_WARNINGS}
   -ffunction-sections -fdata-sections -fno-math-errno -fstack-usage)
-set(ROTORLAB_ARM_INCLUDES -I${ROTORLAB_FIRMWARE_SRC} -I${ROTORLAB_FIRMWARE_TEST_DIR} -I${CMAKE_CURRENT_SOURCE_DIR}/qemu)
 set(ROTORLAB_ARM_CONTROLLER_SOURCES ${ROTORLAB_FIRMWARE_PORTABLE_SOURCES} ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c)
 set(ROTORLAB_ARM_PROGRAM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/qemu/scenario.c
@@ -102,10 +125,12 @@ set(ROTORLAB_ARM_PROGRAM_SOURCES
 file(GLOB ROTORLAB_QEMU_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/qemu/*.h)
 
 # One cross-compiled cross-check program per flag set: compiles every source with
-# arm-none-eabi-gcc, links rotorlab_scenario_<variant>.elf, and sets
-# rotorlab_arm_<variant>_controller_objects (controller + policy only, for the size report).
-function(rotorlab_arm_program variant)
+# arm-none-eabi-gcc against the test header and data in `test_dir`, links
+# rotorlab_scenario_<variant>.elf, and sets rotorlab_arm_<variant>_controller_objects
+# (controller + policy only, for the size report).
+function(rotorlab_arm_program variant test_dir)
   set(directory ${ROTORLAB_ARM_DIR}/${variant})
+  set(includes -I${ROTORLAB_FIRMWARE_SRC} -I${test_dir} -I${CMAKE_CURRENT_SOURCE_DIR}/qemu)
   set(controller_objects)
   set(program_objects)
   foreach(source IN LISTS ROTORLAB_ARM_CONTROLLER_SOURCES ROTORLAB_ARM_PROGRAM_SOURCES)
@@ -114,9 +139,9 @@ function(rotorlab_arm_program variant)
     add_custom_command(
       OUTPUT ${object}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${directory}
-      COMMAND ${ROTORLAB_ARM_GCC} ${ARGN} ${ROTORLAB_ARM_COMMON_FLAGS} ${ROTORLAB_ARM_INCLUDES} -c ${source} -o ${object}
+      COMMAND ${ROTORLAB_ARM_GCC} ${ARGN} ${ROTORLAB_ARM_COMMON_FLAGS} ${includes} -c ${source} -o ${object}
       DEPENDS ${source} ${ROTORLAB_FIRMWARE_HEADERS} ${ROTORLAB_QEMU_HEADERS}
-              ${ROTORLAB_FIRMWARE_TEST_HEADER} ${ROTORLAB_FIRMWARE_TEST_DATA}
+              ${test_dir}/rotorlab_policy.h ${test_dir}/rotorlab_test_data.h
       COMMENT "arm-none-eabi-gcc ${name}.c (Cortex-M4F, ${variant})"
       VERBATIM)
     if(source IN_LIST ROTORLAB_ARM_CONTROLLER_SOURCES)
@@ -141,12 +166,16 @@ endfunction()
 
 if(ROTORLAB_ARM_GCC AND ROTORLAB_ARM_SIZE)
   # The flags the cross-check is specified with ...
-  rotorlab_arm_program(o2 -std=c99 -O2)
+  rotorlab_arm_program(o2 ${ROTORLAB_FIRMWARE_TEST_DIR} -std=c99 -O2)
   # ... and with the code generation flags the Crazyflie firmware's build uses (GNU C lets GCC
   # fuse multiply-adds), the policy's buffers in .bss as the Makefile asks.
-  rotorlab_arm_program(firmware -std=gnu11 -Os -fno-strict-aliasing -fno-strict-overflow -fconserve-stack
+  rotorlab_arm_program(firmware ${ROTORLAB_FIRMWARE_TEST_DIR} -std=gnu11 -Os -fno-strict-aliasing -fno-strict-overflow -fconserve-stack
                        -Wmissing-braces -DROTORLAB_POLICY_BUFFER_STORAGE=static)
   set(ROTORLAB_ARM_ELFS ${ROTORLAB_ARM_DIR}/rotorlab_scenario_o2.elf ${ROTORLAB_ARM_DIR}/rotorlab_scenario_firmware.elf)
+  # The Brushless build (make AIRFRAME=crazyflie_brushless) with the firmware's flags.
+  rotorlab_arm_program(brushless ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR} -std=gnu11 -Os -fno-strict-aliasing
+                       -fno-strict-overflow -fconserve-stack -Wmissing-braces -DROTORLAB_POLICY_BUFFER_STORAGE=static
+                       -DROTORLAB_AIRFRAME_CRAZYFLIE_BRUSHLESS)
 endif()
 
 if(ROTORLAB_BUILD_TESTS)
@@ -160,6 +189,15 @@ if(ROTORLAB_BUILD_TESTS)
               -DQEMU=${ROTORLAB_QEMU_ARM} -DELF=${rotorlab_elfs_argument} -DOUT=${ROTORLAB_ARM_DIR}
               -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_qemu_test.cmake)
     set_tests_properties(firmware_qemu_matches_host PROPERTIES TIMEOUT 300)
+    file(MAKE_DIRECTORY ${ROTORLAB_ARM_DIR}/brushless_check)
+    add_test(NAME firmware_qemu_matches_host_brushless
+      COMMAND ${CMAKE_COMMAND}
+              -DHOST=$<TARGET_FILE:rotorlab_firmware_scenario_host_brushless>
+              -DCOMPARE=$<TARGET_FILE:rotorlab_firmware_compare>
+              -DQEMU=${ROTORLAB_QEMU_ARM} -DELF=${ROTORLAB_ARM_DIR}/rotorlab_scenario_brushless.elf
+              -DOUT=${ROTORLAB_ARM_DIR}/brushless_check
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_qemu_test.cmake)
+    set_tests_properties(firmware_qemu_matches_host_brushless PROPERTIES TIMEOUT 300)
   else()
     add_test(NAME firmware_qemu_matches_host
       COMMAND sh -c "echo 'SKIPPED: firmware_qemu_matches_host needs arm-none-eabi-gcc, arm-none-eabi-size and qemu-system-arm (Debian: apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm), then re-run cmake'; exit 77")

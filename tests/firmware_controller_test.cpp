@@ -39,7 +39,7 @@ class firmware_controller : public ::testing::Test {
       for (int i = 0; i < 4; ++i) a[i] = 0.3f;
     };
     rotorlab_config_default(&config);
-    policy = rotorlab_policy_t{&FakePolicy::eval, kObsDim, kHistory, 100};
+    policy = rotorlab_policy_t{&FakePolicy::eval, kObsDim, kHistory, 100, "crazyflie", 0.0f, 21702.0f};
     ASSERT_EQ(rotorlab_controller_init(&controller, &config, &policy), 0);
     input = rotorlab_input_t{};
     input.state.quaternion[0] = 1.0f;
@@ -104,7 +104,7 @@ TEST_F(firmware_controller, WarmsUpFor500msFromTheGroundThenFlies) {
   // The first observation's history is the warm-up action everywhere.
   for (int i = 18; i < kObsDim; ++i) EXPECT_EQ(FakePolicy::observations[0][static_cast<std::size_t>(i)], 0.0f);
   // The motors follow the policy: 0.3 -> 42598.
-  for (int k = 0; k < 4; ++k) EXPECT_EQ(out.motor[k], rotorlab_action_to_pwm(0.3f));
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(out.motor[k], rotorlab_action_to_pwm(config.airframe, 0.3f));
 }
 
 TEST_F(firmware_controller, HandsOverInTheAirWithoutWarmUp) {
@@ -118,7 +118,7 @@ TEST_F(firmware_controller, HandsOverInTheAirWithoutWarmUp) {
   // The history describes the motors as they are: each rotor's slot holds its motor's command.
   for (int slot = 0; slot < kHistory; ++slot) {
     const std::vector<float> entry = history_slot(FakePolicy::observations[0], slot);
-    for (int rotor = 0; rotor < 4; ++rotor) EXPECT_NEAR(entry[static_cast<std::size_t>(rotor)], rotorlab_pwm_to_action(stock[rotor]), 1e-6f);
+    for (int rotor = 0; rotor < 4; ++rotor) EXPECT_NEAR(entry[static_cast<std::size_t>(rotor)], rotorlab_pwm_to_action(config.airframe, stock[rotor]), 1e-6f);
   }
 }
 
@@ -158,7 +158,7 @@ TEST_F(firmware_controller, HistoryNewestSlotIsTheMeanOfThePrevious10ms) {
   for (std::uint32_t t = 0; t < 60; ++t) step(t, t == 0);
   const auto& obs = FakePolicy::observations;
   ASSERT_EQ(obs.size(), 30u);
-  const float initial = rotorlab_pwm_to_action(45000);
+  const float initial = rotorlab_pwm_to_action(config.airframe, 45000);
   // Calls 0..4 (first window) see the hand-over history; all 5 the same.
   for (int n = 0; n < 5; ++n) {
     EXPECT_NEAR(history_slot(obs[static_cast<std::size_t>(n)], kHistory - 1)[0], initial, 1e-6f) << n;

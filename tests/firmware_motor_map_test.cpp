@@ -11,33 +11,35 @@ extern "C" {
 
 namespace {
 
+const rotorlab_airframe_t* const kCrazyflie = &rotorlab_airframe_crazyflie;
+
 TEST(firmware_motor_map, ActionToPwmEndpointsAndRounding) {
-  EXPECT_EQ(rotorlab_action_to_pwm(-1.0f), 0);
-  EXPECT_EQ(rotorlab_action_to_pwm(1.0f), 65535);
-  EXPECT_EQ(rotorlab_action_to_pwm(0.0f), 32768);  // 32767.5 rounds up
+  EXPECT_EQ(rotorlab_action_to_pwm(kCrazyflie, -1.0f), 0);
+  EXPECT_EQ(rotorlab_action_to_pwm(kCrazyflie, 1.0f), 65535);
+  EXPECT_EQ(rotorlab_action_to_pwm(kCrazyflie, 0.0f), 32768);  // 32767.5 rounds up
   // Hover in the model: action 0.334 -> (1.334 / 2) * 65535 = 43711.8
-  EXPECT_EQ(rotorlab_action_to_pwm(0.334f), 43712);
+  EXPECT_EQ(rotorlab_action_to_pwm(kCrazyflie, 0.334f), 43712);
   for (int i = -1000; i <= 1000; ++i) {
     const float a = static_cast<float>(i) / 1000.0f;
     const double exact = (a + 1.0) / 2.0 * 65535.0;
-    EXPECT_LE(std::fabs(rotorlab_action_to_pwm(a) - exact), 0.5 + 1e-3) << a;
+    EXPECT_LE(std::fabs(rotorlab_action_to_pwm(kCrazyflie, a) - exact), 0.5 + 1e-3) << a;
   }
 }
 
 TEST(firmware_motor_map, ClampsAndTurnsNanIntoMotorOff) {
-  EXPECT_EQ(rotorlab_action_to_pwm(-3.0f), 0);
-  EXPECT_EQ(rotorlab_action_to_pwm(7.0f), 65535);
-  EXPECT_EQ(rotorlab_action_to_pwm(INFINITY), 65535);
-  EXPECT_EQ(rotorlab_action_to_pwm(-INFINITY), 0);
-  EXPECT_EQ(rotorlab_action_to_pwm(NAN), 0);
+  EXPECT_EQ(rotorlab_action_to_pwm(kCrazyflie, -3.0f), 0);
+  EXPECT_EQ(rotorlab_action_to_pwm(kCrazyflie, 7.0f), 65535);
+  EXPECT_EQ(rotorlab_action_to_pwm(kCrazyflie, INFINITY), 65535);
+  EXPECT_EQ(rotorlab_action_to_pwm(kCrazyflie, -INFINITY), 0);
+  EXPECT_EQ(rotorlab_action_to_pwm(kCrazyflie, NAN), 0);
 }
 
 TEST(firmware_motor_map, PwmToActionInvertsTheMapping) {
   for (int pwm = 0; pwm <= 65535; pwm += 97) {
-    EXPECT_NEAR(rotorlab_action_to_pwm(rotorlab_pwm_to_action(static_cast<std::uint16_t>(pwm))), pwm, 1);
+    EXPECT_NEAR(rotorlab_action_to_pwm(kCrazyflie, rotorlab_pwm_to_action(kCrazyflie, static_cast<std::uint16_t>(pwm))), pwm, 1);
   }
-  EXPECT_EQ(rotorlab_pwm_to_action(0), -1.0f);
-  EXPECT_EQ(rotorlab_pwm_to_action(65535), 1.0f);
+  EXPECT_EQ(rotorlab_pwm_to_action(kCrazyflie, 0), -1.0f);
+  EXPECT_EQ(rotorlab_pwm_to_action(kCrazyflie, 65535), 1.0f);
 }
 
 TEST(firmware_motor_map, RotorOrderMatchesTheCrazyflieMotorsGeometrically) {
@@ -51,7 +53,7 @@ TEST(firmware_motor_map, RotorOrderMatchesTheCrazyflieMotorsGeometrically) {
   const int mixer_pitch[4] = {-1, +1, +1, -1};
   const int mixer_yaw[4] = {-1, +1, -1, +1};
   for (int rotor = 0; rotor < 4; ++rotor) {
-    const int motor = rotorlab_motor_for_rotor[rotor];
+    const int motor = kCrazyflie->motor_for_rotor[rotor];
     ASSERT_GE(motor, 0);
     ASSERT_LT(motor, 4);
     // Thrust f at (x, y) gives torque (y f, -x f) about (x, y): its signs are the mixer's.
@@ -64,7 +66,7 @@ TEST(firmware_motor_map, RotorOrderMatchesTheCrazyflieMotorsGeometrically) {
 TEST(firmware_motor_map, ActionsLandOnTheirMotors) {
   const float action[4] = {-1.0f, -0.5f, 0.5f, 1.0f};
   std::uint16_t motor[4];
-  rotorlab_actions_to_motors(action, motor);
+  rotorlab_actions_to_motors(kCrazyflie, action, motor);
   EXPECT_EQ(motor[0], 0);      // M1 = r0 front-right
   EXPECT_EQ(motor[1], 16384);  // M2 = r1 back-right
   EXPECT_EQ(motor[2], 49151);  // M3 = r2 back-left

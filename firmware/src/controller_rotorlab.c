@@ -47,11 +47,19 @@ void controllerOutOfTreeInit(void)
 {
   rotorlab_config_t config;
   rotorlab_config_default(&config);
-  rotorlabReady = rotorlab_controller_init(&rotorlab, &config, rotorlab_compiled_policy()) == 0;
-  if (!rotorlabReady) {
+  const rotorlab_policy_t *policy = rotorlab_compiled_policy();
+  const int status = rotorlab_controller_init(&rotorlab, &config, policy);
+  rotorlabReady = status == 0;
+  if (status == ROTORLAB_INIT_WRONG_AIRFRAME) {
+    /* Refused at boot: the self test below fails too, so the drone reports it. */
+    DEBUG_PRINT("policy trained for airframe %s (%d-%d RPM), this firmware is built for %s (%d-%d RPM); "
+                "stock controller only\n",
+                policy->airframe, (int)policy->rpm_min, (int)policy->rpm_max, config.airframe->name,
+                (int)config.airframe->rpm_min, (int)config.airframe->rpm_max);
+  } else if (!rotorlabReady) {
     DEBUG_PRINT("policy and controller configuration do not fit; stock controller only\n");
   } else {
-    DEBUG_PRINT("policy seed %u, %u steps\n", (unsigned)rotorlab_compiled_policy_seed(),
+    DEBUG_PRINT("policy for %s, seed %u, %u steps\n", policy->airframe, (unsigned)rotorlab_compiled_policy_seed(),
                 (unsigned)rotorlab_compiled_policy_steps());
   }
   lastTriggerParam = triggerParam;

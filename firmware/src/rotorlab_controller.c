@@ -16,6 +16,7 @@ void rotorlab_config_default(rotorlab_config_t *config)
   config->position_clip_m = 0.5f;
   config->position_clip_figure_eight_m = 0.6f;
   config->velocity_clip_m_s = 2.0f;
+  config->airframe = rotorlab_built_airframe();
 }
 
 void rotorlab_params_default(rotorlab_params_t *params)
@@ -50,6 +51,9 @@ int rotorlab_controller_init(rotorlab_controller_t *controller, const rotorlab_c
   }
   if (!(config->warmup_action >= -1.0f && config->warmup_action <= 1.0f)) {
     return -6;
+  }
+  if (!rotorlab_airframe_matches(config->airframe, policy->airframe, policy->rpm_min, policy->rpm_max)) {
+    return ROTORLAB_INIT_WRONG_AIRFRAME;
   }
   controller->config = *config;
   controller->policy = *policy;
@@ -120,7 +124,8 @@ static void start_policy(rotorlab_controller_t *controller, const rotorlab_input
   int rotor;
   int i;
   for (rotor = 0; rotor < ROTORLAB_ACTION_DIM; ++rotor) {
-    fill[rotor] = in_air ? rotorlab_pwm_to_action(input->stock_motor[rotorlab_motor_for_rotor[rotor]])
+    fill[rotor] = in_air ? rotorlab_pwm_to_action(controller->config.airframe,
+                                                  input->stock_motor[controller->config.airframe->motor_for_rotor[rotor]])
                          : controller->config.warmup_action;
   }
   rotorlab_history_fill(&controller->history, fill);
@@ -207,7 +212,7 @@ static void run_policy(rotorlab_controller_t *controller, const rotorlab_input_t
     controller->action[rotor] = rotorlab_clip(raw[rotor], 1.0f);
   }
   (void)rotorlab_history_push(&controller->history, controller->action);
-  rotorlab_actions_to_motors(controller->action, controller->motor);
+  rotorlab_actions_to_motors(controller->config.airframe, controller->action, controller->motor);
 }
 
 void rotorlab_controller_step(rotorlab_controller_t *controller, const rotorlab_input_t *input,
@@ -234,7 +239,7 @@ void rotorlab_controller_step(rotorlab_controller_t *controller, const rotorlab_
     /* In the air the stock controller keeps the mean command near hover (about 2/3 of full)
      * even while one motor dips during a manoeuvre; on the ground it is 0 or an idle
      * thrust. Half speed separates the two: a warm-up in the air would drop the drone. */
-    const uint32_t warmup_pwm = rotorlab_action_to_pwm(controller->config.warmup_action);
+    const uint32_t warmup_pwm = rotorlab_action_to_pwm(controller->config.airframe, controller->config.warmup_action);
     uint32_t sum = 0;
     for (k = 0; k < ROTORLAB_ACTION_DIM; ++k) {
       sum += input->stock_motor[k];
@@ -250,7 +255,7 @@ void rotorlab_controller_step(rotorlab_controller_t *controller, const rotorlab_
     if ((uint32_t)(now_us - controller->mode_since_us) >= controller->config.warmup_us) {
       start_policy(controller, input, 0);
     } else {
-      set_all_motors(controller, rotorlab_action_to_pwm(controller->config.warmup_action));
+      set_all_motors(controller, rotorlab_action_to_pwm(controller->config.airframe, controller->config.warmup_action));
     }
   }
 

@@ -38,6 +38,7 @@
 
 #include <stdint.h>
 
+#include "rotorlab_airframe.h"
 #include "rotorlab_history.h"
 #include "rotorlab_observation.h"
 
@@ -60,6 +61,8 @@ typedef struct {
   int observation_dim; /* must be 18 + 4 * action_history */
   int action_history;  /* N_H */
   int control_hz;      /* training rate of the history, 100 */
+  const char *airframe;    /* the header's ROTORLAB_POLICY_AIRFRAME */
+  float rpm_min, rpm_max;  /* the header's RPM range */
 } rotorlab_policy_t;
 
 /* Fixed at init. rotorlab_config_default gives the values of reference §6. */
@@ -72,6 +75,7 @@ typedef struct {
   float position_clip_m;       /* 0.5 */
   float position_clip_figure_eight_m; /* 0.6: figure eights need a little more room */
   float velocity_clip_m_s;     /* 2.0 */
+  const rotorlab_airframe_t *airframe; /* rotorlab_built_airframe(): motors and RPM range flown */
 } rotorlab_config_t;
 
 /* Changeable at any time (the firmware exposes them as parameters). */
@@ -131,9 +135,14 @@ typedef struct {
 void rotorlab_config_default(rotorlab_config_t *config);
 void rotorlab_params_default(rotorlab_params_t *params);
 
+/* rotorlab_controller_init's answer for a policy trained for another airframe or RPM range
+ * than config->airframe. */
+#define ROTORLAB_INIT_WRONG_AIRFRAME (-7)
+
 /* Returns 0, or a negative number when the configuration and the policy do not fit together
  * (rates not dividing, history longer than ROTORLAB_HISTORY_CAPACITY, observation_dim not
- * 18 + 4 N_H, no eval function). The controller starts in STOCK with default params. */
+ * 18 + 4 N_H, no eval function, ROTORLAB_INIT_WRONG_AIRFRAME). The controller starts in
+ * STOCK with default params. */
 int rotorlab_controller_init(rotorlab_controller_t *controller, const rotorlab_config_t *config,
                              const rotorlab_policy_t *policy);
 

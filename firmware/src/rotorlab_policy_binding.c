@@ -2,6 +2,9 @@
 
 #include "rotorlab_policy.h"
 
+#ifndef ROTORLAB_POLICY_AIRFRAME
+#error "the policy header names no airframe (ROTORLAB_POLICY_AIRFRAME): export it again with this rotorlab"
+#endif
 #if ROTORLAB_POLICY_ACTION_DIM != ROTORLAB_ACTION_DIM
 #error "the policy header must have 4 actions, one per rotor"
 #endif
@@ -19,8 +22,13 @@ static void evaluate(const float *observation, float *action)
 
 const rotorlab_policy_t *rotorlab_compiled_policy(void)
 {
-  static const rotorlab_policy_t policy = {evaluate, ROTORLAB_POLICY_OBS_DIM, ROTORLAB_POLICY_ACTION_HISTORY,
-                                           ROTORLAB_POLICY_CONTROL_HZ};
+  static const rotorlab_policy_t policy = {evaluate,
+                                           ROTORLAB_POLICY_OBS_DIM,
+                                           ROTORLAB_POLICY_ACTION_HISTORY,
+                                           ROTORLAB_POLICY_CONTROL_HZ,
+                                           ROTORLAB_POLICY_AIRFRAME,
+                                           ROTORLAB_POLICY_RPM_MIN,
+                                           ROTORLAB_POLICY_RPM_MAX};
   return &policy;
 }
 

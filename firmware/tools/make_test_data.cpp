@@ -4,7 +4,9 @@
 //                  of --policy FILE (e.g. DIR/policy.h from `rotorlab train`);
 //   --data FILE    rotorlab_test_data.h: a recorded input sequence for the controller (1 kHz
 //                  estimator/gyro/setpoint/motor samples with trigger packets), and
-//                  observations recorded by running the portable controller over it.
+//                  observations recorded by running the portable controller over it;
+//   --airframe NAME  the airframe of the random header and of the recording (crazyflie or
+//                  crazyflie_brushless, default crazyflie).
 // The input sequence is a synthetic flight (no simulator is linked here) that walks the
 // controller through every mode: warm-up from the ground, policy, clipping, trigger timeout,
 // in-air hand-over and a NaN fault. A later software-in-the-loop recording can replace it.
@@ -55,14 +57,16 @@ std::string c_float(float value) {
   return text + "f";
 }
 
-rotorlab::PolicyHeaderInfo random_policy(std::uint32_t seed) {
+rotorlab::PolicyHeaderInfo random_policy(std::uint32_t seed, const rotorlab_airframe_t& airframe) {
   std::mt19937 rng(seed);
   rotorlab::PolicyHeaderInfo info;
   info.action_history = 32;
   info.observation_dim = 18 + 4 * 32;
   info.seed = seed;
   info.steps = 0;
-  info.model_preset = "paper";
+  info.airframe = airframe.name;
+  info.rpm_min = airframe.rpm_min;
+  info.rpm_max = airframe.rpm_max;
   info.activation = rotorlab::PolicyActivation::fast_tanh;
   const int sizes[] = {146, 64, 64, 4};
   for (int l = 0; l < 3; ++l) {
@@ -155,14 +159,16 @@ int Recorder::observation_dim = 0;
 int Recorder::calls = 0;
 
 std::vector<std::vector<float>> record_observations(const std::vector<std::vector<float>>& inputs, int action_history,
-                                                    int control_hz) {
+                                                    int control_hz, const rotorlab_airframe_t& airframe) {
   std::vector<std::vector<float>> observations;
   Recorder::observations = &observations;
   Recorder::observation_dim = 18 + 4 * action_history;
   Recorder::calls = 0;
-  rotorlab_policy_t policy{&Recorder::eval, Recorder::observation_dim, action_history, control_hz};
+  rotorlab_policy_t policy{&Recorder::eval,  Recorder::observation_dim, action_history, control_hz,
+                           airframe.name,     airframe.rpm_min,          airframe.rpm_max};
   rotorlab_config_t config;
   rotorlab_config_default(&config);
+  config.airframe = &airframe;
   rotorlab_controller_t controller;
   if (rotorlab_controller_init(&controller, &config, &policy) != 0) throw std::runtime_error("controller init failed");
   for (std::size_t tick = 0; tick < inputs.size(); ++tick) {
@@ -256,6 +262,7 @@ std::string test_data_header(const std::vector<std::vector<float>>& inputs,
 
 int main(int argc, char** argv) {
   std::string header_path, data_path, policy_path;
+  const rotorlab_airframe_t* airframe = &rotorlab_airframe_crazyflie;
   std::uint32_t seed = 2024;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -269,6 +276,13 @@ int main(int argc, char** argv) {
       data_path = argv[++i];
     } else if (arg == "--policy") {
       policy_path = argv[++i];
+    } else if (arg == "--airframe") {
+      const std::string name = argv[++i];
+      if (name == rotorlab_airframe_crazyflie_brushless.name) airframe = &rotorlab_airframe_crazyflie_brushless;
+      else if (name != rotorlab_airframe_crazyflie.name) {
+        std::cerr << "unknown airframe " << name << " (crazyflie or crazyflie_brushless)\n";
+        return 2;
+      }
     } else if (arg == "--seed") {
       seed = static_cast<std::uint32_t>(std::stoul(argv[++i]));
     } else {
@@ -277,20 +291,20 @@ int main(int argc, char** argv) {
     }
   }
   if (header_path.empty() || data_path.empty()) {
-    std::cerr << "usage: " << argv[0] << " --header OUT.h --data OUT.h [--policy TRAINED.h] [--seed N]\n";
+    std::cerr << "usage: " << argv[0] << " --header OUT.h --data OUT.h [--policy TRAINED.h] [--airframe NAME] [--seed N]\n";
     return 2;
   }
   try {
     std::string header;
     if (policy_path.empty()) {
-      header = rotorlab::write_policy_header(random_policy(seed));
+      header = rotorlab::write_policy_header(random_policy(seed, *airframe));
     } else {
       header = read_text(policy_path);
     }
     const int history = read_define(header, "ROTORLAB_POLICY_ACTION_HISTORY");
     const int control_hz = read_define(header, "ROTORLAB_POLICY_CONTROL_HZ");
     const auto inputs = synthetic_inputs(seed);
-    const auto observations = record_observations(inputs, history, control_hz);
+    const auto observations = record_observations(inputs, history, control_hz, *airframe);
     write_text(header_path, header);
     write_text(data_path, test_data_header(inputs, observations, 18 + 4 * history));
   } catch (const std::exception& e) {

@@ -101,7 +101,7 @@ TrainingConfig run_config() {
 }
 
 uint16_t hover_pwm(const QuadrotorModel& model) {
-  return rotorlab_action_to_pwm(static_cast<float>(model.action_for_rpm(rotorlab::hover_rpm(model))));
+  return rotorlab_action_to_pwm(rotorlab_built_airframe(), static_cast<float>(model.action_for_rpm(rotorlab::hover_rpm(model))));
 }
 
 // What the Crazyflie's Kalman estimator and gyro report for a simulator state, in the units
@@ -480,7 +480,7 @@ TEST(firmware_sil, matches_environment) {
     rotorlab_input_t input{};
     input.has_setpoint = 1;  // the training's target: the origin, at rest
     // The training's episode start: history filled with action 0.0, i.e. motors at half speed.
-    for (auto& m : input.stock_motor) m = rotorlab_action_to_pwm(0.0f);
+    for (auto& m : input.stock_motor) m = rotorlab_action_to_pwm(rotorlab_built_airframe(), 0.0f);
     for (int step = 0; step < mdp.episode_steps; ++step) {
       env.observe(env_obs.data(), nullptr, rng);
       input.now_us = static_cast<uint32_t>(step) * period_us;
