@@ -6,6 +6,7 @@
 //   rl_create(config json) -> session | 0      rl_destroy(session)
 //   rl_set_evaluation_interval(session, n)     rl_train(session, n) -> 1 at an evaluation
 //   rl_run(session, n) -> steps taken          rl_step / rl_total_steps / rl_finished
+//   rl_flops(session) -> matrix-product FLOPs trained so far (Td3::work), for GFLOP/s
 //   rl_config(session) -> JSON                 rl_timing(session) -> JSON
 //   rl_evaluate(session, episodes, seed) -> JSON, or in pieces:
 //   rl_eval_start(session, episodes, seed) -> job; rl_eval_advance(job, steps) -> done;
@@ -128,6 +129,7 @@ EMSCRIPTEN_KEEPALIVE int rl_train(TrainerSession* s, double steps) {
 EMSCRIPTEN_KEEPALIVE double rl_step(TrainerSession* s) { return static_cast<double>(s->step()); }
 EMSCRIPTEN_KEEPALIVE double rl_total_steps(TrainerSession* s) { return static_cast<double>(s->total_steps()); }
 EMSCRIPTEN_KEEPALIVE int rl_finished(TrainerSession* s) { return s->finished() ? 1 : 0; }
+EMSCRIPTEN_KEEPALIVE double rl_flops(TrainerSession* s) { return s->trainer().work().flops; }
 
 EMSCRIPTEN_KEEPALIVE const char* rl_config(TrainerSession* s) {
   return guarded([&] { return text(s->config_json()); }, nullptr);

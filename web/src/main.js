@@ -6,7 +6,7 @@ import { checkHeader, CHECKPOINT_TYPE, HEADER_TYPE, readFileBytes, saveFile } fr
 import { errorText } from './protocol.js';
 import { FlightScene } from './scene.js';
 import { RECIPES, checkpointFileName, defaultSettings, headerFileName, recipeOf, trainingConfig } from './settings.js';
-import { eta, formatBytes, formatDuration, formatRate, formatSteps } from './stats.js';
+import { eta, formatBytes, formatDuration, formatGflops, formatRate, formatSteps } from './stats.js';
 import { TrainerClient } from './trainer-client.js';
 
 const $ = (id) => document.getElementById(id);
@@ -84,6 +84,7 @@ client.on('progress', (m) => {
   page.lastProgress = m;
   $('stat-steps').textContent = formatSteps(m.step, m.total);
   $('stat-rate').textContent = formatRate(m.stepsPerSecond);
+  $('stat-gflops').textContent = formatGflops(m.gflopsPerSecond);
   $('stat-elapsed').textContent = formatDuration(m.elapsed);
   $('stat-eta').textContent = page.state === 'running' ? formatDuration(eta(m.step, m.total, m.stepsPerSecond)) : '–';
   $('stat-memory').textContent = formatBytes(m.memoryBytes);
@@ -164,7 +165,7 @@ $('reset').addEventListener('click', () => {
   curves.clear();
   scene.reset();
   resetSettings(page.defaults);
-  for (const id of ['stat-steps', 'stat-rate', 'stat-elapsed', 'stat-eta', 'stat-eval', 'stat-memory']) $(id).textContent = '–';
+  for (const id of ['stat-steps', 'stat-rate', 'stat-gflops', 'stat-elapsed', 'stat-eta', 'stat-eval', 'stat-memory']) $(id).textContent = '–';
   $('progress').value = 0;
   $('tracking-result').textContent = '';
   $('show-hover').hidden = true;

@@ -1,4 +1,4 @@
-// Numbers for the status panel: steps, steps/s, elapsed time and ETA, as text.
+// Numbers for the status panel: steps, steps/s, achieved GFLOP/s, elapsed time and ETA, as text.
 
 export function formatDuration(seconds) {
   if (!Number.isFinite(seconds) || seconds < 0) return '–';
@@ -21,6 +21,10 @@ export function eta(step, total, stepsPerSecond) {
 
 export function formatRate(stepsPerSecond) {
   return Number.isFinite(stepsPerSecond) && stepsPerSecond > 0 ? `${Math.round(stepsPerSecond).toLocaleString('en-US')} steps/s` : '–';
+}
+
+export function formatGflops(gflopsPerSecond) {
+  return Number.isFinite(gflopsPerSecond) && gflopsPerSecond > 0 ? `${gflopsPerSecond.toFixed(1)} GFLOP/s` : '–';
 }
 
 export function formatBytes(bytes) {

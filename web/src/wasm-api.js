@@ -104,6 +104,10 @@ export class WasmTrainer {
   get finished() {
     return this.m._rl_finished(this.handle) === 1;
   }
+  // Matrix-product FLOPs of the training so far (the core's count, Td3::work).
+  get flops() {
+    return this.m._rl_flops(this.handle);
+  }
 
   config() {
     return json(this.m, this.m._rl_config(this.handle));

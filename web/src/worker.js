@@ -22,6 +22,7 @@ let looping = false;
 const trainSizer = new ChunkSizer({ targetMs: 25 });
 const evalSizer = new ChunkSizer({ targetMs: 15, initial: 20, min: 1, max: 500 });
 const rate = new RateMeter(2000);
+const flopRate = new RateMeter(2000);  // the same window, for the achieved GFLOP/s
 
 function post(message) {
   const keep = module ? [module.HEAPU8.buffer] : [];
@@ -84,6 +85,7 @@ function progressEvent() {
     step: session.step,
     total: session.totalSteps,
     stepsPerSecond: rate.rate(),
+    gflopsPerSecond: flopRate.rate() * 1e-9,
     elapsed: elapsedMs / 1000,
     memoryBytes: session.memoryBytes(),
   });
@@ -125,6 +127,7 @@ function slice() {
   const now = performance.now();
   elapsedMs += now - t0;
   rate.add(elapsedMs, session.step);
+  flopRate.add(elapsedMs, session.flops);
   if (now - lastProgress >= PROGRESS_INTERVAL_MS) {
     lastProgress = now;
     post(progressEvent());
@@ -174,6 +177,7 @@ function destroySession() {
   session = null;
   elapsedMs = 0;
   rate.reset();
+  flopRate.reset();
 }
 
 function requireSession() {
@@ -202,6 +206,7 @@ const handlers = {
     }
     session.setEvaluationInterval(evaluation.interval);
     rate.add(0, 0);
+    flopRate.add(0, 0);
     setState('running');
     loop();
   },

@@ -42,6 +42,20 @@ describe('WebAssembly trainer', () => {
     t.destroy();
   });
 
+  test("counts the training's arithmetic for the page's GFLOP/s", () => {
+    const t = WasmTrainer.create(m, small(1200, { critic_interval: 10, actor_interval: 20 }));
+    expect(t.flops).toBe(0);
+    t.run(499);  // actions only: the critics start at 500
+    const acting = t.flops;
+    expect(acting).toBeGreaterThan(0);
+    t.run(1);  // the first critic update
+    const oneUpdate = t.flops - acting;
+    expect(oneUpdate).toBeGreaterThan(100 * (acting / 499));
+    t.run(700);  // through the actor's start at 1000
+    expect(t.flops).toBeGreaterThan(acting + 70 * oneUpdate);
+    t.destroy();
+  });
+
   test('bad settings fail with the field named, and the module stays usable', () => {
     expect(() => WasmTrainer.create(m, { seed: 1, mdp: { action_history: -1 } })).toThrow('config field "mdp.action_history"');
     expect(() => WasmTrainer.create(m, { seed: -3 })).toThrow('config field "seed"');
