@@ -57,6 +57,7 @@ TEST(Reward, EqualsHandComputedValue) {
 
 TEST(Reward, PositionNormCostsInProportionToTheDistance) {
   MdpConfig plain;
+  plain.action_baseline = {false, 0.334f};  // the reward alone: no model to resolve "hover" from
   plain.position_norm_weight = 0;
   MdpConfig norm = plain;
   norm.position_norm_weight = 2;
@@ -80,6 +81,11 @@ TEST(Reward, EnvironmentUsesStateBeforeTheStep) {
   const float a[4] = {0.334f, 0.334f, 0.334f, 0.334f};
   const StepResult r = env.step(a, c.reward_weights.initial);
   EXPECT_NEAR(r.reward, 3.0f - 0.5f * (5 * 0.01f + 5 * 0.1f), 1e-6f);
+}
+
+TEST(Reward, AnUnresolvedHoverBaselineIsNotAQuietZero) {
+  const float p[3] = {0, 0, 0}, v[3] = {0, 0, 0}, omega[3] = {0, 0, 0}, a[4] = {0, 0, 0, 0};
+  EXPECT_TRUE(std::isnan(reward(RewardWeights{5, 5, 1, 0, 1}, MdpConfig{}, p, 1.0f, v, omega, a)));
 }
 
 TEST(Termination, PositionBoxAndTruncation) {

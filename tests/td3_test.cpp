@@ -9,6 +9,7 @@
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/policy_export.hpp"
+#include "core/mdp/mdp_for_model.hpp"
 #include "core/rl/td3.hpp"
 
 using namespace rotorlab;
@@ -61,7 +62,7 @@ TEST(Td3, SameSeedSameRunParallelOrNot) {
 TEST(Td3, CurriculumAdvancesAndRewardsAreRecalculated) {
   TrainingConfig c = small_config(1);
   c.mdp.reward_weights.interval = 2000;
-  const MdpConfig& mdp = c.mdp;
+  const MdpConfig mdp = resolved_for_model(c.mdp, c.model);  // as the environment uses it
   Td3 td3(c);
   td3.run(1999);
   EXPECT_EQ(td3.curriculum().weights(), mdp.reward_weights.initial);

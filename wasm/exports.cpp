@@ -27,6 +27,8 @@
 #include <string>
 
 #include "core/rl/evaluation.hpp"
+#include "core/sim/model_presets.hpp"
+#include "core/sim/quadrotor_model_json.hpp"
 #include "wasm/session.hpp"
 
 using rotorlab::PolicyEvaluation;
@@ -91,7 +93,12 @@ EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
     return nlohmann::json{{"mdp", paper["mdp"]}, {"td3", paper["td3"]}};
   };
   const rotorlab::TrainingConfig defaults;
+  // The airframe presets (models/*.json) for the page's picker, each as the core writes it.
+  nlohmann::json presets = nlohmann::json::object();
+  for (const std::string& name : rotorlab::model_preset_names())
+    presets[name] = rotorlab::model_to_json(rotorlab::model_preset(name));
   return text(nlohmann::json{{"dt", defaults.model.dt},
+                             {"model_presets", presets},
                              {"episode_steps", defaults.mdp.episode_steps},
                              {"frame_values", rotorlab::web::kFrameValues},
                              {"start_values", rotorlab::web::kStartValues},
@@ -99,6 +106,14 @@ EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
                              {"evaluation_interval", rotorlab::kDefaultEvaluationInterval},
                              {"paper_config", paper_sections()}}
                   .dump());
+}
+
+// An airframe file the page was given, checked by the core's strict loader: the model as the
+// core reads it, or null with the error naming the field (rl_last_error).
+EMSCRIPTEN_KEEPALIVE const char* rl_check_model(const char* model_json) {
+  return guarded(
+      [&] { return text(rotorlab::model_to_json(rotorlab::model_from_json(nlohmann::json::parse(model_json))).dump()); },
+      static_cast<const char*>(nullptr));
 }
 
 EMSCRIPTEN_KEEPALIVE TrainerSession* rl_create(const char* config_json) {

@@ -21,8 +21,11 @@ inline T reward(const RewardWeights& w, const MdpConfig& c, const T p[3], T qw_s
     vv += v[i] * v[i];
     ww += omega[i] * omega[i];
   }
+  // Unresolved ("hover" without a model) is a caller's bug: NaN rewards show it at once
+  // instead of a quietly wrong baseline.
+  const float baseline = c.action_baseline.hover ? std::nanf("") : c.action_baseline.value;
   for (int i = 0; i < 4; ++i) {
-    const T a = action[i] - T(c.action_baseline.value);
+    const T a = action[i] - T(baseline);
     aa += a * a;
   }
   T cost = T(w.position) * pp + T(w.orientation) * (T(1) - qw_squared) + T(w.linear_velocity) * vv +

@@ -146,4 +146,12 @@ TEST(SweepFile, TheShippedSweepsAreValid) {
   };
   EXPECT_EQ(sections(recipe.configurations[0].config), sections(rotorlab::TrainingConfig{}));
   EXPECT_EQ(sections(recipe.configurations[1].config), sections(rotorlab::paper_training_config()));
+  // The airframes: a preset named in the overrides becomes that model.
+  const SweepDefinition airframes = load_sweep_file(std::string(ROTORLAB_SOURCE_DIR) + "/sweeps/airframes_300k.json");
+  ASSERT_EQ(airframes.configurations.size(), 3u);
+  EXPECT_EQ(airframes.configurations[0].config.model.name, "crazyflie");
+  EXPECT_EQ(airframes.configurations[1].config.model.name, "crazyflie_brushless");
+  EXPECT_EQ(airframes.configurations[2].config.model.name, "crazyflie_brushless");
+  EXPECT_FLOAT_EQ(airframes.configurations[2].config.mdp.randomisation.mass, 0.2f);
+  EXPECT_FALSE(airframes.configurations[1].config.mdp.randomisation.any());
 }

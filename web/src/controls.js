@@ -1,8 +1,71 @@
 // The settings form and the buttons: reads the form into settings, enables what makes
 // sense in each state, and shows status and errors in words.
+import { airframeFacts } from './airframe.js';
 import { ABLATIONS, RECIPES, parseSettings, recipeOf } from './settings.js';
 
 const $ = (id) => document.getElementById(id);
+
+// The airframe picker: the presets, then a model from a file (checked by the core first).
+const FROM_FILE = 'file';
+const CUSTOM = 'custom';
+let presets = {};
+let customModel = null;
+
+export function buildAirframeChoice(select, modelPresets) {
+  presets = modelPresets;
+  for (const name of Object.keys(presets)) select.append(new Option(name, name));
+  select.append(new Option('From a JSON file…', FROM_FILE));
+}
+
+// The model the picker stands for now.
+export function chosenAirframe() {
+  const key = $('setting-airframe').value;
+  return key === CUSTOM ? customModel : presets[key];
+}
+
+// A checked model from a file becomes the picker's choice.
+export function setCustomAirframe(model) {
+  customModel = model;
+  const select = $('setting-airframe');
+  let option = [...select.options].find((o) => o.value === CUSTOM);
+  if (!option) {
+    option = new Option('', CUSTOM);
+    select.insertBefore(option, select.querySelector(`option[value="${FROM_FILE}"]`));
+  }
+  option.textContent = `${model.name} (from a file)`;
+  select.value = CUSTOM;
+  showAirframe();
+}
+
+export function wantsAirframeFile() {
+  return $('setting-airframe').value === FROM_FILE;
+}
+
+// Back to the last real choice (after "From a JSON file…" was picked).
+export function restoreAirframe(key) {
+  $('setting-airframe').value = key;
+}
+
+export function showAirframe() {
+  const model = chosenAirframe();
+  const list = $('airframe-facts');
+  list.replaceChildren();
+  if (!model) return;
+  for (const [label, value] of airframeFacts(model)) {
+    const dt = document.createElement('dt');
+    dt.textContent = label;
+    const dd = document.createElement('dd');
+    dd.textContent = value;
+    list.append(dt, dd);
+  }
+}
+
+function airframeKeyOf(model) {
+  const same = Object.keys(presets).find((name) => JSON.stringify(presets[name]) === JSON.stringify(model));
+  if (same) return same;
+  setCustomAirframe(model);
+  return CUSTOM;
+}
 
 // The recipe picker's options, and the line under it that says what the chosen one is.
 export function buildRecipeChoice(select) {
@@ -40,7 +103,13 @@ export function buildAblationInputs(container) {
 
 // `defaults`: settings.js defaultSettings.
 export function readSettings(defaults) {
-  const values = { seed: $('setting-seed').value, recipe: $('setting-recipe').value, totalSteps: $('setting-total-steps').value };
+  const key = $('setting-airframe').value;
+  const values = {
+    seed: $('setting-seed').value,
+    recipe: $('setting-recipe').value,
+    totalSteps: $('setting-total-steps').value,
+    airframe: key === CUSTOM ? customModel : key, // a preset by name, a file's model whole
+  };
   for (const a of ABLATIONS) {
     const input = $(`setting-${a.key}`);
     values[a.key] = a.kind === 'bool' ? input.checked : input.value;
@@ -51,6 +120,8 @@ export function readSettings(defaults) {
 export function writeSettings(config, constants) {
   // From a loaded checkpoint's TrainingConfig.
   $('setting-seed').value = String(config.seed);
+  $('setting-airframe').value = airframeKeyOf(config.model);
+  showAirframe();
   $('setting-recipe').value = recipeOf(config, constants);
   showRecipe();
   $('setting-total-steps').value = String(config.td3.total_steps);
@@ -63,6 +134,8 @@ export function writeSettings(config, constants) {
 
 export function resetSettings(defaults) {
   $('setting-seed').value = String(defaults.seed);
+  $('setting-airframe').value = defaults.airframe;
+  showAirframe();
   $('setting-recipe').value = defaults.recipe;
   showRecipe();
   $('setting-total-steps').value = String(defaults.totalSteps);

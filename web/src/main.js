@@ -1,7 +1,23 @@
 // The page: wires the trainer worker, the 3D view, the learning curves and the controls.
 // The trainer runs only in the worker; this thread draws and reacts.
 import { LearningCurves } from './charts.js';
-import { applyState, buildAblationInputs, buildRecipeChoice, readSettings, resetSettings, setStatus, showError, writeSettings } from './controls.js';
+import { meshScale, parseAirframeFile } from './airframe.js';
+import {
+  applyState,
+  buildAblationInputs,
+  buildAirframeChoice,
+  buildRecipeChoice,
+  chosenAirframe,
+  readSettings,
+  resetSettings,
+  restoreAirframe,
+  setCustomAirframe,
+  setStatus,
+  showAirframe,
+  showError,
+  wantsAirframeFile,
+  writeSettings,
+} from './controls.js';
 import { checkHeader, CHECKPOINT_TYPE, HEADER_TYPE, readFileBytes, saveFile } from './download.js';
 import { errorText } from './protocol.js';
 import { FlightScene } from './scene.js';
@@ -61,7 +77,9 @@ client.on('ready', (m) => {
   page.threads = m.threads;
   page.constants = m.constants;
   page.defaults = defaultSettings(m.constants);
+  buildAirframeChoice($('setting-airframe'), m.constants.model_presets);
   resetSettings(page.defaults);
+  drawAirframe();
   $('setting-eval-interval').value = String(m.constants.evaluation_interval);
   curves.setTotal(page.defaults.totalSteps);
   curves.setEpisodeSteps(m.constants.episode_steps);
@@ -142,7 +160,8 @@ $('start').addEventListener('click', () => {
   page.finishedAt = null;
   page.hasRun = true;
   page.seed = settings.seed;
-  page.recipeLabel = RECIPES.find((r) => r.key === settings.recipe).label;
+  const airframe = typeof settings.airframe === 'string' ? settings.airframe : settings.airframe.name;
+  page.recipeLabel = `${RECIPES.find((r) => r.key === settings.recipe).label}, ${airframe}`;
   curves.setTotal(settings.totalSteps);
   curves.clear();
   scene.reset();
@@ -164,6 +183,8 @@ $('reset').addEventListener('click', () => {
   curves.clear();
   scene.reset();
   resetSettings(page.defaults);
+  airframeKey = page.defaults.airframe;
+  drawAirframe();
   for (const id of ['stat-steps', 'stat-rate', 'stat-elapsed', 'stat-eta', 'stat-eval', 'stat-memory']) $(id).textContent = '–';
   $('progress').value = 0;
   $('tracking-result').textContent = '';
@@ -174,7 +195,7 @@ $('reset').addEventListener('click', () => {
 $('download-header').addEventListener('click', async () => {
   try {
     const r = await client.request('export-header');
-    const name = headerFileName(r.seed, r.step);
+    const name = headerFileName(r.airframe, r.seed, r.step);
     saveFile(name, checkHeader(r.text), HEADER_TYPE);
     page.lastDownload = name;
   } catch (e) {
@@ -191,19 +212,59 @@ $('save-checkpoint').addEventListener('click', async () => {
   }
 });
 
+// The airframe: the 3D model at its size; a file is checked by the core before it is offered.
+function drawAirframe() {
+  const model = chosenAirframe();
+  if (model) scene.setAirframeScale(meshScale(model));
+}
+
+let airframeKey = 'crazyflie'; // the picker's last real choice
+$('setting-airframe').addEventListener('change', () => {
+  if (wantsAirframeFile()) {
+    restoreAirframe(airframeKey);
+    $('airframe-file').click();
+    return;
+  }
+  airframeKey = $('setting-airframe').value;
+  showAirframe();
+  drawAirframe();
+});
+// A file input's chosen file goes to `handle` (the input is cleared, so the same file can
+// be chosen again).
+function onFileChosen(id, handle) {
+  $(id).addEventListener('change', (event) => {
+    const input = event.target;
+    const file = input.files && input.files[0];
+    input.value = '';
+    if (!file) return;
+    showError('');
+    handle(file);
+  });
+}
+
+onFileChosen('airframe-file', async (file) => {
+  try {
+    const model = parseAirframeFile(await file.text(), file.name);
+    const r = await client.request('check-model', { model });
+    setCustomAirframe(r.model);
+    airframeKey = $('setting-airframe').value;
+    drawAirframe();
+    setStatus(`Airframe ${r.model.name} from ${file.name}`);
+  } catch (e) {
+    fail(`The airframe file was refused: ${errorText(e)}`);
+  }
+});
+
 $('load-checkpoint').addEventListener('click', () => $('checkpoint-file').click());
-$('checkpoint-file').addEventListener('change', async (event) => {
-  const input = event.target;
-  const file = input.files && input.files[0];
-  input.value = '';
-  if (!file) return;
-  showError('');
+onFileChosen('checkpoint-file', async (file) => {
   try {
     const bytes = await readFileBytes(file);
     setStatus(`Loading ${file.name}…`);
     const r = await client.request('load-checkpoint', { bytes }, { transfer: true });
     writeSettings(r.config, page.constants);
-    page.recipeLabel = RECIPES.find((x) => x.key === recipeOf(r.config, page.constants)).label;
+    airframeKey = $('setting-airframe').value;
+    drawAirframe();
+    page.recipeLabel = `${RECIPES.find((x) => x.key === recipeOf(r.config, page.constants)).label}, ${r.config.model.name}`;
     page.hasRun = true;
     page.seed = r.config.seed;
     page.step = r.step;

@@ -16,6 +16,7 @@ const COMMANDS = {
   rollout: { id: 'number', drones: 'number', steps: 'number', seed: 'number', starts: 'object?' },
   'figure-eight': { id: 'number', period: 'number', scale: 'number', cycles: 'number' },
   'export-header': { id: 'number' },
+  'check-model': { id: 'number', model: 'object' },
   'save-checkpoint': { id: 'number' },
   'load-checkpoint': { id: 'number', bytes: 'object' },
   stats: { id: 'number' },

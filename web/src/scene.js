@@ -126,6 +126,13 @@ export class FlightScene {
     requestAnimationFrame(this.animate);
   }
 
+  // The airframe's size relative to the Crazyflie 2.x mesh (airframe.js meshScale): drawn
+  // droneScale times its own size.
+  setAirframeScale(ratio) {
+    this.fleet.scale = this.droneScale * ratio;
+    this.fleet.s.setScalar(this.fleet.scale);
+  }
+
   setDroneCount(n) {
     n = Math.min(n, DRONE_COLORS.length);
     while (this.trails.length < n) {

@@ -27,6 +27,7 @@ export function defaultSettings(constants) {
   return Object.freeze({
     seed: 1,
     recipe: RECIPES[0].key,
+    airframe: 'crazyflie',
     totalSteps: constants.default_total_steps,
     ...Object.fromEntries(ABLATIONS.map((a) => [a.key, a.default])),
   });
@@ -51,11 +52,13 @@ function recipe(key) {
 }
 
 // Form values (strings, booleans) -> checked settings, `defaults` (defaultSettings) for
-// what is missing. Throws RangeError naming the field.
+// what is missing. Throws RangeError naming the field. `airframe` is a preset's name or
+// a checked model object (a file's).
 export function parseSettings(values, defaults) {
   const s = {
     seed: integer(values.seed ?? defaults.seed, 'Seed', LIMITS.seed),
     recipe: recipe(values.recipe ?? defaults.recipe),
+    airframe: values.airframe ?? defaults.airframe,
     totalSteps: integer(values.totalSteps ?? defaults.totalSteps, 'Total steps', LIMITS.totalSteps),
   };
   for (const a of ABLATIONS) {
@@ -72,7 +75,8 @@ export function trainingConfig(settings, constants) {
   const base = settings.recipe === 'paper' ? constants.paper_config : { mdp: {}, td3: {} };
   const mdp = { ...base.mdp };
   for (const a of ABLATIONS) mdp[a.key] = settings[a.key];
-  return { seed: settings.seed, mdp, td3: { ...base.td3, total_steps: settings.totalSteps } };
+  // The core takes a preset's name or a complete model for "model".
+  return { seed: settings.seed, model: settings.airframe, mdp, td3: { ...base.td3, total_steps: settings.totalSteps } };
 }
 
 // The recipe a TrainingConfig (a loaded checkpoint's) was trained with: the paper's if it
@@ -91,9 +95,10 @@ export function stepsLabel(steps) {
   return String(steps);
 }
 
-// rotorlab_policy_seed1_300k.h
-export function headerFileName(seed, steps) {
-  return `rotorlab_policy_seed${seed}_${stepsLabel(steps)}.h`;
+// rotorlab_policy_crazyflie_seed1_300k.h: the airframe (the model's name) first, as a
+// header only flies the airframe it was trained for.
+export function headerFileName(airframe, seed, steps) {
+  return `rotorlab_policy_${airframe}_seed${seed}_${stepsLabel(steps)}.h`;
 }
 
 export function checkpointFileName(seed, steps) {

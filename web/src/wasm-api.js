@@ -58,6 +58,12 @@ export class WasmTrainer {
 
   // config: TrainingConfig as an object ({seed, mdp: {...}, td3: {...}}); throws an Error
   // with the core's message (e.g. 'config field "td3.total_steps": ...').
+  // An airframe (model JSON object) as the core's strict loader reads it; throws its error
+  // naming the field (e.g. 'model field "mass": must be positive, got -1').
+  static checkModel(module, model) {
+    return json(module, withString(module, JSON.stringify(model), (ptr) => module._rl_check_model(ptr)));
+  }
+
   static create(module, config) {
     const handle = withString(module, JSON.stringify(config), (ptr) => module._rl_create(ptr));
     if (!handle) throw new Error(lastError(module));

@@ -229,9 +229,13 @@ const handlers = {
     const s = requireSession();
     return { ...s.figureEight({ period: m.period, scale: m.scale, cycles: m.cycles, seed: 1 }), step: s.step, ...flightLayout() };
   },
+  async 'check-model'(m) {
+    await ensureModule();
+    return { model: WasmTrainer.checkModel(module, m.model) };
+  },
   'export-header'() {
     const s = requireSession();
-    return { text: s.exportHeader(), step: s.step, seed: s.config().seed };
+    return { text: s.exportHeader(), step: s.step, seed: s.config().seed, airframe: s.config().model.name };
   },
   'save-checkpoint'() {
     const s = requireSession();

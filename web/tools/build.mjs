@@ -51,8 +51,10 @@ const EMSCRIPTEN_ENV = { NODE_PATH: process.env.NODE_PATH || '/usr/share/nodejs'
 export function buildWasm({ threads = false } = {}) {
   const name = threads ? 'rotorlab-threads' : 'rotorlab';
   const out = path.join(WASM_DIST, `${name}.wasm`);
-  const sources = newest([path.join(ROOT, 'core'), path.join(ROOT, 'wasm'), path.join(ROOT, 'CMakeLists.txt')], (p) =>
-    /\.(cpp|hpp|h|txt|cmake)$/.test(p),
+  // models/*.json: the airframe presets are compiled into the module.
+  const sources = newest(
+    ['core', 'wasm', 'cmake', 'models', 'CMakeLists.txt'].map((p) => path.join(ROOT, p)),
+    (p) => /\.(cpp|hpp|h|txt|cmake|json)$/.test(p),
   );
   if (!force && mtime(out) > sources && mtime(path.join(WASM_DIST, `${name}.mjs`)) > 0) return false;
   const dir = threads ? WASM_THREADS_BUILD : WASM_BUILD;

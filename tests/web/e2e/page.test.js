@@ -107,7 +107,7 @@ describe('browser trainer page', () => {
 
   test('downloads the policy header, which compiles with gcc -std=c99 -Wall -Wextra -Werror', async () => {
     const [download] = await Promise.all([page.waitForEvent('download'), button('Download policy header').click()]);
-    expect(download.suggestedFilename()).toBe('rotorlab_policy_seed1_20k.h');
+    expect(download.suggestedFilename()).toBe('rotorlab_policy_crazyflie_seed1_20k.h');
     const file = path.join(dir, download.suggestedFilename());
     await download.saveAs(file);
     const text = fs.readFileSync(file, 'utf8');
@@ -176,6 +176,53 @@ describe('browser trainer page', () => {
     await page.waitForFunction(() => window.__rotorlab.page.state === 'idle', null, { timeout: 10000 });
     expect(await button('Start training').isEnabled()).toBe(true);
     expect(await page.isHidden('#error')).toBe(true);
+  });
+
+  test('trains the Brushless preset end to end, drawn at its size, and downloads a header naming it', async () => {
+    await button('Reset').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'idle', null, { timeout: 10000 });
+    await page.selectOption('#setting-airframe', 'crazyflie_brushless');
+    expect(await page.textContent('#airframe-facts')).toMatch('43.4 g');
+    expect(await page.textContent('#airframe-facts')).toMatch('7327–21662 RPM, hover 15897');
+    // Drawn 2.5 times its size, like the Crazyflie 2.x: its 50 mm arm is 1.26 times that one's.
+    expect(await page.evaluate(() => window.__rotorlab.scene.fleet.scale)).toBeCloseTo(2.5 * (0.05 / Math.hypot(0.028, 0.028)), 3);
+    await setRun(3000, 1500);
+    await button('Start training').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 90000 });
+    expect(await page.isHidden('#error')).toBe(true);
+    const [download] = await Promise.all([page.waitForEvent('download'), button('Download policy header').click()]);
+    expect(download.suggestedFilename()).toBe('rotorlab_policy_crazyflie_brushless_seed1_3k.h');
+    const file = path.join(dir, download.suggestedFilename());
+    await download.saveAs(file);
+    const text = fs.readFileSync(file, 'utf8');
+    expect(text).toContain('#define ROTORLAB_POLICY_AIRFRAME "crazyflie_brushless"');
+    expect(text).toContain('#define ROTORLAB_POLICY_RPM_MIN 7327.0f');
+    const r = compileAndRunHeader(text, dir);
+    expect(r.output).toContain('self-test passed');
+  });
+
+  test('an airframe file is checked by the core: a bad field is refused in words, a good one offered', async () => {
+    const presets = await page.evaluate(() => window.__rotorlab.page.constants.model_presets);
+    const bad = path.join(dir, 'heavy.json');
+    fs.writeFileSync(bad, JSON.stringify({ ...presets.crazyflie, name: 'heavy', mass: -0.05 }));
+    await page.setInputFiles('#airframe-file', bad);
+    await page.waitForSelector('#error:not([hidden])', { timeout: 20000 });
+    expect(await page.textContent('#error')).toMatch('The airframe file was refused: model field "mass": must be positive, got -0.05');
+    const junk = path.join(dir, 'junk.json');
+    fs.writeFileSync(junk, '{"mass": ');
+    await page.setInputFiles('#airframe-file', junk);
+    await page.waitForFunction(() => /junk\.json is not JSON/.test(document.getElementById('error').textContent), null, { timeout: 20000 });
+
+    const good = path.join(dir, 'big.json');
+    const big = { ...presets.crazyflie, name: 'big', mass: 0.054, rotors: presets.crazyflie.rotors.map((r) => ({ ...r, position: r.position.map((x) => 2 * x) })) };
+    fs.writeFileSync(good, JSON.stringify(big));
+    await page.setInputFiles('#airframe-file', good);
+    await page.waitForFunction(() => document.getElementById('setting-airframe').value === 'custom', null, { timeout: 20000 });
+    expect(await page.textContent('#setting-airframe')).toMatch('big (from a file)');
+    expect(await page.textContent('#airframe-facts')).toMatch('54.0 g');
+    expect(await page.evaluate(() => window.__rotorlab.scene.fleet.scale)).toBeCloseTo(5, 3);
+    await page.selectOption('#setting-airframe', 'crazyflie');
+    expect(await page.evaluate(() => window.__rotorlab.scene.fleet.scale)).toBeCloseTo(2.5, 3);
   });
 
   test('falls back to the single-threaded module (?threads=0, or a page without isolation)', async () => {

@@ -29,18 +29,18 @@ function fakeBrowser() {
 const HEADER = '#ifndef ROTORLAB_POLICY_H\n#define ROTORLAB_POLICY_H\nstatic inline void rotorlab_policy_eval(const float *o, float *a) {}\n#endif\n';
 
 describe('header download', () => {
-  test('names the file after the seed and the steps', () => {
-    expect(headerFileName(1, 300000)).toBe('rotorlab_policy_seed1_300k.h');
-    expect(headerFileName(7, 1500000)).toBe('rotorlab_policy_seed7_1.5M.h');
-    expect(headerFileName(2, 12345)).toBe('rotorlab_policy_seed2_12345.h');
+  test('names the file after the airframe, the seed and the steps', () => {
+    expect(headerFileName('crazyflie', 1, 300000)).toBe('rotorlab_policy_crazyflie_seed1_300k.h');
+    expect(headerFileName('crazyflie_brushless', 7, 1500000)).toBe('rotorlab_policy_crazyflie_brushless_seed7_1.5M.h');
+    expect(headerFileName('crazyflie', 2, 12345)).toBe('rotorlab_policy_crazyflie_seed2_12345.h');
     expect(checkpointFileName(1, 6000)).toBe('rotorlab_seed1_6k.ckpt');
     expect(stepsLabel(0)).toBe('0');
   });
 
   test('downloads the header text under that name', async () => {
     const { env, clicked, revoked } = fakeBrowser();
-    const blob = saveFile(headerFileName(1, 300000), checkHeader(HEADER), HEADER_TYPE, env);
-    expect(clicked).toEqual([{ href: 'blob:rotorlab/1', download: 'rotorlab_policy_seed1_300k.h', attached: true }]);
+    const blob = saveFile(headerFileName('crazyflie', 1, 300000), checkHeader(HEADER), HEADER_TYPE, env);
+    expect(clicked).toEqual([{ href: 'blob:rotorlab/1', download: 'rotorlab_policy_crazyflie_seed1_300k.h', attached: true }]);
     expect(blob.type).toBe(HEADER_TYPE);
     expect(await blob.text()).toBe(HEADER);
     expect(revoked).toEqual(['blob:rotorlab/1']);

@@ -11,6 +11,7 @@ describe('settings', () => {
     expect(DEFAULTS).toEqual({
       seed: 1,
       recipe: 'rotorlab',
+      airframe: 'crazyflie',
       totalSteps: 300000,
       observation_noise: true,
       disturbances: true,
@@ -26,9 +27,16 @@ describe('settings', () => {
     const s = parseSettings({ seed: '3', totalSteps: '200000', curriculum: false, action_history: '0' }, DEFAULTS);
     expect(trainingConfig(s, CONSTANTS)).toEqual({
       seed: 3,
+      model: 'crazyflie',
       mdp: { observation_noise: true, disturbances: true, asymmetric_critic: true, action_history: 0, curriculum: false, rotor_delay: true },
       td3: { total_steps: 200000 },
     });
+  });
+
+  test('the airframe goes to the core as a preset name or a whole model', () => {
+    expect(trainingConfig(parseSettings({ airframe: 'crazyflie_brushless' }, DEFAULTS), CONSTANTS).model).toBe('crazyflie_brushless');
+    const own = { name: 'mine', mass: 0.05 };
+    expect(trainingConfig(parseSettings({ airframe: own }, DEFAULTS), CONSTANTS).model).toEqual(own);
   });
 
   test("the paper's recipe trains from the module's preset, with the page's switches on top", () => {

@@ -15,7 +15,7 @@ describe('WebAssembly trainer', () => {
   });
 
   test("exports the core's constants the page reads", () => {
-    const { paper_config: paper, ...constants } = moduleConstants(m);
+    const { paper_config: paper, model_presets: presets, ...constants } = moduleConstants(m);
     expect(constants).toEqual({
       dt: 0.01,
       episode_steps: 500,
@@ -30,6 +30,23 @@ describe('WebAssembly trainer', () => {
     expect(paper.mdp.linear_velocity_limit).toBe(1000);
     expect(paper.td3.exploration_noise).toBeCloseTo(0.1, 6);
     expect(Object.keys(paper)).toEqual(['mdp', 'td3']);
+    // The airframe presets (models/*.json) for the page's picker.
+    expect(Object.keys(presets)).toEqual(['crazyflie', 'crazyflie_brushless']);
+    expect(presets.crazyflie_brushless.mass).toBe(0.04338);
+    expect(presets.crazyflie_brushless.rpm_range).toEqual([7327, 21662]);
+  });
+
+  test("checks an airframe file with the core's loader and names a bad field", () => {
+    const { model_presets: presets } = moduleConstants(m);
+    expect(WasmTrainer.checkModel(m, presets.crazyflie_brushless)).toEqual(presets.crazyflie_brushless);
+    expect(() => WasmTrainer.checkModel(m, { ...presets.crazyflie, mass: -1 })).toThrow('model field "mass": must be positive, got -1');
+    expect(() => WasmTrainer.checkModel(m, { ...presets.crazyflie, wings: 2 })).toThrow('model field "wings": unknown field');
+    // A preset by name trains, and its header names it.
+    const t = WasmTrainer.create(m, { ...small(200), model: 'crazyflie_brushless' });
+    t.run(200);
+    expect(t.config().model.name).toBe('crazyflie_brushless');
+    expect(t.exportHeader()).toContain('#define ROTORLAB_POLICY_AIRFRAME "crazyflie_brushless"');
+    t.destroy();
   });
 
   test('trains up to each evaluation the core schedules, and says when one is due', () => {
