@@ -11,6 +11,7 @@
 #include "core/rl/policy_export.hpp"
 #include "core/mdp/mdp_for_model.hpp"
 #include "core/rl/td3.hpp"
+#include "core/sim/model_presets.hpp"
 
 using namespace rotorlab;
 
@@ -75,6 +76,24 @@ TEST(Td3, CurriculumAdvancesAndRewardsAreRecalculated) {
     ASSERT_FLOAT_EQ(buffer.reward(i), reward_from_observation(td3.curriculum().weights(), mdp, buffer.privileged(i),
                                                               buffer.action(i)));
   }
+}
+
+TEST(Checkpoint, ResumesBitForBitWithTheEpisodesDrawnModel) {
+  // Randomisation: the checkpoint keeps the model drawn for the episode it stops in.
+  TrainingConfig c = small_config(4);
+  c.model = model_preset("crazyflie_brushless");
+  c.mdp.randomisation = {0.2f, 0.2f, 0.2f, 0.2f, 0.2f, 0.2f, true};
+  Td3 straight(c);
+  straight.run(6000);
+  Td3 first(c);
+  first.run(3500);
+  const std::string path = testing::TempDir() + "/checkpoint_randomised_" + std::to_string(::getpid());
+  save_checkpoint(first, path);
+  auto resumed = load_checkpoint(path);
+  resumed->run(2500);
+  EXPECT_EQ(parameters(resumed->actor()), parameters(straight.actor()));
+  EXPECT_EQ(parameters(resumed->actor_target()), parameters(straight.actor_target()));
+  std::remove(path.c_str());
 }
 
 TEST(Checkpoint, ResumesBitForBit) {
