@@ -63,7 +63,7 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_FALSE(t.shared_critic_batch);  // the paper's code: a batch per critic
 }
 
-TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationExplorationAndIntegralAction) {
+TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationExplorationIntegralActionAndCriticBatch) {
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(TrainingConfig{}),
               rotorlab::training_config_to_json(rotorlab::paper_training_config()), "", changed);
@@ -71,7 +71,8 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationExplorat
   // ("hover", 0.33403 for the Crazyflie), the paper on its rounded 0.334.
   EXPECT_EQ(changed, (std::set<std::string>{"mdp.linear_velocity_limit", "mdp.reward_constant",
                                             "mdp.position_norm_weight", "mdp.position_integral_gain",
-                                            "mdp.action_baseline", "td3.exploration_noise"}));
+                                            "mdp.action_baseline", "td3.exploration_noise",
+                                            "td3.shared_critic_batch"}));
 }
 
 TEST(ShippedConfigs, TrackingIsTheRecipeWithoutExplorationNoiseDecay) {

@@ -81,7 +81,7 @@ namespace {
   X(actor_warmup, 2222)                            \
   X(total_steps, 98765)                            \
   X(parallel_critics, false)                       \
-  X(shared_critic_batch, true)                     \
+  X(shared_critic_batch, false)                    \
   X(deploy_polyak_actor, false)
 
 TrainingConfig every_field_changed() {

@@ -32,13 +32,11 @@ struct Td3Config {
   // numbers and the README's are for 300000 (`rotorlab train --steps 300000`).
   int64_t total_steps = 300001;
   bool parallel_critics = true;  // update the twin critics on two threads
-  // true: both critics regress on one batch towards one target (TD3 as published): the
-  // target action and both target critics are computed once per update, not once per
-  // critic, 30% of a critic update's arithmetic. false (the paper's code and the recipe):
-  // each critic samples a batch of its own and targets it with both target critics. With
-  // the recipe's integral action the shared batch hovered less precisely (20 seeds: xy
-  // 0.038 m mean, 3 seeds above 0.10 m, against 0.026 m and none; docs/results.md).
-  bool shared_critic_batch = false;
+  // Both critics regress on one batch towards one target (TD3 as published): the target
+  // action and both target critics are computed once per update, not once per critic,
+  // which is 30% of a critic update's arithmetic. false: each critic samples a batch of
+  // its own and targets it with both target critics, as the paper's code does.
+  bool shared_critic_batch = true;
   // The trained policy (evaluated, exported, flown) is the Polyak average of the actor
   // that TD3 keeps as its target actor, an average over its last ~1/(1 - polyak) updates;
   // false: the online actor, as the reference deploys it. Training is the same either way.
@@ -49,6 +47,7 @@ struct Td3Config {
   static Td3Config paper() {
     Td3Config c;
     c.exploration_noise = 0.1f;
+    c.shared_critic_batch = false;
     return c;
   }
   // The supplementary parameter sheet's values where they differ from the configuration.
