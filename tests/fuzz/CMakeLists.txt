@@ -6,7 +6,9 @@ foreach(name ${ROTORLAB_FUZZ_TARGETS})
   target_link_libraries(fuzz_${name} PRIVATE rotorlab_sweep)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
-target_sources(fuzz_simulate_input PRIVATE ${CMAKE_SOURCE_DIR}/core/cli/simulate_command.cpp)
+# simulate_command.cpp takes --model through model_command.cpp (model_option).
+target_sources(fuzz_simulate_input PRIVATE ${CMAKE_SOURCE_DIR}/core/cli/simulate_command.cpp
+  ${CMAKE_SOURCE_DIR}/core/cli/model_command.cpp)
 target_link_libraries(fuzz_simulate_input PRIVATE CLI11::CLI11)
 add_custom_target(rotorlab_fuzzers)
 foreach(name ${ROTORLAB_FUZZ_TARGETS})
