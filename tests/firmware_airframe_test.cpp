@@ -21,7 +21,8 @@ void eval_zero(const float*, float* action) {
 }
 
 rotorlab_policy_t policy_for(const char* airframe, float rpm_min, float rpm_max) {
-  return rotorlab_policy_t{&eval_zero, 18 + 4 * 32, 32, 100, airframe, rpm_min, rpm_max};
+  return rotorlab_policy_t{&eval_zero, 18 + 4 * 32, 32, 100, airframe, rpm_min, rpm_max,
+                           ROTORLAB_OBSERVATION_LAYOUT_OFFSET, 0.0f, 0.0f};
 }
 
 TEST(firmware_airframe, TablesAreThePresets) {

@@ -384,16 +384,16 @@ TEST_F(firmware_controller, RejectsConfigurationsThatDoNotFit) {
 TEST_F(firmware_controller, RefusesAnObservationLayoutItDoesNotCompute) {
   rotorlab_policy_t other = policy;
   other.observation_layout = 3;  // a layout from a newer trainer
-  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), -7);
+  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), ROTORLAB_INIT_WRONG_OBSERVATION);
   other.observation_layout = 0;  // a binding that forgot to say
-  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), -7);
+  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), ROTORLAB_INIT_WRONG_OBSERVATION);
   other.observation_layout = ROTORLAB_OBSERVATION_LAYOUT_OFFSET_INTEGRAL;
   other.position_integral_gain = 0.5f;
   other.position_integral_limit = 0.0f;  // no room for the shift
-  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), -7);
+  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), ROTORLAB_INIT_WRONG_OBSERVATION);
   other.position_integral_limit = 0.3f;
   other.position_integral_gain = NAN;
-  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), -7);
+  EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), ROTORLAB_INIT_WRONG_OBSERVATION);
   other.position_integral_gain = 0.5f;
   EXPECT_EQ(rotorlab_controller_init(&controller, &config, &other), 0);
 }

@@ -73,7 +73,7 @@ TEST(ModelRandomisation, FactorsScaleTheirParameters) {
 TEST(ModelRandomisation, EachEpisodeFliesItsOwnModelAndTheCriticSeesIt) {
   const QuadrotorModel m = crazyflie_model();
   const MdpConfig c = randomised(0.2f);
-  EXPECT_EQ(c.privileged_observation_dim(), 28 + kRandomisedFactors);
+  EXPECT_EQ(c.privileged_observation_dim(), 28 + 3 + kRandomisedFactors);  // the paper's 28, the integral's shift
   EXPECT_EQ(c.actor_observation_dim(), MdpConfig{}.actor_observation_dim());  // the actor sees no more
   Environment env(m, c);
   Rng rng(3);
@@ -85,7 +85,7 @@ TEST(ModelRandomisation, EachEpisodeFliesItsOwnModelAndTheCriticSeesIt) {
     EXPECT_NE(e.mass, previous_mass);
     previous_mass = e.mass;
     env.write_privileged(privileged.data());
-    const float* factors = privileged.data() + 28;
+    const float* factors = privileged.data() + 31;  // the last values
     // The critic's values say the draw: mass factor = 1 + 0.2 * value.
     EXPECT_NEAR(e.mass, m.mass * (1 + 0.2 * factors[0]), 1e-9);
     EXPECT_NEAR(e.motor_time_constant, m.motor_time_constant * (1 + 0.2 * factors[6]), 1e-7);
@@ -112,7 +112,7 @@ TEST(ModelRandomisation, EachEpisodeFliesItsOwnModelAndTheCriticSeesIt) {
 TEST(ModelRandomisation, ThePrivilegedSwitchHidesTheDrawFromTheCritic) {
   MdpConfig c = randomised(0.2f);
   c.randomisation.privileged = false;
-  EXPECT_EQ(c.privileged_observation_dim(), 28);
+  EXPECT_EQ(c.privileged_observation_dim(), 28 + 3);  // the paper's 28 and the integral's shift
 }
 
 TEST(ModelRandomisation, TheBatchRefusesPerEpisodeModels) {
