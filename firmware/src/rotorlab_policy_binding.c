@@ -15,11 +15,8 @@
 #error "the policy header's observation is not the actor layout 18 + 4 * N_H"
 #endif
 
-/* Headers written before integral action say nothing of the layout: theirs is 1. */
 #ifndef ROTORLAB_POLICY_OBSERVATION_LAYOUT
-#define ROTORLAB_POLICY_OBSERVATION_LAYOUT ROTORLAB_OBSERVATION_LAYOUT_OFFSET
-#define ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN 0.0f
-#define ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT 0.0f
+#error "the policy header says nothing of its observation layout: export it again with this rotorlab"
 #endif
 
 static void evaluate(const float *observation, float *action)

@@ -162,10 +162,10 @@ int Recorder::observation_dim = 0;
 int Recorder::calls = 0;
 
 // The header's observation layout and integral action, so the recording runs what the
-// firmware will (headers from before integral action have layout 1).
+// firmware will.
 struct Layout {
-  int layout = ROTORLAB_OBSERVATION_LAYOUT_OFFSET;
-  float gain = 0, limit = 0;
+  int layout;
+  float gain, limit;
 };
 
 std::vector<std::vector<float>> record_observations(const std::vector<std::vector<float>>& inputs, int action_history,
@@ -221,12 +221,9 @@ float read_float_define(const std::string& text, const std::string& name) {
 }
 
 Layout read_layout(const std::string& header) {
-  Layout l;
-  if (header.find("#define ROTORLAB_POLICY_OBSERVATION_LAYOUT ") == std::string::npos) return l;
-  l.layout = read_define(header, "ROTORLAB_POLICY_OBSERVATION_LAYOUT");
-  l.gain = read_float_define(header, "ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN");
-  l.limit = read_float_define(header, "ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT");
-  return l;
+  return {read_define(header, "ROTORLAB_POLICY_OBSERVATION_LAYOUT"),
+          read_float_define(header, "ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN"),
+          read_float_define(header, "ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT")};
 }
 
 std::string read_text(const std::string& path) {
