@@ -11,6 +11,7 @@
 #include "core/sim/model_presets.hpp"
 #include "core/sim/quadrotor_dynamics.hpp"
 #include "core/sim/quadrotor_model_json.hpp"
+#include "mdp_test_support.hpp"
 
 using namespace rotorlab;
 
@@ -120,11 +121,7 @@ TEST(ModelPresets, HoverActionFollowsTheAirframe) {
       MdpConfig c;
       if (paper_baseline) c.action_baseline = {false, 0.334f};
       Environment env(m, c);
-      EpisodeStart start{};
-      start.state.set(start.state.orientation(), {1, 0, 0, 0});
-      const float rpm = static_cast<float>(hover_rpm(m));
-      start.state.set(start.state.rpm(), {rpm, rpm, rpm, rpm});
-      env.reset(start);
+      env.reset(level_start(0, 0, 0, m));
       const float a = static_cast<float>(hover_action(m));
       const float action[4] = {a, a, a, a};
       const float r = env.step(action, c.reward_weights.target).reward;

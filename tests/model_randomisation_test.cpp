@@ -9,6 +9,7 @@
 #include "core/mdp/model_randomisation.hpp"
 #include "core/rl/perturbed_evaluation.hpp"
 #include "core/sim/model_presets.hpp"
+#include "mdp_test_support.hpp"
 
 using namespace rotorlab;
 
@@ -97,11 +98,7 @@ TEST(ModelRandomisation, EachEpisodeFliesItsOwnModelAndTheCriticSeesIt) {
   Environment a(m, heavy);
   Rng r(11);
   a.reset(r);
-  EpisodeStart start{};
-  start.state.set(start.state.orientation(), {1, 0, 0, 0});
-  const float hover = static_cast<float>(hover_rpm(m));
-  start.state.set(start.state.rpm(), {hover, hover, hover, hover});
-  a.reset(start);
+  a.reset(level_start(0, 0, 0, m));
   const float action = static_cast<float>(hover_action(m));
   const float actions[4] = {action, action, action, action};
   for (int t = 0; t < 10; ++t) a.step(actions, heavy.reward_weights.target);

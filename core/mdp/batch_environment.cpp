@@ -114,6 +114,7 @@ void BatchEnvironment::step(const float* actions, const RewardWeights& weights) 
   const float* disturbance = disturbance_.data();
   float* obs = observation_.data();
   float* worst = worst_.data();
+  const PositionIntegral integral = position_integral(config_, model_.dt);
   // Dynamics, reward and the state rows of the observation, 16 environments at a time.
   for (int i = 0; i < w; i += Pack::kWidth) {
     QuadrotorState<Pack> s = load_state(state, w, i);
@@ -129,7 +130,7 @@ void BatchEnvironment::step(const float* actions, const RewardWeights& weights) 
     if (config_.position_integral()) {
       Pack shift[3];
       for (int k = 0; k < 3; ++k) shift[k] = Pack::load(&integral_[k * w + i]);
-      advance_position_integral(position_integral(config_, model_.dt), s.position(), shift);
+      advance_position_integral(integral, s.position(), shift);
       for (int k = 0; k < 3; ++k) shift[k].store(&integral_[k * w + i]);
     }
     // Largest |p|, |v|, |w| component for the termination test below; max() drops NaNs,
