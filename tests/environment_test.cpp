@@ -102,6 +102,55 @@ TEST(Termination, PositionBoxAndTruncation) {
   EXPECT_FALSE(r.terminated);
 }
 
+// The recipe's short training episodes: most sampled episodes are truncated (not
+// terminated) after short_episode_steps, a fraction runs the full episode_steps, an
+// explicit start always runs in full, and without them nothing more is drawn.
+TEST(Termination, ShortTrainingEpisodes) {
+  MdpConfig c = noiseless();
+  c.short_episode_steps = 25;
+  c.full_episode_fraction = 0.2f;
+  c.guidance = 1;  // level starts at the origin: nothing ends before it is cut
+  Environment env(crazyflie_model(), c);
+  Rng rng(5);
+  int full = 0;
+  const int draws = 4000;
+  for (int k = 0; k < draws; ++k) {
+    env.reset(rng);
+    ASSERT_TRUE(env.episode_limit() == 25 || env.episode_limit() == 500) << env.episode_limit();
+    full += env.episode_limit() == 500;
+  }
+  EXPECT_NEAR(static_cast<double>(full) / draws, 0.2, 0.03);  // 4.7 binomial sd
+  const float hover = static_cast<float>(crazyflie_model().action_for_rpm(hover_rpm(crazyflie_model())));
+  const float a[4] = {hover, hover, hover, hover};
+  do env.reset(rng);
+  while (env.episode_limit() != 25);
+  for (int t = 0; t < 24; ++t) {
+    const StepResult r = env.step(a, c.reward_weights.target);
+    ASSERT_FALSE(r.truncated) << t;
+  }
+  const StepResult cut = env.step(a, c.reward_weights.target);
+  EXPECT_TRUE(cut.truncated);
+  EXPECT_FALSE(cut.terminated) << "a cut episode is truncated: the critic bootstraps what follows";
+  env.reset(level_start());
+  EXPECT_EQ(env.episode_limit(), 500);
+  // The batch draws the same way per restarted episode.
+  BatchEnvironment batch(crazyflie_model(), c, 256, 1);
+  int cut_at_25 = 0;
+  for (int t = 0; t < 25; ++t) {
+    std::vector<float> actions(4 * batch.width(), hover);
+    batch.step(actions.data(), c.reward_weights.target);
+    if (t == 24)
+      for (int i = 0; i < 256; ++i) cut_at_25 += batch.truncated()[i] != 0;
+  }
+  EXPECT_GT(cut_at_25, 150);
+  EXPECT_LT(cut_at_25, 256);
+  // Off (the paper): every episode runs in full and the random stream is the paper's.
+  c.short_episode_steps = 0;
+  Rng a_rng(7), b_rng(7);
+  EXPECT_EQ(sample_episode_steps(c, a_rng), 500);
+  EXPECT_EQ(a_rng.uniform(), b_rng.uniform());
+}
+
 TEST(Termination, VelocityLimitEndsAFreeFallWhenItIsReached) {
   // Rotors off without delay: free fall from rest, v_z = -g t, exact under RK4. With a
   // 2 m/s limit the episode ends on the first step past t = 2 / g = 0.204 s, i.e. the

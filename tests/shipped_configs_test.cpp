@@ -40,6 +40,8 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_FLOAT_EQ(m.position_integral_gain, 0.0f);  // the paper's policy sees p alone
   EXPECT_FLOAT_EQ(m.linear_velocity_limit, 1000.0f);
   EXPECT_FLOAT_EQ(m.position_limit, 0.6f);
+  EXPECT_EQ(m.episode_steps, 500);
+  EXPECT_EQ(m.short_episode_steps, 0);  // every training episode runs 5 s
   EXPECT_TRUE(m.action_baseline == (rotorlab::ActionBaseline{false, 0.334f}));
   EXPECT_TRUE(m.reward_weights.initial == (rotorlab::RewardWeights{5, 5, 0.01f, 0, 0.01f}));
   EXPECT_TRUE(m.reward_weights.target == (rotorlab::RewardWeights{40, 5, 1, 0, 1}));
@@ -63,7 +65,9 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_FALSE(t.shared_critic_batch);  // the paper's code: a batch per critic
 }
 
-TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationExplorationIntegralActionAndCriticBatch) {
+// The recipe's changes (README, "Recipes"): reward, termination, exploration, integral
+// action, short training episodes and the critics' shared batch.
+TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(TrainingConfig{}),
               rotorlab::training_config_to_json(rotorlab::paper_training_config()), "", changed);
@@ -71,7 +75,8 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsRewardTerminationExplorat
   // ("hover", 0.33403 for the Crazyflie), the paper on its rounded 0.334.
   EXPECT_EQ(changed, (std::set<std::string>{"mdp.linear_velocity_limit", "mdp.reward_constant",
                                             "mdp.position_norm_weight", "mdp.position_integral_gain",
-                                            "mdp.action_baseline", "td3.exploration_noise",
+                                            "mdp.action_baseline", "mdp.short_episode_steps",
+                                            "mdp.full_episode_fraction", "td3.exploration_noise",
                                             "td3.shared_critic_batch"}));
 }
 

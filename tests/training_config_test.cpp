@@ -35,6 +35,8 @@ namespace {
   X(linear_velocity_limit, 3.0f)                                                    \
   X(angular_velocity_limit, 30.0f)                                                  \
   X(episode_steps, 321)                                                             \
+  X(short_episode_steps, 40)                                                        \
+  X(full_episode_fraction, 0.2f)                                                    \
   X(reward_scale, 0.75f)                                                            \
   X(reward_constant, 1.5f)                                                          \
   X(action_baseline, (ActionBaseline{false, 0.25f}))                                \
@@ -117,14 +119,16 @@ TEST(TrainingConfig, EveryFieldSurvivesJson) {
 }
 
 TEST(TrainingConfig, SavedRunsWithoutLaterFieldsReadAsTheyTrained) {
-  // A run written before the |p| reward and integral action existed trained without both:
+  // A run written before the |p| reward and integral action existed trained without them:
   // its file must not pick up today's defaults (which would change its policy's inputs).
   nlohmann::json old = training_config_to_json(TrainingConfig{});
   old["mdp"].erase("position_norm_weight");
   old["mdp"].erase("position_integral_gain");
+  old["mdp"].erase("short_episode_steps");  // and before short training episodes
   const TrainingConfig saved = saved_training_config_from_json(old);
   EXPECT_EQ(saved.mdp.position_norm_weight, 0.0f);
   EXPECT_EQ(saved.mdp.position_integral_gain, 0.0f);
+  EXPECT_EQ(saved.mdp.short_episode_steps, 0);
   // A configuration a user writes starts from the defaults instead.
   const TrainingConfig written = training_config_from_json(old);
   EXPECT_EQ(written.mdp.position_norm_weight, MdpConfig{}.position_norm_weight);

@@ -1,5 +1,6 @@
 // The C interface JavaScript calls (web/src/wasm-api.js wraps it). Small and explicit:
-//   rl_constants() -> JSON: dt, episode_steps, frame_values, start_values,
+//   rl_constants() -> JSON: dt, episode_steps (of an evaluation: the page's curves and
+//       flights; training episodes may be shorter), frame_values, start_values,
 //       default_total_steps, evaluation_interval, paper_config (the paper's training
 //       configuration's mdp and td3; the page reads these, not copies)
 //   rl_threads()                               rl_last_error()
@@ -100,7 +101,7 @@ EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
     presets[name] = rotorlab::model_to_json(rotorlab::model_preset(name));
   return text(nlohmann::json{{"dt", defaults.model.dt},
                              {"model_presets", presets},
-                             {"episode_steps", defaults.mdp.episode_steps},
+                             {"episode_steps", rotorlab::under_paper_conditions(defaults.mdp).episode_steps},
                              {"frame_values", rotorlab::web::kFrameValues},
                              {"start_values", rotorlab::web::kStartValues},
                              {"default_total_steps", rotorlab::web::kDefaultTotalSteps},

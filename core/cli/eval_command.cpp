@@ -59,7 +59,7 @@ void run_eval(const EvalOptions& o) {
   }
   std::printf("policy after %lld steps on %s, %d episodes\n", static_cast<long long>(td3->step()), s.model.name.c_str(),
               o.episodes);
-  std::printf("  episode length  %.1f +- %.1f of %d\n", e.length_mean, e.length_std, td3->mdp().episode_steps);
+  std::printf("  episode length  %.1f +- %.1f of %d\n", e.length_mean, e.length_std, s.mdp.episode_steps);
   std::printf("  return          %.1f +- %.1f\n", e.return_mean, e.return_std);
   std::printf("  hover 20 s      %.1f %% survive, mean position error %.3f m, %.3f m in xy (last 10 s)\n",
               100 * h.survival, h.position_error_m, h.position_error_xy_m);

@@ -43,7 +43,8 @@ BatchEnvironment::BatchEnvironment(const QuadrotorModel& model, const MdpConfig&
       reward_(width_, 0.0f),
       terminated_(width_, 0),
       truncated_(width_, 0),
-      steps_(width_, 0) {
+      steps_(width_, 0),
+      limit_(width_, config.episode_steps) {
   reset_all();
 }
 
@@ -79,6 +80,7 @@ void BatchEnvironment::reset(int env, const EpisodeStart& start) {
     disturbance_[(3 + k) * width_ + env] = start.disturbance.torque[k];
   }
   steps_[env] = 0;
+  limit_[env] = config_.episode_steps;
   // As Environment::reset: the start's error is integrated before the first observation.
   float shift[3] = {0, 0, 0};
   if (config_.position_integral()) {
@@ -106,7 +108,10 @@ void BatchEnvironment::reset_all() {
   for (int i = 0; i < width_; ++i) restart(i);  // padding lanes too: they must hold a valid state
 }
 
-void BatchEnvironment::restart(int env) { reset(env, sample_episode_start(model_, config_, rng_)); }
+void BatchEnvironment::restart(int env) {
+  reset(env, sample_episode_start(model_, config_, rng_));
+  limit_[env] = sample_episode_steps(config_, rng_);
+}
 
 void BatchEnvironment::step(const float* actions, const RewardWeights& weights) {
   const int w = width_;
@@ -147,7 +152,7 @@ void BatchEnvironment::step(const float* actions, const RewardWeights& weights) 
     terminated_[i] = !(worst[i] <= config_.position_limit) || !(worst[w + i] <= config_.linear_velocity_limit) ||
                      !(worst[2 * w + i] <= config_.angular_velocity_limit);
     steps_[i] += 1;
-    truncated_[i] = steps_[i] >= config_.episode_steps;
+    truncated_[i] = steps_[i] >= limit_[i];
   }
   // Action history: shift one slot towards "oldest" and append the clamped actions.
   const int n = config_.action_history;

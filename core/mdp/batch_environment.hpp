@@ -55,7 +55,7 @@ class BatchEnvironment {
   std::vector<float> worst_;        // [3][width], scratch: largest |p|, |v|, |w| component
   std::vector<float> reward_;
   std::vector<uint8_t> terminated_, truncated_;
-  std::vector<int32_t> steps_;
+  std::vector<int32_t> steps_, limit_;  // limit_: where each episode is truncated
 };
 
 }  // namespace rotorlab

@@ -29,6 +29,7 @@ void Environment::reset(Rng& rng) {
   }
   // The start (rotor speeds, disturbance scale) follows the episode's model.
   reset(sample_episode_start(episode_model_, config_, rng));
+  episode_limit_ = sample_episode_steps(config_, rng);
 }
 
 void Environment::reset(const EpisodeStart& start) {
@@ -39,6 +40,7 @@ void Environment::reset(const EpisodeStart& start) {
   if (config_.position_integral())
     advance_position_integral(position_integral(config_, model_.dt), state_.position(), integral_shift_);
   steps_ = 0;
+  episode_limit_ = config_.episode_steps;
   const float initial = static_cast<float>(model_.action_for_rpm(model_.rpm_setpoint(0.0)));
   std::fill(history_.begin(), history_.end(), initial);
   head_ = 0;
@@ -90,7 +92,7 @@ StepResult Environment::step(const float action[4], const RewardWeights& weights
     advance_position_integral(position_integral(config_, model_.dt), state_.position(), integral_shift_);
   push_history(a);
   ++steps_;
-  return {r, is_terminal(state_, config_), steps_ >= config_.episode_steps};
+  return {r, is_terminal(state_, config_), steps_ >= episode_limit_};
 }
 
 void Environment::for_each_state(const std::function<void(void*, size_t)>& visit) {
@@ -99,8 +101,9 @@ void Environment::for_each_state(const std::function<void(void*, size_t)>& visit
   visit(&steps_, sizeof steps_);
   visit(history_.data(), history_.size() * sizeof(float));
   visit(&head_, sizeof head_);
-  // Only with integral action or randomisation, so checkpoints of other runs keep their layout.
+  // Only with integral action, short episodes or randomisation, so checkpoints of other runs keep their layout.
   if (config_.position_integral()) visit(integral_shift_, sizeof integral_shift_);
+  if (config_.short_episode_steps > 0) visit(&episode_limit_, sizeof episode_limit_);
   if (config_.randomisation.any()) {
     visit(factors_.data(), sizeof factors_);
     apply_model_factors(model_, factors_, episode_model_);  // after a load: the loaded draw

@@ -55,6 +55,8 @@ class Environment {
   // The integral action's position shift (zero without it), position_integral.hpp.
   const float* integral_shift() const { return integral_shift_; }
   int steps() const { return steps_; }
+  // Where this episode is truncated: episode_steps, or a short training episode's length.
+  int episode_limit() const { return episode_limit_; }
   // The action history oldest first, action_history x 4 values.
   const float* action_history() const { return history_.data() + (head_ + 1) * 4; }
 
@@ -72,7 +74,7 @@ class Environment {
   QuadrotorState<float> state_{};
   Disturbance<float> disturbance_{};
   float integral_shift_[3] = {0, 0, 0};
-  int steps_ = 0;
+  int steps_ = 0, episode_limit_ = 0;
   float noise_std_[18];
   // Ring buffer written twice (slots k and k + N_H) so the last N_H actions are always
   // one contiguous window: observing copies once and nothing is shifted.

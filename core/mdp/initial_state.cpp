@@ -1,5 +1,6 @@
 #include "core/mdp/initial_state.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rotorlab {
@@ -48,6 +49,11 @@ EpisodeStart sample_episode_start(const QuadrotorModel& model, const MdpConfig& 
         c.disturbances ? sample_disturbance(c.disturbance_distribution, weight * c.disturbance_torque, rng) : 0.0f;
   }
   return start;
+}
+
+int sample_episode_steps(const MdpConfig& c, Rng& rng) {
+  if (c.short_episode_steps <= 0) return c.episode_steps;
+  return rng.uniform() < c.full_episode_fraction ? c.episode_steps : std::min(c.short_episode_steps, c.episode_steps);
 }
 
 }  // namespace rotorlab

@@ -18,4 +18,9 @@ struct EpisodeStart {
 // commands) and disturbances are sampled in both cases.
 EpisodeStart sample_episode_start(const QuadrotorModel& model, const MdpConfig& config, Rng& rng);
 
+// How many steps a sampled episode may run before it is truncated: episode_steps, or with
+// short training episodes (MdpConfig::short_episode_steps) mostly that shorter length. Draws
+// nothing without them, so the paper's random streams are unchanged.
+int sample_episode_steps(const MdpConfig& config, Rng& rng);
+
 }  // namespace rotorlab

@@ -88,6 +88,15 @@ struct MdpConfig {
   float linear_velocity_limit = 2.0f;  // the paper: 1000 (off); see paper()
   float angular_velocity_limit = 1000.0f;
   int episode_steps = 500;
+  // Short training episodes: with probability 1 - full_episode_fraction an episode is cut
+  // (truncated: the critic bootstraps what follows) after short_episode_steps. A 300k-step
+  // run of 5 s episodes holds only ~600 starts and as many disturbance draws, so recoveries
+  // from hard starts stay rare; cut to 0.25 s it holds thousands. The few full episodes keep
+  // the long hover (the integral wound up, a history of the policy's own actions) in the
+  // data: without them the policy settles tens of cm low. 0: every episode runs
+  // episode_steps (the paper). Episodes from an explicit start always run in full.
+  int short_episode_steps = 25;
+  float full_episode_fraction = 0.03f;
 
   // reward = -reward_scale * cost + reward_constant, cost with |a - action_baseline|^2.
   float reward_scale = 0.5f;
@@ -125,7 +134,7 @@ struct MdpConfig {
   static constexpr int action_dim() { return 4; }
 
   // The paper's MDP (reference §2), where rotorlab's recipe above differs from it. The
-  // recipe ends an episode at 2 m/s: without that a drone that has lost control falls to
+  // recipe trains mostly on short episodes (above), and ends an episode at 2 m/s: without that a drone that has lost control falls to
   // the box's edge collecting the alive bonus, and policies learn to hover high. Its
   // reward pulls towards the setpoint with |p| and, with a larger alive bonus, stays
   // positive over the starts (falling out early never pays). Its integral action removes
@@ -137,6 +146,8 @@ struct MdpConfig {
     c.position_norm_weight = 0.0f;
     c.position_integral_gain = 0.0f;
     c.action_baseline = {false, 0.334f};
+    c.short_episode_steps = 0;  // every episode runs episode_steps
+    c.full_episode_fraction = 1.0f;
     return c;
   }
 };
@@ -168,6 +179,8 @@ inline MdpConfig under_paper_conditions(const MdpConfig& trained) {
   c.linear_velocity_limit = p.linear_velocity_limit;
   c.angular_velocity_limit = p.angular_velocity_limit;
   c.episode_steps = p.episode_steps;
+  c.short_episode_steps = p.short_episode_steps;
+  c.full_episode_fraction = p.full_episode_fraction;
   // The critic's input is not flown, so only the draws go: what the actor sees stays.
   c.randomisation = RandomisationConfig{};
   return c;

@@ -16,6 +16,14 @@ nlohmann::json evaluation_to_json(const EvaluationResult& r) {
           {"return_std", r.return_std}};
 }
 
+namespace {
+// Evaluations fly whole episodes: a recipe's short training episodes are for training only.
+MdpConfig whole_episodes(MdpConfig mdp) {
+  mdp.short_episode_steps = 0;
+  return mdp;
+}
+}  // namespace
+
 // `episodes` environments flown by the deterministic policy until each has ended once.
 struct PolicyFlight {
   BatchEnvironment batch;
@@ -58,8 +66,8 @@ struct PolicyFlight {
 PolicyEvaluation::PolicyEvaluation(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
                                    int episodes, uint64_t seed)
     : actor_(actor),
-      mdp_(mdp),
-      flight_(std::make_unique<PolicyFlight>(actor_, model, mdp, episodes, seed)),
+      mdp_(whole_episodes(mdp)),
+      flight_(std::make_unique<PolicyFlight>(actor_, model, mdp_, episodes, seed)),
       length_(static_cast<size_t>(episodes), 0),
       total_(static_cast<size_t>(episodes), 0) {}
 
@@ -104,7 +112,7 @@ EvaluationResult evaluate_policy(const nn::Mlp<float>& actor, const QuadrotorMod
 
 HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
                        uint64_t seed, int steps) {
-  MdpConfig hover = mdp;
+  MdpConfig hover = whole_episodes(mdp);
   hover.guidance = 1;  // every start level at the origin
   hover.episode_steps = steps;
   std::vector<double> error(episodes, 0), error_xy(episodes, 0), samples(episodes, 0);

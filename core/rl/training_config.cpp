@@ -69,6 +69,8 @@ void visit(MdpConfig& c, V&& v) {
   v("linear_velocity_limit", c.linear_velocity_limit);
   v("angular_velocity_limit", c.angular_velocity_limit);
   v("episode_steps", c.episode_steps);
+  v("short_episode_steps", c.short_episode_steps);
+  v("full_episode_fraction", c.full_episode_fraction);
   v("reward_scale", c.reward_scale);
   v("reward_constant", c.reward_constant);
   v("action_baseline", c.action_baseline);
@@ -216,8 +218,8 @@ struct Reader {
 TrainingConfig saved_training_config_from_json(const json& j) {
   json filled = j;
   if (filled.is_object() && filled.contains("mdp") && filled["mdp"].is_object())
-    for (const char* added : {"position_norm_weight", "position_integral_gain"})
-      if (!filled["mdp"].contains(added)) filled["mdp"][added] = 0.0;
+    for (const char* added : {"position_norm_weight", "position_integral_gain", "short_episode_steps"})
+      if (!filled["mdp"].contains(added)) filled["mdp"][added] = 0;
   return training_config_from_json(filled);
 }
 
@@ -290,6 +292,8 @@ void validate(const TrainingConfig& c) {
   if (c.mdp.action_history < 0 || c.mdp.action_history > 1000)
     fail("mdp.action_history", "must be in [0, 1000], got " + std::to_string(c.mdp.action_history));
   positive("mdp.episode_steps", c.mdp.episode_steps);
+  non_negative("mdp.short_episode_steps", c.mdp.short_episode_steps);
+  unit_interval("mdp.full_episode_fraction", c.mdp.full_episode_fraction);
   positive("mdp.position_limit", c.mdp.position_limit);
   positive("mdp.linear_velocity_limit", c.mdp.linear_velocity_limit);
   positive("mdp.angular_velocity_limit", c.mdp.angular_velocity_limit);

@@ -90,7 +90,8 @@ SweepReport build_report(const fs::path& sweep_dir, const SweepDefinition& sweep
   SweepReport report;
   report.checkpoints = sweep.checkpoints;
   report.seeds = sweep.seeds.size();
-  report.episode_steps = sweep.configurations.front().config.mdp.episode_steps;
+  // The length an evaluation flies (the paper's), whatever the runs trained with.
+  report.episode_steps = under_paper_conditions(sweep.configurations.front().config.mdp).episode_steps;
   if (!sweep.evaluation_overrides.empty()) report.evaluated_under = sweep.evaluation_overrides.dump();
   for (size_t c = 0; c < sweep.configurations.size(); ++c) {
     std::vector<SeedRun> runs;

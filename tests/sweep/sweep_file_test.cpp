@@ -146,6 +146,8 @@ TEST(SweepFile, TheShippedSweepsAreValid) {
   };
   EXPECT_EQ(sections(recipe.configurations[0].config), sections(rotorlab::TrainingConfig{}));
   EXPECT_EQ(sections(recipe.configurations[1].config), sections(rotorlab::paper_training_config()));
+  // The paper's ablation removes components from the paper's configuration, not the recipe's.
+  EXPECT_EQ(sections(paper.configurations.front().config), sections(rotorlab::paper_training_config()));
   // The airframes: a preset named in the overrides becomes that model.
   const SweepDefinition airframes = load_sweep_file(std::string(ROTORLAB_SOURCE_DIR) + "/sweeps/airframes_300k.json");
   ASSERT_EQ(airframes.configurations.size(), 3u);

@@ -7,7 +7,7 @@ export const RECIPES = Object.freeze([
   {
     key: 'rotorlab',
     label: "rotorlab's recipe",
-    about: "the paper's MDP with exploration noise 0.5, a pull towards the setpoint (|p| in the reward), integral action on the position error and episodes that end at 2 m/s",
+    about: "the paper's MDP with exploration noise 0.5, a pull towards the setpoint (|p| in the reward), integral action on the position error, episodes that end at 2 m/s and mostly short (0.25 s) training episodes",
   },
   { key: 'paper', label: "The paper's training configuration", about: 'as published: exploration noise 0.1, the squared position cost only' },
 ]);
