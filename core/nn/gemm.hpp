@@ -33,15 +33,17 @@ using Eigen::Index;
 
 #if defined(__AVX512F__)
 inline constexpr int kSimdBytes = 64;
+inline constexpr int kTileVectors = 4;
 inline constexpr int kTileCols = 6;  // 4 x 6 accumulators + 4 loads of 32 registers
 #elif defined(__AVX__)
 inline constexpr int kSimdBytes = 32;
-inline constexpr int kTileCols = 2;  // 16 registers
+inline constexpr int kTileVectors = 2;  // 2 x 6 accumulators + 2 loads + 1 broadcast of 16:
+inline constexpr int kTileCols = 6;     // 8 loads per 12 FMAs, where 4 x 2 was load-bound
 #else
 inline constexpr int kSimdBytes = 16;
+inline constexpr int kTileVectors = 4;
 inline constexpr int kTileCols = 2;
 #endif
-inline constexpr int kTileVectors = 4;
 
 // GCC/Clang vector extension: plain arithmetic operators, lowered to the target's SIMD.
 template <typename Scalar, int Bytes>

@@ -10,6 +10,19 @@ constexpr bool kThreadsAvailable = false;
 #else
 constexpr bool kThreadsAvailable = true;
 #endif
+
+// Spins until done() or until `limit` has passed; true when done() held. It yields the
+// core on each turn: when more threads than cores want to run (two trainings at once), a
+// spinning thread would otherwise hold the core the thread it waits for needs.
+template <class Done>
+bool spin_until(Done done, std::chrono::microseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  for (unsigned i = 1;; ++i) {
+    if (done()) return true;
+    std::this_thread::yield();
+    if (i % 16 == 0 && std::chrono::steady_clock::now() > deadline) return done();
+  }
+}
 }  // namespace
 
 WorkerThread::WorkerThread(bool enabled) : enabled_(enabled && kThreadsAvailable) {
@@ -31,30 +44,36 @@ void WorkerThread::start(void (*task)(void*), void* context) {
     task(context);
     return;
   }
+  task_ = task;
+  context_ = context;
   {
+    // Under the mutex, so that a helper between its check and its sleep cannot miss it.
     std::lock_guard<std::mutex> lock(mutex_);
-    task_ = task;
-    context_ = context;
-    busy_ = true;
+    busy_.store(true, std::memory_order_release);
   }
   wake_.notify_one();
 }
 
 void WorkerThread::wait() {
   if (!enabled_) return;
+  if (spin_until([this] { return !busy_.load(std::memory_order_acquire); }, kSpin)) return;
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return !busy_; });
+  done_.wait(lock, [this] { return !busy_.load(std::memory_order_acquire); });
 }
 
 void WorkerThread::loop() {
-  std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [this] { return busy_ || quit_; });
-    if (quit_) return;
-    lock.unlock();
+    const auto has_work = [this] { return busy_.load(std::memory_order_acquire) || quit_.load(); };
+    if (!spin_until(has_work, kSpin)) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, has_work);
+    }
+    if (quit_.load()) return;
     task_(context_);
-    lock.lock();
-    busy_ = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      busy_.store(false, std::memory_order_release);
+    }
     done_.notify_one();
   }
 }

@@ -2,6 +2,14 @@
 // One persistent helper thread for fork-join work inside the training loop: start(f)
 // hands it a task, wait() joins. Starting a thread per update would cost more than the
 // update. With `enabled` false, or in a WebAssembly build without threads, tasks run inline.
+//
+// Both sides spin for a while before they sleep: the training loop hands over a task every
+// few tens of microseconds, and waking a sleeping thread costs about as much on a virtual
+// machine (its idle CPU halts, and the wake-up goes through the hypervisor), which ate the
+// whole gain of the second thread there. After kSpin without work the helper sleeps, so an
+// idle trainer (paused in the browser, evaluating) does not hold a core.
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -21,6 +29,7 @@ class WorkerThread {
   void wait();
 
  private:
+  static constexpr std::chrono::microseconds kSpin{2000};
   void loop();
 
   bool enabled_;
@@ -28,7 +37,7 @@ class WorkerThread {
   std::condition_variable wake_, done_;
   void (*task_)(void*) = nullptr;
   void* context_ = nullptr;
-  bool busy_ = false, quit_ = false;
+  std::atomic<bool> busy_{false}, quit_{false};
   std::thread thread_;
 };
 
