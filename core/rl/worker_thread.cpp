@@ -16,6 +16,7 @@ constexpr bool kThreadsAvailable = true;
 // spinning thread would otherwise hold the core the thread it waits for needs.
 template <class Done>
 bool spin_until(Done done, std::chrono::microseconds limit) {
+  if (limit.count() == 0) return done();
   const auto deadline = std::chrono::steady_clock::now() + limit;
   for (unsigned i = 1;; ++i) {
     if (done()) return true;

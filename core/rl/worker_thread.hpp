@@ -7,7 +7,8 @@
 // few tens of microseconds, and waking a sleeping thread costs about as much on a virtual
 // machine (its idle CPU halts, and the wake-up goes through the hypervisor), which ate the
 // whole gain of the second thread there. After kSpin without work the helper sleeps, so an
-// idle trainer (paused in the browser, evaluating) does not hold a core.
+// idle trainer (evaluating, writing a checkpoint) does not hold a core. In the browser the
+// page's drawing needs the cores that polling would take, so there both sides block.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -29,7 +30,11 @@ class WorkerThread {
   void wait();
 
  private:
+#if defined(__EMSCRIPTEN__)
+  static constexpr std::chrono::microseconds kSpin{0};
+#else
   static constexpr std::chrono::microseconds kSpin{2000};
+#endif
   void loop();
 
   bool enabled_;
