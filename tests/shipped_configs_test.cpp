@@ -80,11 +80,18 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
                                             "td3.shared_critic_batch"}));
 }
 
-TEST(ShippedConfigs, TrackingIsTheRecipeWithoutExplorationNoiseDecay) {
+// The paper's tracking choice (no exploration-noise decay) and stronger disturbances: a
+// steady force of up to 0.3 of the weight per axis, what a reference's acceleration looks
+// like from the drone (docs/results.md, "Tracking with the short-episode recipe").
+TEST(ShippedConfigs, TrackingIsTheRecipeWithoutNoiseDecayAndWithStrongerDisturbances) {
   const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "tracking.json");
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
-  EXPECT_EQ(changed, (std::set<std::string>{"mdp.exploration_noise_decay"}));  // the paper's tracking choice
+  EXPECT_EQ(changed, (std::set<std::string>{"mdp.exploration_noise_decay", "mdp.disturbance_force",
+                                            "mdp.disturbance_distribution"}));
+  EXPECT_FALSE(c.mdp.exploration_noise_decay);
+  EXPECT_FLOAT_EQ(c.mdp.disturbance_force, 0.3f);
+  EXPECT_EQ(c.mdp.disturbance_distribution, rotorlab::DisturbanceDistribution::uniform);
 }
 
 TEST(ShippedConfigs, RandomisedIsTheRecipeWithEveryParameterDrawnWithin20Percent) {
