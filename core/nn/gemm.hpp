@@ -147,12 +147,19 @@ Index vector_rows(Index rows, Index cols, Index depth, const Scalar* a, Index ld
   };
   while (row + kTileVectors * kLanes<Scalar> <= rows)
     block(std::integral_constant<int, kTileVectors>{});
-  switch ((rows - row) / kLanes<Scalar>) {
-    case 3: block(std::integral_constant<int, 3>{}); break;
-    case 2: block(std::integral_constant<int, 2>{}); break;
-    case 1: block(std::integral_constant<int, 1>{}); break;
-    default: break;
-  }
+  // The fewer than kTileVectors whole vectors left: one narrower block, its width chosen at
+  // compile time from kTileVectors - 1 down.
+  const Index left = (rows - row) / kLanes<Scalar>;
+  const auto remainder = [&](auto self, auto vectors) {
+    constexpr int kVectors = decltype(vectors)::value;
+    if constexpr (kVectors > 0) {
+      if (left == kVectors)
+        block(vectors);
+      else
+        self(self, std::integral_constant<int, kVectors - 1>{});
+    }
+  };
+  remainder(remainder, std::integral_constant<int, kTileVectors - 1>{});
   return row;
 }
 
