@@ -80,18 +80,23 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
                                             "td3.shared_critic_batch"}));
 }
 
-// The paper's tracking choice (no exploration-noise decay) and stronger disturbances: a
-// steady force of up to 0.3 of the weight per axis, what a reference's acceleration looks
-// like from the drone (docs/results.md, "Tracking with the short-episode recipe").
-TEST(ShippedConfigs, TrackingIsTheRecipeWithoutNoiseDecayAndWithStrongerDisturbances) {
+// The paper's tracking choice (no exploration-noise decay), stronger disturbances (a steady
+// force of up to 0.3 of the weight per axis, what a reference's acceleration looks like
+// from the drone), starts within 1.5 m/s per axis (a figure eight at 3.5 s drives the
+// drone to 2 m/s off its reference's velocity) and a fifth of the episodes in full
+// (docs/results.md, "Tracking at 3.5 s: wider velocity starts").
+TEST(ShippedConfigs, TrackingIsTheRecipeForFasterFlight) {
   const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "tracking.json");
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
   EXPECT_EQ(changed, (std::set<std::string>{"mdp.exploration_noise_decay", "mdp.disturbance_force",
-                                            "mdp.disturbance_distribution"}));
+                                            "mdp.disturbance_distribution", "mdp.initial_linear_velocity",
+                                            "mdp.full_episode_fraction"}));
   EXPECT_FALSE(c.mdp.exploration_noise_decay);
   EXPECT_FLOAT_EQ(c.mdp.disturbance_force, 0.3f);
   EXPECT_EQ(c.mdp.disturbance_distribution, rotorlab::DisturbanceDistribution::uniform);
+  EXPECT_FLOAT_EQ(c.mdp.initial_linear_velocity, 1.5f);
+  EXPECT_FLOAT_EQ(c.mdp.full_episode_fraction, 0.2f);
 }
 
 TEST(ShippedConfigs, RandomisedIsTheRecipeWithEveryParameterDrawnWithin20Percent) {
