@@ -4,10 +4,12 @@
 # writes wasm/dist/rotorlab.mjs and rotorlab.wasm (npm start does this when they are
 # missing). With -DROTORLAB_WASM_THREADS=ON: rotorlab-threads.* (pthreads).
 set(ROTORLAB_WASM_OUTPUT_DIR ${CMAKE_SOURCE_DIR}/wasm/dist CACHE PATH "Where the .mjs and .wasm go")
+set(name rotorlab)
 if(ROTORLAB_WASM_THREADS)
-  set(name rotorlab-threads)
-else()
-  set(name rotorlab)
+  string(APPEND name -threads)
+endif()
+if(ROTORLAB_WASM_RELAXED_SIMD)
+  string(APPEND name -relaxed)
 endif()
 
 add_executable(rotorlab_wasm session.cpp exports.cpp)
@@ -34,4 +36,12 @@ target_link_options(rotorlab_wasm PRIVATE
 if(ROTORLAB_WASM_THREADS)
   # One helper thread for the second critic, started with the module.
   target_link_options(rotorlab_wasm PRIVATE "SHELL:-s PTHREAD_POOL_SIZE=1")
+endif()
+if(ROTORLAB_WASM_RELAXED_SIMD)
+  # LLVM 14 writes the multiply-add in the proposal's early encoding; browsers run the
+  # standard one (wasm/relaxed_madd.mjs).
+  find_program(ROTORLAB_NODE node REQUIRED)
+  add_custom_command(TARGET rotorlab_wasm POST_BUILD
+    COMMAND ${ROTORLAB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/relaxed_madd.mjs ${ROTORLAB_WASM_OUTPUT_DIR}/${name}.wasm
+    VERBATIM)
 endif()

@@ -46,6 +46,15 @@ if(ROTORLAB_WASM_THREADS)
   add_link_options(-pthread)
 endif()
 
+# Relaxed SIMD: ON builds the matrix kernels' multiply-adds as one fused instruction
+# (f32x4.relaxed_madd; nn/gemm.hpp), which plain SIMD128 lacks. Browsers without relaxed
+# SIMD refuse such a module, so it is a third module beside the two others.
+option(ROTORLAB_WASM_RELAXED_SIMD "Build the WebAssembly module with relaxed SIMD" OFF)
+if(ROTORLAB_WASM_RELAXED_SIMD)
+  add_compile_options(-mrelaxed-simd)
+  add_link_options(-mrelaxed-simd)
+endif()
+
 # Exceptions: the core reports bad configurations and checkpoints by throwing, and the
 # page shows the message (Emscripten's default aborts on any throw). Native WebAssembly
 # exceptions cost nothing until something throws; but with -pthread, Emscripten 3.1.6's

@@ -17,7 +17,8 @@
 // transposed (B's columns are long). Eigen's product is not used at all.
 //
 // The kernels rely on the compiler contracting a * b + c into FMA (GCC does in its
-// default GNU mode, clang within an expression).
+// default GNU mode, clang within an expression); WebAssembly has it only with relaxed
+// SIMD (multiply_add).
 #pragma once
 
 #include <Eigen/Core>
@@ -67,6 +68,19 @@ inline void store(Scalar* p, const V& v) {
   std::memcpy(p, &v, sizeof(V));
 }
 
+// acc + a * b, b a vector or a scalar for every lane. SIMD128 has no fused multiply-add;
+// relaxed SIMD (-mrelaxed-simd) has one, which LLVM 14 calls __builtin_wasm_fma_f32x4(a, b,
+// c) = a * b + c and writes as the proposal's early opcode: the build rewrites it to the
+// standard f32x4.relaxed_madd (wasm/relaxed_madd.mjs). b - V{} broadcasts a scalar (taking
+// +0 away changes no value, so it costs nothing).
+template <class V, class B>
+inline V multiply_add(const V& acc, const V& a, const B& b) {
+#if defined(__wasm_relaxed_simd__)
+  if constexpr (std::is_same_v<V, Wide<float>>) return __builtin_wasm_fma_f32x4(a, b - V{}, acc);
+#endif
+  return acc + a * b;
+}
+
 // Where a result block goes: C at row/column offsets.
 template <typename Scalar>
 struct Output {
@@ -101,7 +115,7 @@ inline void tile(Index depth, const Scalar* a, Index lda, const Scalar* b, Index
     for (int r = 0; r < MR; ++r) column[r] = load<V>(a + k * lda + r * kL);
     for (int col = 0; col < NR; ++col) {
       const Scalar s = b[b_offset<TransposedB>(k, col, ldb)];
-      for (int r = 0; r < MR; ++r) acc[r][col] += column[r] * s;
+      for (int r = 0; r < MR; ++r) acc[r][col] = multiply_add(acc[r][col], column[r], s);
     }
   }
   for (int col = 0; col < NR; ++col)
@@ -196,7 +210,7 @@ inline void dot_tile(Index depth, const Scalar (&at)[MR][kChunk], const Scalar* 
     for (int r = 0; r < MR; ++r) row[r] = load<V>(&at[r][k]);
     for (int col = 0; col < NC; ++col) {
       const V column = load<V>(b + col * ldb + k);
-      for (int r = 0; r < MR; ++r) acc[r][col] += row[r] * column;
+      for (int r = 0; r < MR; ++r) acc[r][col] = multiply_add(acc[r][col], row[r], column);
     }
   }
   for (int col = 0; col < NC; ++col)

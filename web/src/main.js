@@ -20,6 +20,7 @@ import {
 } from './controls.js';
 import { checkHeader, CHECKPOINT_TYPE, HEADER_TYPE, readFileBytes, saveFile } from './download.js';
 import { errorText } from './protocol.js';
+import { moduleDescription } from './module-choice.js';
 import { FlightScene } from './scene.js';
 import { RECIPES, checkpointFileName, defaultSettings, headerFileName, recipeOf, trainingConfig } from './settings.js';
 import { eta, formatBytes, formatDuration, formatGflops, formatRate, formatSteps } from './stats.js';
@@ -53,7 +54,7 @@ const scene = new FlightScene($('scene'), {
 const curves = new LearningCurves($('chart-length'), $('chart-return'));
 
 const workerUrl = new URL('./worker.js', import.meta.url);
-if (query.has('threads')) workerUrl.searchParams.set('threads', query.get('threads'));
+for (const name of ['threads', 'simd']) if (query.has(name)) workerUrl.searchParams.set(name, query.get(name));
 const client = new TrainerClient(new Worker(workerUrl, { type: 'module' }));
 
 function refreshControls() {
@@ -75,6 +76,8 @@ const STATUS = {
 client.on('ready', (m) => {
   page.ready = true;
   page.threads = m.threads;
+  page.module = m.module;
+  $('stat-module').textContent = moduleDescription(m.module);
   page.constants = m.constants;
   page.defaults = defaultSettings(m.constants);
   buildAirframeChoice($('setting-airframe'), m.constants.model_presets);

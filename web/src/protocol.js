@@ -23,7 +23,7 @@ const COMMANDS = {
 };
 
 const EVENTS = {
-  ready: { threads: 'boolean', constants: 'object' },
+  ready: { threads: 'boolean', module: 'string', constants: 'object' },
   state: { state: 'string', step: 'number', total: 'number' },
   progress: { step: 'number', total: 'number', stepsPerSecond: 'number', elapsed: 'number' },
   evaluation: { step: 'number', lengthMean: 'number', lengthStd: 'number', returnMean: 'number', returnStd: 'number' },

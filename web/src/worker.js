@@ -3,6 +3,7 @@
 // Nothing here touches the DOM; the page's thread never runs the trainer.
 import { ChunkSizer, RateMeter } from './chunking.js';
 import { errorText, event, replyError, replyOk, transferables, validateCommand } from './protocol.js';
+import { moduleNames } from './module-choice.js';
 import { canResume } from './run-control.js';
 import { EvaluationJob, moduleConstants, WasmTrainer } from './wasm-api.js';
 
@@ -10,6 +11,7 @@ const DEFAULT_EVALUATION = { episodes: 32, seed: 12345 }; // every evaluation_in
 const PROGRESS_INTERVAL_MS = 100;
 
 let module = null; // the Emscripten module
+let moduleName = null; // which of them (module-choice.js)
 let broken = null; // why the module can no longer be used (a WebAssembly trap)
 let session = null; // WasmTrainer
 let state = 'idle';
@@ -36,17 +38,22 @@ function setState(next) {
 
 async function loadModule() {
   const params = new URL(self.location.href).searchParams;
-  const wantThreads = params.get('threads') !== '0' && self.crossOriginIsolated === true;
-  const names = wantThreads ? ['rotorlab-threads', 'rotorlab'] : ['rotorlab'];
+  const names = moduleNames({
+    isolated: self.crossOriginIsolated === true,
+    threads: params.get('threads'),
+    simd: params.get('simd'),
+  });
   let lastError = null;
   for (const name of names) {
     try {
       const url = new URL(`./wasm/${name}.mjs`, import.meta.url).href;
       const { default: create } = await import(url);
-      return await create({
+      const m = await create({
         print: (text) => console.log(text),
         printErr: (text) => console.warn(text),
       });
+      moduleName = name;
+      return m;
     } catch (e) {
       lastError = e;
     }
@@ -269,6 +276,7 @@ const handlers = {
     return {
       memoryBytes: module ? module.HEAPU8.length : 0,
       threads: module ? WasmTrainer.threads(module) : false,
+      module: moduleName,
       state,
       step: session ? session.step : 0,
       timing: session ? session.timing() : null,
@@ -300,7 +308,7 @@ async function handle(message) {
 const ready = loadModule().then(
   (m) => {
     module = m;
-    post(event('ready', { threads: WasmTrainer.threads(m), constants: moduleConstants(m) }));
+    post(event('ready', { threads: WasmTrainer.threads(m), module: moduleName, constants: moduleConstants(m) }));
     setState('idle');
   },
   (e) => {

@@ -1,13 +1,15 @@
 // Builds what is missing or out of date: the WebAssembly module (Emscripten through
 // CMake, into build-wasm/ and wasm/dist/) and the page (esbuild, into web/dist/).
 //   node web/tools/build.mjs [--force] [--no-threads]
-// Both modules are built: the single-threaded one and the pthreads one (rotorlab-threads.*),
-// which the page uses when it is served cross-origin isolated (--no-threads skips it).
+// Three modules are built: the single-threaded one, the pthreads one (rotorlab-threads.*),
+// which the page uses when it is served cross-origin isolated, and the pthreads one with
+// relaxed SIMD (rotorlab-threads-relaxed.*), which it prefers where the browser runs it
+// (web/src/module-choice.js). --no-threads builds the first alone.
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { DIST, ROOT, WASM_BUILD, WASM_DIST, WASM_THREADS_BUILD, WEB } from './paths.mjs';
+import { DIST, ROOT, WASM_BUILD, WASM_DIST, WASM_RELAXED_BUILD, WASM_THREADS_BUILD, WEB } from './paths.mjs';
 
 const args = new Set(process.argv.slice(2));
 const force = args.has('--force');
@@ -48,20 +50,22 @@ function run(command, argv, env = {}) {
 // Debian's Emscripten 3.1.6 tools run on Node and need its bundled modules.
 const EMSCRIPTEN_ENV = { NODE_PATH: process.env.NODE_PATH || '/usr/share/nodejs' };
 
-export function buildWasm({ threads = false } = {}) {
-  const name = threads ? 'rotorlab-threads' : 'rotorlab';
+export function buildWasm({ threads = false, relaxed = false } = {}) {
+  const name = `rotorlab${threads ? '-threads' : ''}${relaxed ? '-relaxed' : ''}`;
   const out = path.join(WASM_DIST, `${name}.wasm`);
   // models/*.json: the airframe presets are compiled into the module.
   const sources = newest(
     ['core', 'wasm', 'cmake', 'models', 'CMakeLists.txt'].map((p) => path.join(ROOT, p)),
-    (p) => /\.(cpp|hpp|h|txt|cmake|json)$/.test(p),
+    (p) => /\.(cpp|hpp|h|txt|cmake|json|mjs)$/.test(p),
   );
   if (!force && mtime(out) > sources && mtime(path.join(WASM_DIST, `${name}.mjs`)) > 0) return false;
-  const dir = threads ? WASM_THREADS_BUILD : WASM_BUILD;
+  const dir = relaxed ? WASM_RELAXED_BUILD : threads ? WASM_THREADS_BUILD : WASM_BUILD;
   if (!fs.existsSync(path.join(dir, 'build.ninja'))) {
+    const on = (flag) => (flag ? 'ON' : 'OFF');
     run(
       'emcmake',
-      ['cmake', '-S', '.', '-B', dir, '-G', 'Ninja', '-DCMAKE_BUILD_TYPE=Release', `-DROTORLAB_WASM_THREADS=${threads ? 'ON' : 'OFF'}`],
+      ['cmake', '-S', '.', '-B', dir, '-G', 'Ninja', '-DCMAKE_BUILD_TYPE=Release',
+        `-DROTORLAB_WASM_THREADS=${on(threads)}`, `-DROTORLAB_WASM_RELAXED_SIMD=${on(relaxed)}`],
       EMSCRIPTEN_ENV,
     );
   }
@@ -103,7 +107,10 @@ export async function buildPage() {
 
 export async function build({ threads = !args.has('--no-threads') } = {}) {
   buildWasm();
-  if (threads) buildWasm({ threads: true });
+  if (threads) {
+    buildWasm({ threads: true });
+    buildWasm({ threads: true, relaxed: true });
+  }
   await buildPage();
   return DIST;
 }

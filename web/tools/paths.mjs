@@ -8,4 +8,5 @@ export const DIST = path.join(WEB, 'dist');
 export const WASM_DIST = path.join(ROOT, 'wasm', 'dist');
 export const WASM_BUILD = path.join(ROOT, 'build-wasm');
 export const WASM_THREADS_BUILD = path.join(ROOT, 'build-wasm-threads');
+export const WASM_RELAXED_BUILD = path.join(ROOT, 'build-wasm-relaxed');
 export const NATIVE_BUILD = path.join(ROOT, 'build');

@@ -43,6 +43,8 @@ describe('browser trainer page', () => {
   test('is served cross-origin isolated and offers real buttons', async () => {
     expect(await page.evaluate(() => crossOriginIsolated)).toBe(true);
     expect(await page.evaluate(() => window.__rotorlab.page.threads)).toBe(true); // the pthreads module
+    // with relaxed SIMD's multiply-add, which this Chromium runs
+    expect(await page.evaluate(() => window.__rotorlab.page.module)).toBe('rotorlab-threads-relaxed');
     for (const name of ['Start training', 'Pause', 'Reset', 'Download policy header', 'Save checkpoint', 'Load checkpoint', 'Fly figure-eight']) {
       expect(await button(name).count()).toBe(1);
     }
@@ -225,14 +227,24 @@ describe('browser trainer page', () => {
     expect(await page.evaluate(() => window.__rotorlab.scene.fleet.scale)).toBeCloseTo(2.5, 3);
   });
 
-  test('falls back to the single-threaded module (?threads=0, or a page without isolation)', async () => {
-    await page.goto(`${b.url}?threads=0`);
+  // Loads the page with `query`, checks which module it chose, trains 2000 steps to the end.
+  const trainsWithModule = async (query, module) => {
+    await page.goto(`${b.url}?${query}`);
     await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
-    expect(await page.evaluate(() => window.__rotorlab.page.threads)).toBe(false);
+    expect(await page.evaluate(() => window.__rotorlab.page.module)).toBe(module);
+    expect(await page.evaluate(() => window.__rotorlab.page.threads)).toBe(module !== 'rotorlab');
     await setRun(2000, 1000);
     await button('Start training').click();
     await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 60000 });
     expect(await page.evaluate(() => window.__rotorlab.curves.points())).toBe(2);
     expect(await page.isHidden('#error')).toBe(true);
+  };
+
+  test('falls back to the single-threaded module (?threads=0, or a page without isolation)', async () => {
+    await trainsWithModule('threads=0', 'rotorlab');
+  });
+
+  test('runs the pthreads module without relaxed SIMD (?simd=128, what browsers without it get)', async () => {
+    await trainsWithModule('simd=128', 'rotorlab-threads');
   });
 });

@@ -1,0 +1,37 @@
+// Which of the trainer's WebAssembly modules to load, best first: pthreads with relaxed
+// SIMD's fused multiply-add, pthreads alone, then the single-threaded module, which
+// every browser with SIMD128 runs. Threads need a cross-origin isolated page.
+
+// The smallest module that uses f32x4.relaxed_madd: three v128 constants and the
+// multiply-add, in a function returning a v128.
+function relaxedProbe() {
+  const constant = [0xfd, 0x0c, ...new Array(16).fill(0)];
+  const body = [0x00, ...constant, ...constant, ...constant, 0xfd, 0x85, 0x02, 0x0b];
+  const header = [0x00, 0x61, 0x73, 0x6d, 0x01, 0x00, 0x00, 0x00];
+  const types = [0x01, 0x05, 0x01, 0x60, 0x00, 0x01, 0x7b];
+  const functions = [0x03, 0x02, 0x01, 0x00];
+  const code = [0x0a, body.length + 2, 0x01, body.length, ...body];
+  return new Uint8Array([...header, ...types, ...functions, ...code]);
+}
+
+export function relaxedSimdSupported(wasm = globalThis.WebAssembly) {
+  try {
+    return Boolean(wasm) && wasm.validate(relaxedProbe());
+  } catch {
+    return false;
+  }
+}
+
+// threads: '0' asks for the single-threaded module; simd: '128' leaves relaxed SIMD out
+// (both for comparisons; the URL's parameters of the same names).
+export function moduleNames({ isolated, threads = null, simd = null, relaxed = relaxedSimdSupported() }) {
+  if (threads === '0' || !isolated) return ['rotorlab'];
+  const names = ['rotorlab-threads', 'rotorlab'];
+  return relaxed && simd !== '128' ? ['rotorlab-threads-relaxed', ...names] : names;
+}
+
+// What the status panel says of a module.
+export function moduleDescription(name) {
+  const threads = name.includes('-threads') ? '2 threads' : '1 thread';
+  return `${threads}, ${name.endsWith('-relaxed') ? 'relaxed SIMD (fused multiply-add)' : 'SIMD128'}`;
+}
