@@ -1,12 +1,16 @@
 // The browser trainer's benchmark: full training runs in the page in headless Chromium.
 //   node tests/bench/browser_train.mjs [--runs 3] [--steps 300000] [--seed 1]
-//        [--eval-interval 10000] [--threads 0|1] [--native] [--json FILE]
+//        [--eval-interval 10000] [--threads 0|1] [--simd 128|both] [--query K=V&...]
+//        [--native] [--json FILE]
 // For each run: a fresh page, Start training, wait for "Training finished". Reports the
 // wall time from the click to the end (the median over the runs), the worker's own
 // training time, steps/s, the last evaluation, the frame rate while training (per
 // second, minimum and median) and the worker's memory (the WebAssembly heap's peak, and
 // the browser's measurement of the whole worker, performance.measureUserAgentSpecificMemory). --native also times the same configuration natively
-// (wasm/native/reference, the same session code) for the ratio.
+// (wasm/native/reference, the same session code) for the ratio. --simd 128 leaves relaxed
+// SIMD out (web/src/module-choice.js); --simd both alternates the module the browser picks
+// with that one, run by run, and reports each. --query adds the page's other parameters
+// (main.js: maxfps, scale, aa).
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 
@@ -25,6 +29,9 @@ const steps = Number(option('steps', 300000));
 const seed = Number(option('seed', 1));
 const evalInterval = Number(option('eval-interval', 10000));
 const threads = option('threads', null);
+const simd = option('simd', null);
+const extraQuery = option('query', null);
+const variants = simd === 'both' ? [null, '128'] : [simd];
 const native = Boolean(option('native', false));
 const jsonOut = option('json', null);
 
@@ -34,9 +41,12 @@ const median = (xs) => {
   return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
 };
 
-async function oneRun(index, b) {
+async function oneRun(index, b, simd) {
   const { page, url } = b;
-  await page.goto(threads === null ? url : `${url}?threads=${threads}`);
+  const query = new URLSearchParams(extraQuery || '');
+  if (threads !== null) query.set('threads', threads);
+  if (simd !== null) query.set('simd', simd);
+  await page.goto(query.size ? `${url}?${query}` : url);
   await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
   await page.fill('#setting-seed', String(seed));
   await page.fill('#setting-total-steps', String(steps));
@@ -65,6 +75,7 @@ async function oneRun(index, b) {
   const t0 = Date.now();
   await page.getByRole('button', { name: 'Start training' }).click();
   let peakWasm = 0;
+  let timing = null; // the worker's breakdown of its training time (seconds), last seen
   const deadline = t0 + 20 * 60 * 1000;
   for (;;) {
     const s = await page.evaluate(async () => {
@@ -82,6 +93,7 @@ async function oneRun(index, b) {
     });
     if (s.stats) {
       peakWasm = Math.max(peakWasm, s.stats.memoryBytes || 0);
+      if (s.stats.timing) timing = s.stats.timing;
     }
     if (s.errors.length) throw new Error(`page error: ${s.errors.join('; ')}`);
     if (s.done) break;
@@ -99,11 +111,12 @@ async function oneRun(index, b) {
   const r = await page.evaluate(() => {
     const w = window.__rotorlab;
     const evals = w.page.evaluations;
-    return { finished: w.page.finishedAt, last: evals[evals.length - 1], evaluations: evals.length, fps: w.bench.seconds };
+    return { finished: w.page.finishedAt, module: w.page.module, last: evals[evals.length - 1], evaluations: evals.length, fps: w.bench.seconds };
   });
   const fps = r.fps.length ? r.fps : [0];
   const result = {
     run: index + 1,
+    module: r.module,
     wall_s: wall,
     train_s: r.finished.elapsed,
     steps_per_s: steps / r.finished.elapsed,
@@ -119,6 +132,7 @@ async function oneRun(index, b) {
     fps_seconds_below_30: fps.filter((f) => f < 30).length,
     fps_seconds: fps.length,
     peak_wasm_heap_mb: peakWasm / 2 ** 20,
+    timing,
     worker_memory_mb: measured ? measured.worker / 2 ** 20 : null,
     page_memory_mb: measured ? measured.total / 2 ** 20 : null,
   };
@@ -129,25 +143,31 @@ async function oneRun(index, b) {
 const results = [];
 const b = await launch();
 try {
-  for (let i = 0; i < runs; ++i) results.push(await oneRun(i, b));
+  for (let i = 0; i < runs; ++i) for (const v of variants) results.push(await oneRun(i, b, v));
 } finally {
   await b.close();
 }
 
+const summarise = (rs) => ({
+  median_wall_s: median(rs.map((r) => r.wall_s)),
+  median_train_s: median(rs.map((r) => r.train_s)),
+  median_last_length: median(rs.map((r) => r.last_evaluation.episode_length_mean)),
+  min_fps: Math.min(...rs.map((r) => r.fps_min)),
+  median_fps: median(rs.map((r) => r.fps_median)),
+  peak_wasm_heap_mb: Math.max(...rs.map((r) => r.peak_wasm_heap_mb)),
+  worker_memory_mb: Math.max(...rs.map((r) => r.worker_memory_mb || 0)),
+});
+const modules = [...new Set(results.map((r) => r.module))];
 const summary = {
   steps,
   seed,
   runs,
   threads: threads === null ? 'auto' : threads,
-  median_wall_s: median(results.map((r) => r.wall_s)),
-  median_train_s: median(results.map((r) => r.train_s)),
-  median_last_length: median(results.map((r) => r.last_evaluation.episode_length_mean)),
-  min_fps: Math.min(...results.map((r) => r.fps_min)),
-  median_fps: median(results.map((r) => r.fps_median)),
-  peak_wasm_heap_mb: Math.max(...results.map((r) => r.peak_wasm_heap_mb)),
-  worker_memory_mb: Math.max(...results.map((r) => r.worker_memory_mb || 0)),
+  modules,
+  ...summarise(results),
   load_average: fs.readFileSync('/proc/loadavg', 'utf8').trim(),
 };
+if (modules.length > 1) summary.by_module = Object.fromEntries(modules.map((m) => [m, summarise(results.filter((r) => r.module === m))]));
 
 if (native) {
   const exe = buildNativeReference();
