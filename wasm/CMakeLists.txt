@@ -41,6 +41,8 @@ if(ROTORLAB_WASM_RELAXED_SIMD)
   # LLVM 14 writes the multiply-add in the proposal's early encoding; browsers run the
   # standard one (wasm/relaxed_madd.mjs).
   find_program(ROTORLAB_NODE node REQUIRED)
+  # A changed rewrite relinks the module, so that it runs again.
+  set_property(TARGET rotorlab_wasm APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/relaxed_madd.mjs)
   add_custom_command(TARGET rotorlab_wasm POST_BUILD
     COMMAND ${ROTORLAB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/relaxed_madd.mjs ${ROTORLAB_WASM_OUTPUT_DIR}/${name}.wasm
     VERBATIM)

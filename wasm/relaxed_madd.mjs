@@ -7,6 +7,7 @@
 // bytes change. The code section is decoded instruction by instruction, so that bytes
 // of the same value inside an immediate (a constant, an offset) are left alone.
 import fs from 'node:fs';
+import { pathToFileURL } from 'node:url';
 
 const EARLY_MADD = 0xaf;
 const STANDARD_MADD = 0x105;
@@ -98,11 +99,13 @@ function skipImmediates(r, op, onSimd) {
   return undefined;
 }
 
-// Rewrites `bytes` (a Uint8Array) in place; returns how many multiply-adds it rewrote.
+// Rewrites `bytes` (a Uint8Array) in place; returns how many multiply-adds it rewrote and
+// how many were in the standard encoding already.
 export function rewriteRelaxedMadd(bytes) {
   const magic = [0x00, 0x61, 0x73, 0x6d, 0x01, 0x00, 0x00, 0x00];
   if (bytes.length < 8 || magic.some((b, i) => bytes[i] !== b)) throw new Error('not a WebAssembly module (version 1)');
   let rewritten = 0;
+  let standard = 0;
   const top = new Reader(bytes, 8, bytes.length);
   while (top.pos < bytes.length) {
     const id = top.byte();
@@ -117,6 +120,7 @@ export function rewriteRelaxedMadd(bytes) {
         for (let groups = body.leb(); groups > 0; --groups) (body.leb(), body.skip(1)); // locals
         while (body.pos < body.end) {
           skipImmediates(body, body.byte(), (sub, start, after) => {
+            if (sub === STANDARD_MADD) standard += 1;
             if (sub !== EARLY_MADD) return;
             if (after - start !== 2) throw new Error(`an over-long SIMD opcode at byte ${start}`);
             bytes[start] = 0x80 | (STANDARD_MADD & 0x7f);
@@ -129,10 +133,11 @@ export function rewriteRelaxedMadd(bytes) {
     }
     top.pos = end;
   }
-  return rewritten;
+  return { rewritten, standard };
 }
 
-if (import.meta.url === `file://${process.argv[1]}`) {
+// Run as a command (the URL comparison holds for paths with spaces too).
+if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) {
   const file = process.argv[2];
   if (!file) {
     console.error('usage: node wasm/relaxed_madd.mjs MODULE.wasm');
@@ -140,10 +145,11 @@ if (import.meta.url === `file://${process.argv[1]}`) {
   }
   try {
     const bytes = new Uint8Array(fs.readFileSync(file));
-    const n = rewriteRelaxedMadd(bytes);
-    if (n === 0) throw new Error('it has no relaxed multiply-add: was it built with -mrelaxed-simd?');
+    const { rewritten, standard } = rewriteRelaxedMadd(bytes);
+    if (rewritten === 0 && standard > 0) throw new Error(`its ${standard} multiply-adds are in the standard encoding already`);
+    if (rewritten === 0) throw new Error('it has no relaxed multiply-add: was it built with -mrelaxed-simd?');
     fs.writeFileSync(file, bytes);
-    console.log(`${file}: ${n} multiply-adds in the standard encoding (f32x4.relaxed_madd)`);
+    console.log(`${file}: ${rewritten} multiply-adds in the standard encoding (f32x4.relaxed_madd)`);
   } catch (e) {
     console.error(`relaxed_madd: ${file}: ${e.message}`);
     process.exit(1);

@@ -41,9 +41,10 @@ describe('relaxed multiply-add rewrite', () => {
   test('rewrites the instruction, not the same bytes inside a constant', () => {
     const bytes = testModule();
     expect(count(bytes, EARLY_MADD)).toBe(2);
-    expect(rewriteRelaxedMadd(bytes)).toBe(1);
+    expect(rewriteRelaxedMadd(bytes)).toEqual({ rewritten: 1, standard: 0 });
     expect(count(bytes, EARLY_MADD)).toBe(1); // the constant's
     expect(count(bytes, [0xfd, 0x85, 0x02])).toBe(1);
+    expect(rewriteRelaxedMadd(bytes)).toEqual({ rewritten: 0, standard: 1 }); // a second pass changes nothing
   });
 
   test('the rewritten module computes a * b + c (the operand order the kernels rely on)', () => {
