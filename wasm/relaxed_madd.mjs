@@ -143,15 +143,20 @@ if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) 
     console.error('usage: node wasm/relaxed_madd.mjs MODULE.wasm');
     process.exit(2);
   }
+  let done = false; // the module is in the standard encoding (rewritten now or before)
   try {
     const bytes = new Uint8Array(fs.readFileSync(file));
     const { rewritten, standard } = rewriteRelaxedMadd(bytes);
-    if (rewritten === 0 && standard > 0) throw new Error(`its ${standard} multiply-adds are in the standard encoding already`);
+    done = rewritten === 0 && standard > 0;
+    if (done) throw new Error(`its ${standard} multiply-adds are in the standard encoding already`);
     if (rewritten === 0) throw new Error('it has no relaxed multiply-add: was it built with -mrelaxed-simd?');
     fs.writeFileSync(file, bytes);
     console.log(`${file}: ${rewritten} multiply-adds in the standard encoding (f32x4.relaxed_madd)`);
   } catch (e) {
     console.error(`relaxed_madd: ${file}: ${e.message}`);
+    // A module left in the early encoding would pass for built; without it the build
+    // fails, and links again next time.
+    if (!done) fs.rmSync(file, { force: true });
     process.exit(1);
   }
 }

@@ -227,7 +227,8 @@ describe('browser trainer page', () => {
     expect(await page.evaluate(() => window.__rotorlab.scene.fleet.scale)).toBeCloseTo(2.5, 3);
   });
 
-  // Loads the page with `query`, checks which module it chose, trains 2000 steps to the end.
+  // Loads the page with `query`, checks which module it chose, trains 2000 steps to the end;
+  // returns the evaluations.
   const trainsWithModule = async (query, module) => {
     await page.goto(`${b.url}?${query}`);
     await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
@@ -238,6 +239,7 @@ describe('browser trainer page', () => {
     await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 60000 });
     expect(await page.evaluate(() => window.__rotorlab.curves.points())).toBe(2);
     expect(await page.isHidden('#error')).toBe(true);
+    return page.evaluate(() => window.__rotorlab.page.evaluations);
   };
 
   test('falls back to the single-threaded module (?threads=0, or a page without isolation)', async () => {
@@ -246,5 +248,17 @@ describe('browser trainer page', () => {
 
   test('runs the pthreads module without relaxed SIMD (?simd=128, what browsers without it get)', async () => {
     await trainsWithModule('simd=128', 'rotorlab-threads');
+  });
+
+  test("the relaxed module's kernels give the SIMD128 module's evaluations, rounding apart", async () => {
+    // 2000 steps are before the first update (critic warm-up 15k): both evaluate the same
+    // initial actor, so what differs is the forward products' fused against unfused rounding.
+    const relaxed = await trainsWithModule('threads=1', 'rotorlab-threads-relaxed');
+    const plain = await trainsWithModule('simd=128', 'rotorlab-threads');
+    expect(relaxed.length).toBe(2);
+    relaxed.forEach((r, i) => {
+      expect(r.lengthMean).toBe(plain[i].lengthMean);
+      expect(Math.abs(r.returnMean - plain[i].returnMean)).toBeLessThan(1e-4 * Math.abs(plain[i].returnMean));
+    });
   });
 });

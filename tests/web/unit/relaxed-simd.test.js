@@ -31,9 +31,11 @@ function count(bytes, pattern) {
   return n;
 }
 
-// Runs `code` (an ES module body) in a Node with relaxed SIMD switched on.
+// Runs `code` (an ES module body) in a Node with relaxed SIMD switched on (Node 20 needs
+// the flag; a Node that runs relaxed SIMD anyway may no longer know it).
 function nodeWithRelaxedSimd(code) {
-  const p = spawnSync(process.execPath, ['--experimental-wasm-relaxed-simd', '--input-type=module', '-e', code], { encoding: 'utf8' });
+  const flag = relaxedSimdSupported() ? [] : ['--experimental-wasm-relaxed-simd'];
+  const p = spawnSync(process.execPath, [...flag, '--input-type=module', '-e', code], { encoding: 'utf8' });
   return { status: p.status, out: p.stdout.trim(), err: p.stderr };
 }
 
