@@ -2,7 +2,8 @@
 # interface of wasm/exports.cpp, as an ES module for a module Web Worker.
 #   emcmake cmake -S . -B build-wasm -G Ninja && cmake --build build-wasm
 # writes wasm/dist/rotorlab.mjs and rotorlab.wasm (npm start does this when they are
-# missing). With -DROTORLAB_WASM_THREADS=ON: rotorlab-threads.* (pthreads).
+# missing). With -DROTORLAB_WASM_THREADS=ON: rotorlab-threads.* (pthreads); adding
+# -DROTORLAB_WASM_RELAXED_SIMD=ON: rotorlab-threads-relaxed.* (fused multiply-adds).
 set(ROTORLAB_WASM_OUTPUT_DIR ${CMAKE_SOURCE_DIR}/wasm/dist CACHE PATH "Where the .mjs and .wasm go")
 set(name rotorlab)
 if(ROTORLAB_WASM_THREADS)

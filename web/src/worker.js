@@ -276,7 +276,6 @@ const handlers = {
     return {
       memoryBytes: module ? module.HEAPU8.length : 0,
       threads: module ? WasmTrainer.threads(module) : false,
-      module: moduleName,
       state,
       step: session ? session.step : 0,
       timing: session ? session.timing() : null,
