@@ -13,6 +13,7 @@
 #include "core/mdp/environment.hpp"
 #include "core/nn/fma_peak.hpp"
 #include "core/rl/td3.hpp"
+#include "core/rl/training_config.hpp"
 
 #include <sys/resource.h>
 #include <cmath>
@@ -152,14 +153,15 @@ struct TrainBench {
   }
 };
 
-// rotorlab's recipe (the defaults) and the paper's preset, run alternately so that both
-// see the same machine: the recipe must not cost more time than the paper's training.
-void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
+// rotorlab's recipe (the defaults, or the configuration given) and the paper's preset, run
+// alternately so that both see the same machine: the recipe must not cost more time than
+// the paper's training.
+void bench_train(const TrainingConfig& config, const char* label, int repeats, int64_t steps, bool single_thread, bool as_json) {
   TrainBench recipe, paper;
   std::vector<double> peaks;  // one thread's FMA peak, between the runs
   for (int r = 0; r < repeats; ++r) {
     peaks.push_back(nn::fma_peak_gflops(3));
-    recipe.run(TrainingConfig{}, steps, single_thread, static_cast<uint64_t>(r + 1));
+    recipe.run(config, steps, single_thread, static_cast<uint64_t>(r + 1));
     paper.run(paper_training_config(), steps, single_thread, static_cast<uint64_t>(r + 1));
   }
   const double ratio = recipe.median_seconds() / paper.median_seconds();
@@ -180,7 +182,7 @@ void bench_train(int repeats, int64_t steps, bool single_thread, bool as_json) {
   }
   std::printf("rotorlab bench train: %lld steps, no evaluation (median of %d, the two alternating)\n",
               static_cast<long long>(steps), repeats);
-  std::printf("  %-18s %14s %14s\n", "", "recipe", "paper preset");
+  std::printf("  %-18s %14s %14s\n", "", label, "paper preset");
   const auto row = [&](const char* name, double a, double b) { std::printf("  %-18s %12.2f s %12.2f s\n", name, a, b); };
   const Td3Timing &a = recipe.median_timing(), &b = paper.median_timing();
   row("wall clock", recipe.median_seconds(), paper.median_seconds());
@@ -214,11 +216,16 @@ void add_bench_command(CLI::App& app) {
   static int train_repeats = 3;
   static int64_t train_steps = Td3Config{}.total_steps;
   static bool train_json = false, single_thread = false;
+  static std::string train_config;
+  train->add_option("--config", train_config, "Training configuration JSON to time in the recipe's place (default: the recipe)");
   train->add_option("--repeats", train_repeats, "Runs; the median is reported")->check(CLI::PositiveNumber);
   train->add_option("--steps", train_steps, "Environment steps per run")->check(CLI::PositiveNumber);
   train->add_flag("--single-thread", single_thread, "Update the twin critics one after the other");
   train->add_flag("--json", train_json, "Print one JSON object");
-  train->callback([] { bench_train(train_repeats, train_steps, single_thread, train_json); });
+  train->callback([] {
+    const TrainingConfig config = train_config.empty() ? TrainingConfig{} : load_training_config_file(train_config);
+    bench_train(config, train_config.empty() ? "recipe" : "--config", train_repeats, train_steps, single_thread, train_json);
+  });
 
   add_bench_gemm_command(*bench);
 }
