@@ -70,6 +70,12 @@ export function buildWasm({ threads = false, relaxed = false } = {}) {
     );
   }
   run('cmake', ['--build', dir, '-j2'], EMSCRIPTEN_ENV);
+  // wasm/CMakeLists.txt names the module too; a name it did not write is an error here,
+  // not a page that quietly falls back to another module.
+  for (const ext of ['wasm', 'mjs']) {
+    const file = path.join(WASM_DIST, `${name}.${ext}`);
+    if (mtime(file) === 0) throw new Error(`the WebAssembly build in ${dir} did not write ${file}`);
+  }
   return true;
 }
 
