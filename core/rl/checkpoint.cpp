@@ -14,19 +14,32 @@ namespace {
 constexpr char kMagic[] = "ROTORLAB-CHECKPOINT\n";
 constexpr size_t kMagicSize = sizeof kMagic - 1;
 
+// CRC-32 (IEEE, zlib's) by slicing by 8: eight table look-ups per 8 bytes, independent of
+// each other, where the bytewise loop waits on one look-up per byte; a checkpoint holds
+// tens of megabytes, so this is most of its save and load time otherwise.
 uint32_t crc32_update(uint32_t crc, const void* data, size_t n) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
+  static const std::array<std::array<uint32_t, 256>, 8> table = [] {
+    std::array<std::array<uint32_t, 256>, 8> t{};
     for (uint32_t i = 0; i < 256; ++i) {
       uint32_t c = i;
       for (int k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
+      t[0][i] = c;
     }
+    for (uint32_t i = 0; i < 256; ++i)
+      for (int s = 1; s < 8; ++s) t[s][i] = (t[s - 1][i] >> 8) ^ t[0][t[s - 1][i] & 0xff];
     return t;
   }();
   const auto* p = static_cast<const uint8_t*>(data);
   crc = ~crc;
-  for (size_t i = 0; i < n; ++i) crc = table[(crc ^ p[i]) & 0xff] ^ (crc >> 8);
+  for (; n >= 8; n -= 8, p += 8) {
+    uint32_t lo, hi;
+    std::memcpy(&lo, p, 4);  // little-endian, as every machine rotorlab builds for
+    std::memcpy(&hi, p + 4, 4);
+    lo ^= crc;
+    crc = table[7][lo & 0xff] ^ table[6][(lo >> 8) & 0xff] ^ table[5][(lo >> 16) & 0xff] ^ table[4][lo >> 24] ^
+          table[3][hi & 0xff] ^ table[2][(hi >> 8) & 0xff] ^ table[1][(hi >> 16) & 0xff] ^ table[0][hi >> 24];
+  }
+  for (; n > 0; --n, ++p) crc = table[0][(crc ^ *p) & 0xff] ^ (crc >> 8);
   return ~crc;
 }
 
@@ -45,20 +58,34 @@ void append_pod(std::string& out, const T& value) {
 
 uint32_t checkpoint_crc32(const void* data, size_t n) { return crc32_update(0, data, n); }
 
-std::string checkpoint_bytes(Td3& td3, const std::string& run_id) {
+
+// The checkpoint's bytes in order, each piece handed to `sink(data, bytes)` as it comes,
+// so a file gets the replay buffer without a copy of it in memory.
+template <class Sink>
+void write_checkpoint(Td3& td3, const std::string& run_id, Sink&& sink) {
+  uint32_t crc = 0;
+  const auto put = [&](const void* data, size_t bytes) {
+    crc = crc32_update(crc, data, bytes);
+    sink(data, bytes);
+  };
   const std::string config = training_config_to_json(td3.config()).dump();
-  const uint64_t state = state_size(td3);
+  std::string header;
+  header.append(kMagic, kMagicSize);
+  append_pod(header, kCheckpointVersion);
+  append_pod(header, static_cast<uint64_t>(config.size()));
+  header += config;
+  append_pod(header, static_cast<uint64_t>(run_id.size()));
+  header += run_id;
+  append_pod(header, static_cast<uint64_t>(state_size(td3)));
+  put(header.data(), header.size());
+  td3.for_each_state(put);
+  sink(&crc, sizeof crc);
+}
+
+std::string checkpoint_bytes(Td3& td3, const std::string& run_id) {
   std::string out;
-  out.reserve(kMagicSize + 4 + 8 + config.size() + 8 + run_id.size() + 8 + state + 4);
-  out.append(kMagic, kMagicSize);
-  append_pod(out, kCheckpointVersion);
-  append_pod(out, static_cast<uint64_t>(config.size()));
-  out += config;
-  append_pod(out, static_cast<uint64_t>(run_id.size()));
-  out += run_id;
-  append_pod(out, state);
-  td3.for_each_state([&](void* data, size_t bytes) { out.append(static_cast<const char*>(data), bytes); });
-  append_pod(out, crc32_update(0, out.data(), out.size()));
+  out.reserve(state_size(td3) + (1 << 14));
+  write_checkpoint(td3, run_id, [&](const void* data, size_t bytes) { out.append(static_cast<const char*>(data), bytes); });
   return out;
 }
 
@@ -138,13 +165,27 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string
 }
 
 void save_checkpoint(Td3& td3, const std::string& path, const std::string& run_id) {
-  write_file_atomically(path, checkpoint_bytes(td3, run_id));
+  AtomicFileWriter file(path);
+  write_checkpoint(td3, run_id, [&](const void* data, size_t bytes) { file.write(data, bytes); });
+  file.commit();
 }
 
 std::unique_ptr<Td3> load_checkpoint(const std::string& path, std::string* run_id) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CheckpointError("cannot open checkpoint " + path);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // One read of the whole file: a checkpoint is tens of megabytes.
+  std::string bytes;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0);
+  if (size > 0) {
+    bytes.resize(static_cast<size_t>(size));
+    in.read(bytes.data(), size);
+    bytes.resize(static_cast<size_t>(in.gcount()));
+  } else {  // not a regular file (a pipe): read what comes
+    in.clear();
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   try {
     return checkpoint_from_bytes(bytes, run_id);
   } catch (const CheckpointError& e) {

@@ -10,29 +10,86 @@
 
 namespace rotorlab {
 
-void write_file_atomically(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+namespace {
+constexpr size_t kBufferBytes = 1 << 16;
+}  // namespace
+
+AtomicFileWriter::AtomicFileWriter(const std::string& path)
+    : path_(path), tmp_(path + ".tmp." + std::to_string(::getpid())), buffer_(kBufferBytes) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot write " + tmp_ + ": " + std::strerror(errno));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicFileWriter::fail(const std::string& what) {
+  const std::string why = std::strerror(errno);
+  ::close(fd_);
+  fd_ = -1;
+  ::unlink(tmp_.c_str());
+  throw std::runtime_error(what + ": " + why);
+}
+
+void AtomicFileWriter::flush() {
   size_t written = 0;
-  while (written < contents.size()) {
-    const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
+  while (written < buffered_) {
+    const ssize_t n = ::write(fd_, buffer_.data() + written, buffered_ - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw std::runtime_error("cannot write " + tmp + ": " + why);
+      fail("cannot write " + tmp_);
     }
     written += static_cast<size_t>(n);
   }
-  const bool ok = ::fsync(fd) == 0;
-  ::close(fd);
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot replace " + path + ": " + why);
+  buffered_ = 0;
+}
+
+void AtomicFileWriter::write(const void* data, size_t bytes) {
+  if (fd_ < 0) throw std::logic_error("AtomicFileWriter: write after commit or failure");
+  const char* p = static_cast<const char*>(data);
+  if (buffered_ + bytes <= buffer_.size()) {
+    std::memcpy(buffer_.data() + buffered_, p, bytes);
+    buffered_ += bytes;
+    return;
   }
+  flush();
+  if (bytes <= buffer_.size()) {
+    std::memcpy(buffer_.data(), p, bytes);
+    buffered_ = bytes;
+    return;
+  }
+  while (bytes > 0) {
+    const ssize_t n = ::write(fd_, p, bytes);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot write " + tmp_);
+    }
+    p += n;
+    bytes -= static_cast<size_t>(n);
+  }
+}
+
+void AtomicFileWriter::commit() {
+  if (fd_ < 0) throw std::logic_error("AtomicFileWriter: commit after commit or failure");
+  flush();
+  if (::fsync(fd_) != 0) fail("cannot replace " + path_);
+  ::close(fd_);
+  fd_ = -1;
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(tmp_.c_str());
+    throw std::runtime_error("cannot replace " + path_ + ": " + why);
+  }
+}
+
+void write_file_atomically(const std::string& path, const std::string& contents) {
+  AtomicFileWriter file(path);
+  file.write(contents.data(), contents.size());
+  file.commit();
 }
 
 }  // namespace rotorlab
