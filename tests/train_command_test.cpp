@@ -136,3 +136,57 @@ TEST(EvalCommand, PrintsJsonKeysAndRejectsBadCheckpoint) {
   EXPECT_TRUE(fs::exists(base / "p.h"));
   fs::remove_all(base);
 }
+
+// The command a user types, `rotorlab train --seed N --out DIR`, trains until the policy
+// passes the flight check and stops there; `eval` then says the same policy flies.
+TEST(TrainCommand, TrainsUntilItFliesAndEvalAgrees) {
+  const fs::path base = fresh_dir("until_flying");
+  std::string out;
+  ASSERT_EQ(run("train --seed 1 --out " + (base / "run").string(), &out), 0) << out;
+  const size_t at = out.find("flew at step ");
+  ASSERT_NE(at, std::string::npos) << out;
+  const long long step = std::stoll(out.substr(at + 13));
+  EXPECT_LT(step, 300001) << "it stopped before the budget";
+  EXPECT_NE(out.find("trained " + std::to_string(step) + " steps"), std::string::npos) << out;
+  std::ifstream metrics(base / "run" / "metrics.csv");
+  std::string line, last;
+  std::getline(metrics, line);
+  EXPECT_NE(line.find(",flies"), std::string::npos) << line;
+  while (std::getline(metrics, line)) last = line;
+  EXPECT_EQ(last.rfind(",yes"), last.size() - 4) << last;
+  EXPECT_EQ(last.substr(0, last.find(',')), std::to_string(step));
+  ASSERT_EQ(run("eval --checkpoint " + (base / "run").string() + " --json", &out), 0) << out;
+  EXPECT_NE(out.find("\"flies\":true"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"flew_at\":{\"seconds\":"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"step\":" + std::to_string(step)), std::string::npos) << out;
+  fs::remove_all(base);
+}
+
+TEST(TrainCommand, ARunThatNeverFliesSaysSoWithinItsBudget) {
+  const fs::path base = fresh_dir("never_flies");
+  const fs::path config = small_config(base);
+  std::string out;
+  ASSERT_EQ(run("train --seed 3 --max-steps 4000 --eval-interval 2000 --eval-episodes 8 --config " + config.string() +
+                    " --out " + (base / "run").string(),
+                &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("trained 4000 steps"), std::string::npos) << out;
+  EXPECT_NE(out.find("did NOT fly within its budget of 4000 steps"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(base / "run" / "policy.h"));
+  std::ifstream metrics(base / "run" / "metrics.csv");
+  std::string line;
+  std::getline(metrics, line);
+  int rows = 0;
+  while (std::getline(metrics, line)) {
+    ++rows;
+    EXPECT_EQ(line.substr(line.size() - 5), ",,,,-") << "no check ran: " << line;
+  }
+  EXPECT_EQ(rows, 2);
+  std::ifstream schedule(base / "run" / "run.json");
+  const std::string text((std::istreambuf_iterator<char>(schedule)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"until_flying\": true"), std::string::npos) << text;
+  EXPECT_NE(run("train --steps 1000 --max-steps 2000 --out " + (base / "other").string(), &out), 0);
+  EXPECT_NE(out.find("give one of them"), std::string::npos) << out;
+  fs::remove_all(base);
+}

@@ -67,5 +67,74 @@ TEST(TrainingRun, RejectsAnEmptyIntervalOrStep) {
   EXPECT_THROW(run.train(0), std::invalid_argument);
 }
 
+FlightCheckResult verdict(bool flies) {
+  FlightCheckResult r;
+  r.flies = flies;
+  r.episodes.length_mean = flies ? 490 : 300;
+  return r;
+}
+
+EvaluationResult curve_of(double length) {
+  EvaluationResult e;
+  e.episodes = 32;
+  e.length_mean = length;
+  return e;
+}
+
+TEST(TrainingRun, UntilItFliesEndsAtTheFirstCheckThatFlies) {
+  Td3 td3(short_run(5000));
+  TrainingRun run(td3, 1000, true);
+  ASSERT_TRUE(run.train(1000));
+  EXPECT_FALSE(run.evaluated(curve_of(300)));  // below the screen: no check
+  EXPECT_TRUE(run.evaluated(curve_of(495)));
+  run.checked(verdict(false), 1.0);
+  EXPECT_FALSE(run.finished());
+  ASSERT_TRUE(run.train(1000));
+  EXPECT_TRUE(run.evaluated(curve_of(499)));
+  run.checked(verdict(true), 2.5);
+  EXPECT_TRUE(run.finished());
+  ASSERT_TRUE(run.flight().has_value());
+  EXPECT_EQ(run.flight()->step, 2000);
+  EXPECT_EQ(run.flight()->seconds, 2.5);
+  EXPECT_FALSE(run.train(1000));  // nothing more to train
+  EXPECT_EQ(td3.step(), 2000);
+  EXPECT_FALSE(run.evaluated(curve_of(500)));  // flown once: no more checks
+  EXPECT_EQ(run.kept_step(), 2000);  // the flying policy is the current one
+}
+
+TEST(TrainingRun, AFixedLengthRunRecordsItsFlightAndTrainsOn) {
+  Td3 td3(short_run(3000));
+  TrainingRun run(td3, 1000);
+  run.train(1000);
+  EXPECT_TRUE(run.evaluated(curve_of(490)));
+  run.checked(verdict(true), 0.5);
+  EXPECT_FALSE(run.finished());
+  EXPECT_FALSE(run.evaluated(curve_of(490)));
+  while (!run.finished()) run.train(1000);
+  EXPECT_EQ(td3.step(), 3000);
+  EXPECT_EQ(run.flight()->step, 1000);
+  EXPECT_EQ(run.kept_step(), 3000);
+}
+
+TEST(TrainingRun, ARunThatNeverFliesKeepsItsBestCurvesPolicy) {
+  Td3 td3(short_run(3000));
+  TrainingRun run(td3, 1000, true);
+  run.train(1000);
+  run.evaluated(curve_of(120));
+  run.train(1000);
+  run.evaluated(curve_of(200));
+  const nn::Mlp<float> best = td3.policy();
+  run.train(1000);
+  run.evaluated(curve_of(150));
+  EXPECT_TRUE(run.finished());
+  EXPECT_FALSE(run.flight().has_value());
+  EXPECT_EQ(run.kept_step(), 2000);
+  for (int l = 0; l < best.layer_count(); ++l) {
+    EXPECT_EQ(run.kept_policy().layer(l).weight, best.layer(l).weight);
+    EXPECT_EQ(run.kept_policy().layer(l).bias, best.layer(l).bias);
+  }
+  EXPECT_FALSE(run.kept_policy().layer(0).weight == td3.policy().layer(0).weight);
+}
+
 }  // namespace
 }  // namespace rotorlab

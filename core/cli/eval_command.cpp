@@ -9,6 +9,7 @@
 #include "core/cli/output_file.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
+#include "core/rl/flight_check.hpp"
 #include "core/rl/perturbed_evaluation.hpp"
 #include "core/rl/policy_export.hpp"
 #include "core/util/atomic_file.hpp"
@@ -31,6 +32,20 @@ struct EvalOptions {
   int perturb_models = 32, perturb_episodes = 16;
 };
 
+// When the run in this folder first flew, as `train` recorded it in run.json (null if not).
+nlohmann::json recorded_flight(const std::string& where) {
+  const std::filesystem::path run = std::filesystem::path(where) / "run.json";
+  if (!std::filesystem::is_directory(where) || !std::filesystem::is_regular_file(run)) return nullptr;
+  try {
+    const nlohmann::json j = read_json_file(run.string());
+    if (!j.contains("flew")) return nullptr;
+    const nlohmann::json& f = j.at("flew");
+    return {{"step", f.at("step").get<int64_t>()}, {"seconds", f.at("seconds").get<double>()}};
+  } catch (const std::exception&) {
+    return nullptr;  // the checkpoint is what eval flies; a damaged run.json only loses this note
+  }
+}
+
 void run_eval(const EvalOptions& o) {
   const auto td3 = open_checkpoint(o.checkpoint);
   // --eval-overrides: the same JSON as `rotorlab train --eval-overrides`.
@@ -39,6 +54,8 @@ void run_eval(const EvalOptions& o) {
   if (!o.model.empty()) s.model = model_option(o.model);  // the policy flown on another airframe
   const EvaluationResult e = evaluate_policy(td3->policy(), s.model, s.mdp, o.episodes, o.seed);
   const HoverResult h = hover_test(td3->policy(), s.model, s.mdp, o.episodes, o.seed + 1);
+  const bool flies = meets_flight_bar(e, h);
+  const nlohmann::json flew = recorded_flight(o.checkpoint);
   std::vector<PerturbedEvaluation> perturbed;
   for (double spread : o.perturb)
     perturbed.push_back(evaluate_perturbed(td3->policy(), s.model, s.mdp, spread, o.perturb_models,
@@ -49,7 +66,9 @@ void run_eval(const EvalOptions& o) {
                 {"model", s.model.name},
                 {"hover_survival", h.survival},
                 {"hover_position_error_m", h.position_error_m},
-                {"hover_position_error_xy_m", h.position_error_xy_m}});
+                {"hover_position_error_xy_m", h.position_error_xy_m},
+                {"flies", flies}});
+    if (!flew.is_null()) out["flew_at"] = {{"step", flew.at("step")}, {"seconds", flew.at("seconds")}};
     if (!perturbed.empty()) {
       out["perturbed"] = nlohmann::json::array();
       for (const auto& p : perturbed) out["perturbed"].push_back(perturbed_evaluation_to_json(p));
@@ -63,6 +82,12 @@ void run_eval(const EvalOptions& o) {
   std::printf("  return          %.1f +- %.1f\n", e.return_mean, e.return_std);
   std::printf("  hover 20 s      %.1f %% survive, mean position error %.3f m, %.3f m in xy (last 10 s)\n",
               100 * h.survival, h.position_error_m, h.position_error_xy_m);
+  const FlightBar bar;
+  std::printf("  flies           %s (the bar: episode length >= %.0f, hover survival >= %.0f %%, xy error <= %.2f m)\n",
+              flies ? "yes" : "NO", bar.min_episode_length_mean, 100 * bar.min_hover_survival, bar.max_hover_error_xy_m);
+  if (!flew.is_null())
+    std::printf("  first flew      at step %lld, %.1f s into training\n", flew.at("step").get<long long>(),
+                flew.at("seconds").get<double>());
   for (const auto& p : perturbed)
     std::printf("  perturbed +-%.0f %% (%d models x %d): hover %.1f %% survive (worst model %.1f %%), error %.3f m, "
                 "%.3f m in xy; episode length %.1f\n",

@@ -2,7 +2,7 @@
 //   config.json   the full configuration (model, MDP, TD3, seed)
 //   run.json      how the command evaluates (schedule, and the conditions: overrides of
 //                 the training MDP/model) and checkpoints, kept for --resume
-//   metrics.csv   one row per evaluation
+//   metrics.csv   one row per evaluation, with the flight check's numbers where one ran
 //   checkpoint    the resumable state, written atomically (periodically, at the end,
 //                 and on Ctrl-C)
 //   policy.h      the current policy as a firmware-ready C header
@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -26,6 +27,7 @@
 #include "core/cli/run_folder.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
+#include "core/rl/flight_check.hpp"
 #include "core/rl/policy_export.hpp"
 #include "core/rl/training_run.hpp"
 #include "core/util/atomic_file.hpp"
@@ -41,21 +43,26 @@ void on_interrupt(int) { interrupted = true; }
 struct TrainOptions {
   uint64_t seed = 1;
   int64_t steps = Td3Config{}.total_steps;
+  // Without --steps a run trains until it flies (flight_check.hpp), within the budget.
+  bool until_flying = true;
+  int64_t max_steps = 0;  // --max-steps, the budget; 0: the configuration's total_steps
   std::string out, config, resume, eval_overrides_file, model;
   nlohmann::json eval_overrides = nlohmann::json::object();
   int64_t eval_interval = kDefaultEvaluationInterval;
   int eval_episodes = 256;
   int64_t checkpoint_interval = 100000;
   bool single_thread = false;
-  bool steps_given = false, seed_given = false;
+  bool steps_given = false, seed_given = false, max_steps_given = false;
   // The run's identity, kept in run.json: see run_folder.hpp.
   std::string run_id;
   FileFingerprint metrics;  // metrics.csv as of the last checkpoint
+  std::optional<FlightRecord> flight;  // when the run first flew, as of the last checkpoint
 };
 
 const char* kMetricsHeader =
     "step,wall_seconds,eval_length_mean,eval_length_std,eval_return_mean,eval_return_std,"
-    "weight_position,weight_orientation,weight_linear_velocity,weight_angular_velocity,weight_action\n";
+    "weight_position,weight_orientation,weight_linear_velocity,weight_angular_velocity,weight_action,"
+    "check_length_mean,check_hover_survival,check_hover_xy_m,flies\n";
 
 // Drops rows written after the checkpoint a run resumes from (a crash between the two
 // writes), and returns the wall-clock seconds of the last row kept.
@@ -86,8 +93,14 @@ void save_schedule(const TrainOptions& o, const fs::path& dir) {
                             {"checkpoint_interval", o.checkpoint_interval},
                             {"run_id", o.run_id},
                             {"metrics_bytes", o.metrics.bytes},
-                            {"metrics_hash", o.metrics.hash}};
-  write_file_atomically((dir / "run.json").string(), j.dump(2) + "\n");
+                            {"metrics_hash", o.metrics.hash},
+                            {"until_flying", o.until_flying}};
+  nlohmann::json out = j;
+  if (o.flight)
+    out["flew"] = {{"step", o.flight->step},
+                   {"seconds", o.flight->seconds},
+                   {"check", flight_check_to_json(o.flight->check)}};
+  write_file_atomically((dir / "run.json").string(), out.dump(2) + "\n");
 }
 
 void load_schedule(TrainOptions& o, const fs::path& dir) {
@@ -101,6 +114,17 @@ void load_schedule(TrainOptions& o, const fs::path& dir) {
     o.eval_overrides = j.value("eval_overrides", nlohmann::json::object());  // absent in older runs
     o.run_id = j.value("run_id", std::string());                               // the same
     o.metrics = {j.value("metrics_bytes", uint64_t{0}), j.value("metrics_hash", uint64_t{0})};
+    o.until_flying = j.value("until_flying", false);  // older runs trained their steps
+    if (j.contains("flew")) {
+      const nlohmann::json& f = j.at("flew");
+      FlightRecord r{f.at("step").get<int64_t>(), f.at("seconds").get<double>(), {}};
+      const nlohmann::json& c = f.at("check");
+      r.check.flies = c.at("flies").get<bool>();
+      r.check.episodes.length_mean = c.at("episode_length_mean").get<double>();
+      r.check.hover.survival = c.at("hover_survival").get<double>();
+      r.check.hover.position_error_xy_m = c.at("hover_position_error_xy_m").get<double>();
+      o.flight = r;
+    }
   } catch (const nlohmann::json::exception& e) {
     throw CommandError("cannot resume: " + (dir / "run.json").string() + " is damaged: " + e.what());
   }
@@ -109,9 +133,10 @@ void load_schedule(TrainOptions& o, const fs::path& dir) {
 }
 
 // The checkpoint first: run.json's metrics fingerprint must never be ahead of it.
-void save_outputs(Td3& td3, const fs::path& dir, TrainOptions& o) {
+void save_outputs(Td3& td3, const TrainingRun& run, const fs::path& dir, TrainOptions& o) {
   save_checkpoint(td3, (dir / "checkpoint").string(), o.run_id);
-  save_policy_header(policy_header_info(td3), (dir / "policy.h").string());
+  save_policy_header(policy_header_info(td3, run.kept_policy(), run.kept_step()), (dir / "policy.h").string());
+  o.flight = run.flight();
   o.metrics = fingerprint(dir / "metrics.csv");
   save_schedule(o, dir);
 }
@@ -123,6 +148,26 @@ std::string format_eta(double seconds) {
   return buffer;
 }
 
+// train's last line: how long it trained, and when (or whether) it flew.
+std::string run_summary(const TrainingRun& run, const Td3& td3, double seconds) {
+  char line[512];
+  const auto& f = run.flight();
+  const int n = std::snprintf(line, sizeof line, "trained %lld steps in %.1f s", static_cast<long long>(td3.step()), seconds);
+  if (f)
+    std::snprintf(line + n, sizeof line - n,
+                  "; flew at step %lld after %.1f s (episode length %.1f, hover %.1f %% survive, %.3f m in xy)",
+                  static_cast<long long>(f->step), f->seconds, f->check.episodes.length_mean,
+                  100 * f->check.hover.survival, f->check.hover.position_error_xy_m);
+  else if (run.until_flying())
+    std::snprintf(line + n, sizeof line - n,
+                  "; did NOT fly within its budget of %lld steps (no evaluation met the flight bar); policy.h holds "
+                  "the best policy its learning curve saw, from step %lld",
+                  static_cast<long long>(td3.config().td3.total_steps), static_cast<long long>(run.kept_step()));
+  else
+    std::snprintf(line + n, sizeof line - n, "; did not fly in that time");
+  return line;
+}
+
 void run_train(TrainOptions o) {
   std::unique_ptr<Td3> td3;
   std::unique_ptr<RunFolder> folder;
@@ -130,11 +175,11 @@ void run_train(TrainOptions o) {
   double wall_offset = 0;
   if (!o.resume.empty()) {
     dir = o.resume;
-    if (o.steps_given || o.seed_given || !o.config.empty() || !o.out.empty() || !o.eval_overrides_file.empty() ||
-        !o.model.empty())
+    if (o.steps_given || o.max_steps_given || o.seed_given || !o.config.empty() || !o.out.empty() ||
+        !o.eval_overrides_file.empty() || !o.model.empty())
       throw CommandError(
-          "--resume continues the run as configured; --steps, --seed, --config, --model, --eval-overrides and --out "
-          "cannot change it");
+          "--resume continues the run as configured; --steps, --max-steps, --seed, --config, --model, "
+          "--eval-overrides and --out cannot change it");
     if (!fs::exists(dir / "checkpoint")) throw CommandError("nothing to resume: " + (dir / "checkpoint").string() + " does not exist");
     folder = std::make_unique<RunFolder>(dir);
     folder->remove_stale_temporaries();
@@ -160,7 +205,12 @@ void run_train(TrainOptions o) {
     dir = o.out;
     TrainingConfig config = o.config.empty() ? TrainingConfig{} : load_training_config_file(o.config);
     if (o.seed_given || o.config.empty()) config.seed = o.seed;
+    if (o.steps_given && o.max_steps_given)
+      throw CommandError("--steps trains exactly that many steps and --max-steps bounds a run that stops once it flies; "
+                         "give one of them");
+    o.until_flying = !o.steps_given;
     if (o.steps_given || o.config.empty()) config.td3.total_steps = o.steps;
+    if (o.max_steps_given) config.td3.total_steps = o.max_steps;
     if (o.single_thread) config.td3.parallel_critics = false;
     if (!o.model.empty()) config.model = model_option(o.model);  // over the config file's
     validate(config);
@@ -191,10 +241,11 @@ void run_train(TrainOptions o) {
   const int64_t start_step = td3->step(), total = td3->config().td3.total_steps;
   std::string last_eval = "-";
   std::ofstream metrics(dir / "metrics.csv", std::ios::app);
-  TrainingRun run(*td3, o.eval_interval, evaluation_setting(td3->config(), o.eval_overrides));
+  TrainingRun run(*td3, o.eval_interval, evaluation_setting(td3->config(), o.eval_overrides), o.until_flying);
+  if (o.flight) run.restore_flight(*o.flight);
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
-  while (!td3->finished()) {
+  while (!run.finished()) {
     // Small chunks keep Ctrl-C and the progress display responsive.
     bool evaluation_due = false;
     try {
@@ -207,20 +258,33 @@ void run_train(TrainOptions o) {
     const int64_t step = td3->step();
     if (evaluation_due) {
       const EvaluationResult e = run.evaluate(o.eval_episodes, td3->seed() * 1000003u + static_cast<uint64_t>(step));
+      std::string check_cells = ",,,-";
+      if (run.evaluated(e)) {
+        const FlightCheckResult c = run.check_flight();
+        run.checked(c, wall_offset + elapsed());
+        char cells[128];
+        if (c.hover.episodes > 0)
+          std::snprintf(cells, sizeof cells, "%.2f,%.4f,%.4f,%s", c.episodes.length_mean, c.hover.survival,
+                        c.hover.position_error_xy_m, c.flies ? "yes" : "no");
+        else
+          std::snprintf(cells, sizeof cells, "%.2f,,,no", c.episodes.length_mean);
+        check_cells = cells;
+      }
       const RewardWeights& w = td3->curriculum().weights();
-      char row[512];
-      std::snprintf(row, sizeof row, "%lld,%.3f,%.2f,%.2f,%.3f,%.3f,%g,%g,%g,%g,%g\n", static_cast<long long>(step),
+      char row[640];
+      std::snprintf(row, sizeof row, "%lld,%.3f,%.2f,%.2f,%.3f,%.3f,%g,%g,%g,%g,%g,%s\n", static_cast<long long>(step),
                     wall_offset + elapsed(), e.length_mean, e.length_std, e.return_mean, e.return_std, w.position,
-                    w.orientation, w.linear_velocity, w.angular_velocity, w.action);
+                    w.orientation, w.linear_velocity, w.angular_velocity, w.action, check_cells.c_str());
       metrics << row << std::flush;
       if (!metrics) throw CommandError("cannot write " + (dir / "metrics.csv").string() + " (disk full?)");
       char summary[64];
-      std::snprintf(summary, sizeof summary, "length %.1f return %.1f", e.length_mean, e.return_mean);
+      std::snprintf(summary, sizeof summary, "length %.1f return %.1f%s", e.length_mean, e.return_mean,
+                    run.flight() && run.flight()->step == step ? ", flies" : "");
       last_eval = summary;
       if (!terminal)
         std::fprintf(stderr, "step %lld  %.1fs  eval %s\n", static_cast<long long>(step), wall_offset + elapsed(), summary);
     }
-    if (step % o.checkpoint_interval == 0 || td3->finished()) save_outputs(*td3, dir, o);
+    if (step % o.checkpoint_interval == 0 || run.finished()) save_outputs(*td3, run, dir, o);
     if (terminal) {
       const double rate = (step - start_step) / std::max(elapsed(), 1e-9);
       const int width = 30, filled = static_cast<int>(width * step / total);
@@ -230,15 +294,14 @@ void run_train(TrainOptions o) {
                    format_eta((total - step) / std::max(rate, 1.0)).c_str(), last_eval.c_str());
     }
     if (interrupted) {
-      save_outputs(*td3, dir, o);
+      save_outputs(*td3, run, dir, o);
       std::fprintf(stderr, "\ninterrupted at step %lld; checkpoint saved. Continue with: rotorlab train --resume %s\n",
                    static_cast<long long>(step), dir.c_str());
       std::exit(130);
     }
   }
   if (terminal) std::fprintf(stderr, "\n");
-  std::fprintf(stderr, "trained %lld steps in %.1f s; wrote %s\n", static_cast<long long>(td3->step()),
-               wall_offset + elapsed(), dir.c_str());
+  std::fprintf(stderr, "%s; wrote %s\n", run_summary(run, *td3, wall_offset + elapsed()).c_str(), dir.c_str());
 }
 
 }  // namespace
@@ -247,9 +310,12 @@ void add_train_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("train", "Train a policy with TD3 (rotorlab's recipe by default; --config configs/paper.json for the paper's)");
   static TrainOptions o;
   cmd->add_option("--seed", o.seed, "Random seed")->check(seed_number())->each([](const std::string&) { o.seed_given = true; });
-  cmd->add_option("--steps", o.steps, "Environment steps (the paper: 300000)")
+  cmd->add_option("--steps", o.steps, "Train exactly this many environment steps (the paper: 300000); without it a run stops once it flies")
       ->check(whole_number(1, kMaxTotalSteps))
       ->each([](const std::string&) { o.steps_given = true; });
+  cmd->add_option("--max-steps", o.max_steps, "The budget of a run that stops once it flies (default: the configuration's td3.total_steps, 300001)")
+      ->check(whole_number(1, kMaxTotalSteps))
+      ->each([](const std::string&) { o.max_steps_given = true; });
   cmd->add_option("--out", o.out, "Run directory to create");
   cmd->add_option("--config", o.config, "Training configuration JSON (model, mdp, td3, seed)");
   cmd->add_option("--model", o.model, "Airframe: a preset (rotorlab model list) or a model JSON file; over --config's");

@@ -110,44 +110,73 @@ EvaluationResult evaluate_policy(const nn::Mlp<float>& actor, const QuadrotorMod
   return evaluation.result();
 }
 
-HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
-                       uint64_t seed, int steps) {
+namespace {
+MdpConfig hover_flight(const MdpConfig& mdp, int steps) {
   MdpConfig hover = whole_episodes(mdp);
   hover.guidance = 1;  // every start level at the origin
   hover.episode_steps = steps;
-  std::vector<double> error(episodes, 0), error_xy(episodes, 0), samples(episodes, 0);
-  std::vector<uint8_t> crashed(episodes, 0);
-  int t = 0;
-  PolicyFlight flight(actor, model, hover, episodes, seed);
-  flight.fly(actor, hover, steps, steps, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive) {
-    ++t;
+  return hover;
+}
+}  // namespace
+
+HoverTest::HoverTest(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
+                     uint64_t seed, int steps)
+    : actor_(actor),
+      mdp_(hover_flight(mdp, steps)),
+      steps_(steps),
+      flight_(std::make_unique<PolicyFlight>(actor_, model, mdp_, episodes, seed)),
+      error_(static_cast<size_t>(episodes), 0),
+      error_xy_(static_cast<size_t>(episodes), 0),
+      samples_(static_cast<size_t>(episodes), 0),
+      crashed_(static_cast<size_t>(episodes), 0) {}
+
+HoverTest::~HoverTest() = default;
+
+bool HoverTest::done() const { return flight_->remaining == 0 || flight_->t >= steps_; }
+
+bool HoverTest::advance(int steps) {
+  const int episodes = flight_->episodes;
+  flight_->fly(actor_, mdp_, steps, steps_, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive) {
+    const int t = flight_->t + 1;  // steps flown, this one included
     for (int i = 0; i < episodes; ++i) {
       if (!alive[i]) continue;
-      if (b.terminated()[i]) crashed[i] = 1;
+      if (b.terminated()[i]) crashed_[i] = 1;
       // A finished environment has already been restarted: its state is a new episode's.
-      if (t > steps / 2 && !b.terminated()[i] && !b.truncated()[i]) {
+      if (t > steps_ / 2 && !b.terminated()[i] && !b.truncated()[i]) {
         const auto s = b.state(i);
         const float* p = s.position();
         const float xy2 = p[0] * p[0] + p[1] * p[1];
-        error[i] += std::sqrt(xy2 + p[2] * p[2]);
-        error_xy[i] += std::sqrt(xy2);
-        samples[i] += 1;
+        error_[i] += std::sqrt(xy2 + p[2] * p[2]);
+        error_xy_[i] += std::sqrt(xy2);
+        samples_[i] += 1;
       }
     }
   });
+  return done();
+}
+
+HoverResult HoverTest::result() const {
+  const int episodes = flight_->episodes;
   HoverResult r;
   r.episodes = episodes;
   int survivors = 0;
   for (int i = 0; i < episodes; ++i)
-    if (!crashed[i]) {
+    if (!crashed_[i]) {
       ++survivors;
-      r.position_error_m += error[i] / std::max(samples[i], 1.0);
-      r.position_error_xy_m += error_xy[i] / std::max(samples[i], 1.0);
+      r.position_error_m += error_[i] / std::max(samples_[i], 1.0);
+      r.position_error_xy_m += error_xy_[i] / std::max(samples_[i], 1.0);
     }
   r.survival = static_cast<double>(survivors) / episodes;
   r.position_error_m = survivors ? r.position_error_m / survivors : INFINITY;
   r.position_error_xy_m = survivors ? r.position_error_xy_m / survivors : INFINITY;
   return r;
+}
+
+HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
+                       uint64_t seed, int steps) {
+  HoverTest test(actor, model, mdp, episodes, seed, steps);
+  test.advance(steps);
+  return test.result();
 }
 
 }  // namespace rotorlab

@@ -61,7 +61,29 @@ class PolicyEvaluation {
 EvaluationResult evaluate_policy(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
                                  int episodes, uint64_t seed);
 
+// The hover test's flight length: 20 s of the paper's 100 Hz control.
+constexpr int kHoverTestSteps = 2000;
+
+// hover_test in pieces, as PolicyEvaluation is evaluate_policy's: the same numbers.
+class HoverTest {
+ public:
+  HoverTest(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
+            uint64_t seed, int steps = kHoverTestSteps);
+  ~HoverTest();
+  bool advance(int steps);
+  bool done() const;
+  HoverResult result() const;
+
+ private:
+  nn::Mlp<float> actor_;
+  MdpConfig mdp_;
+  int steps_;
+  std::unique_ptr<PolicyFlight> flight_;
+  std::vector<double> error_, error_xy_, samples_;
+  std::vector<uint8_t> crashed_;
+};
+
 HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
-                       uint64_t seed, int steps = 2000);
+                       uint64_t seed, int steps = kHoverTestSteps);
 
 }  // namespace rotorlab

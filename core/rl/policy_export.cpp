@@ -4,7 +4,9 @@
 
 namespace rotorlab {
 
-PolicyHeaderInfo policy_header_info(const Td3& td3) {
+PolicyHeaderInfo policy_header_info(const Td3& td3) { return policy_header_info(td3, td3.policy(), td3.step()); }
+
+PolicyHeaderInfo policy_header_info(const Td3& td3, const nn::Mlp<float>& actor, int64_t steps) {
   PolicyHeaderInfo info;
   const MdpConfig& mdp = td3.mdp();
   info.observation_dim = mdp.actor_observation_dim();
@@ -12,7 +14,7 @@ PolicyHeaderInfo policy_header_info(const Td3& td3) {
   info.action_history = mdp.action_history;
   info.control_hz = static_cast<int>(std::lround(1.0 / td3.model().dt));
   info.seed = td3.seed();
-  info.steps = td3.step();
+  info.steps = steps;
   info.airframe = td3.model().name;
   info.rpm_min = static_cast<float>(td3.model().rpm_min);
   info.rpm_max = static_cast<float>(td3.model().rpm_max);
@@ -21,7 +23,6 @@ PolicyHeaderInfo policy_header_info(const Td3& td3) {
     info.position_integral_limit = mdp.position_integral_limit;
   }
   info.activation = td3.config().td3.activation == nn::Activation::tanh ? PolicyActivation::tanh : PolicyActivation::fast_tanh;
-  const nn::Mlp<float>& actor = td3.policy();
   for (int l = 0; l < actor.layer_count(); ++l) {
     const auto& layer = actor.layer(l);
     PolicyHeaderLayer out;
@@ -35,7 +36,9 @@ PolicyHeaderInfo policy_header_info(const Td3& td3) {
   }
   info.test_observation = td3.observation();
   info.test_action.resize(4);
-  td3.act(info.test_observation.data(), 1, info.test_action.data());
+  nn::MlpWorkspace<float> workspace(actor, 1);
+  const Eigen::Map<const Eigen::MatrixXf> input(info.test_observation.data(), mdp.actor_observation_dim(), 1);
+  Eigen::Map<Eigen::MatrixXf>(info.test_action.data(), 4, 1) = actor.forward(input, workspace);
   return info;
 }
 

@@ -10,6 +10,8 @@
 namespace rotorlab {
 
 PolicyHeaderInfo policy_header_info(const Td3& td3);
+// Another policy of the same run (e.g. the best one a run that never flew kept), trained `steps` steps.
+PolicyHeaderInfo policy_header_info(const Td3& td3, const nn::Mlp<float>& actor, int64_t steps);
 std::string export_policy_header(const Td3& td3);
 
 }  // namespace rotorlab

@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
-# The recipe's seed table: trains seeds FIRST..LAST with the shipped command
-# (`rotorlab train --seed N`, plus --config FILE if given), evaluates each with
+# The recipe's seed table: trains seeds FIRST..LAST with the shipped command for a fixed
+# length (`rotorlab train --seed N --steps 300001`, the budget a run that stops once it
+# flies has; --steps S for another, plus --config FILE if given), evaluates each with
 # `rotorlab eval --json` (256 episodes and the 20 s hover test, under the paper's
 # conditions) and prints one Markdown row per seed and the summary the recipe issue asks
 # for. Runs JOBS trainings at once (each takes two threads for the twin critics).
 # --model NAME|FILE trains another airframe (`train --model`); --perturb S adds
 # `eval --perturb S` (32 perturbed models) and its hover survival column.
-#   tests/bench/recipe_seeds.sh [--seeds 1-20] [--jobs 1] [--config FILE] [--model NAME] [--perturb S] [--out DIR] [--bin PATH]
+#   tests/bench/recipe_seeds.sh [--seeds 1-20] [--jobs 1] [--steps 300001] [--config FILE] [--model NAME] [--perturb S] [--out DIR] [--bin PATH]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-seeds=1-20 jobs=1 config="" model="" perturb="" out=runs/recipe_seeds bin=build/rotorlab
+seeds=1-20 jobs=1 steps=300001 config="" model="" perturb="" out=runs/recipe_seeds bin=build/rotorlab
 while (($#)); do
   case "$1" in
     --seeds) seeds=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
+    --steps) steps=$2; shift 2 ;;
     --config) config=$2; shift 2 ;;
     --model) model=$2; shift 2 ;;
     --perturb) perturb=$2; shift 2 ;;
@@ -25,12 +27,12 @@ done
 [[ $seeds =~ ^([0-9]+)-([0-9]+)$ ]] || { echo "recipe_seeds.sh: --seeds must be FIRST-LAST, got $seeds" >&2; exit 2; }
 [ -x "$bin" ] || { echo "recipe_seeds.sh: no rotorlab binary at $bin (build first)" >&2; exit 2; }
 mkdir -p "$out"
-export bin out config model perturb
+export bin out steps config model perturb
 one() {
   local dir="$out/seed$1"
   [ -f "$dir/eval.json" ] && return 0
   rm -rf "$dir"
-  "$bin" train --seed "$1" ${config:+--config "$config"} ${model:+--model "$model"} --out "$dir" > "$dir.log" 2>&1
+  "$bin" train --seed "$1" --steps "$steps" ${config:+--config "$config"} ${model:+--model "$model"} --out "$dir" > "$dir.log" 2>&1
   "$bin" eval --checkpoint "$dir" --json ${perturb:+--perturb "$perturb"} > "$dir/eval.json.tmp" && mv "$dir/eval.json.tmp" "$dir/eval.json"
 }
 export -f one
