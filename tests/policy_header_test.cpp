@@ -421,3 +421,53 @@ TEST(PolicyHeader, SaveWritesTheSameTextAtomically) {
 }
 
 }  // namespace
+
+TEST(PolicyHeader, ReadsBackWhatItWroteAndRefusesAnEditedOrCutHeader) {
+  for (const PolicyActivation activation : {PolicyActivation::fast_tanh, PolicyActivation::tanh}) {
+    PolicyHeaderInfo info = random_policy(activation, 7);
+    info.airframe = "crazyflie_brushless";
+    info.seed = 18446744073709551615ull;
+    info.steps = 123457;
+    info.position_integral_gain = 0.25f;
+    info.position_integral_limit = 0.3f;
+    const std::string text = rotorlab::write_policy_header(info);
+    const PolicyHeaderInfo back = rotorlab::read_policy_header(text);
+    EXPECT_EQ(rotorlab::write_policy_header(back), text);
+    EXPECT_EQ(back.seed, info.seed);
+    EXPECT_EQ(back.steps, info.steps);
+    EXPECT_EQ(back.airframe, info.airframe);
+    EXPECT_EQ(back.activation, activation);
+    ASSERT_EQ(back.layers.size(), info.layers.size());
+    for (size_t l = 0; l < info.layers.size(); ++l) {
+      EXPECT_EQ(back.layers[l].weight, info.layers[l].weight);  // every float, bit for bit
+      EXPECT_EQ(back.layers[l].bias, info.layers[l].bias);
+    }
+    // One changed weight, a cut file and another file are refused, saying why.
+    std::string edited = text;
+    const size_t at = edited.find("_weight[");
+    const size_t digit = edited.find_first_of("123456789", edited.find("= {", at) + 3);
+    edited[digit] = edited[digit] == '9' ? '8' : static_cast<char>(edited[digit] + 1);
+    EXPECT_THROW(
+        {
+          try {
+            rotorlab::read_policy_header(edited);
+          } catch (const std::invalid_argument& e) {
+            // the network no longer gives the trainer's own test action
+            EXPECT_NE(std::string(e.what()).find("differs from the network's output"), std::string::npos) << e.what();
+            throw;
+          }
+        },
+        std::invalid_argument);
+    EXPECT_THROW(rotorlab::read_policy_header(text.substr(0, text.size() / 2)), std::invalid_argument);
+    // The same values in other text (a comment changed) are refused too: not what rotorlab wrote.
+    std::string retitled = text;
+    retitled.replace(retitled.find("Do not edit by hand."), 20, "Edited by hand.     ");
+    try {
+      rotorlab::read_policy_header(retitled);
+      ADD_FAILURE() << "an edited header was read";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("from line 2 on (edited by hand, or damaged)"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(rotorlab::read_policy_header("int main() { return 0; }\n"), std::invalid_argument);
+  }
+}

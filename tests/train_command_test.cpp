@@ -134,6 +134,15 @@ TEST(EvalCommand, PrintsJsonKeysAndRejectsBadCheckpoint) {
   EXPECT_NE(out.find("not a rotorlab checkpoint"), std::string::npos) << out;
   ASSERT_EQ(run("export --checkpoint " + (base / "run").string() + " --out " + (base / "p.h").string()), 0);
   EXPECT_TRUE(fs::exists(base / "p.h"));
+  // The exported header flies as the checkpoint does, number for number.
+  std::string from_checkpoint, from_header;
+  ASSERT_EQ(run("eval --checkpoint " + (base / "run").string() + " --episodes 16 --json", &from_checkpoint), 0);
+  ASSERT_EQ(run("eval --header " + (base / "p.h").string() + " --episodes 16 --json", &from_header), 0) << from_header;
+  EXPECT_EQ(from_header, from_checkpoint);
+  EXPECT_NE(run("eval --header " + (base / "garbage").string(), &out), 0);
+  EXPECT_NE(out.find("not a rotorlab policy header"), std::string::npos) << out;
+  EXPECT_NE(run("eval --header " + (base / "p.h").string() + " --checkpoint " + (base / "run").string(), &out), 0);
+  EXPECT_NE(out.find("give one of them"), std::string::npos) << out;
   fs::remove_all(base);
 }
 

@@ -1,5 +1,7 @@
 // `rotorlab eval` and `rotorlab export`: use a trained run's checkpoint.
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -7,6 +9,7 @@
 #include "core/cli/json_input.hpp"
 #include "core/cli/number_options.hpp"
 #include "core/cli/output_file.hpp"
+#include "core/nn/policy_header.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/flight_check.hpp"
@@ -24,7 +27,7 @@ std::unique_ptr<Td3> open_checkpoint(const std::string& where) {
 }
 
 struct EvalOptions {
-  std::string checkpoint, overrides, model;
+  std::string checkpoint, header, overrides, model;
   int episodes = 256;
   uint64_t seed = 12345;
   bool as_json = false;
@@ -46,23 +49,76 @@ nlohmann::json recorded_flight(const std::string& where) {
   }
 }
 
+// What eval flies: a policy, the configuration it trained in (the observation it expects),
+// and how many steps it trained.
+struct EvaluatedPolicy {
+  nn::Mlp<float> actor;
+  TrainingConfig config;
+  int64_t step = 0;
+};
+
+EvaluatedPolicy from_checkpoint(const std::string& where) {
+  const auto td3 = open_checkpoint(where);
+  return {td3->policy(), td3->config(), td3->step()};
+}
+
+// A firmware header (e.g. the page's download): its network, and the recipe's
+// configuration with the observation the header states (action history, integral action)
+// and its airframe's preset; --model names the airframe if it is not a preset.
+EvaluatedPolicy from_header(const std::string& path, const std::string& model) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CommandError("cannot open " + path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  PolicyHeaderInfo h;
+  try {
+    h = read_policy_header(text);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(path + ": " + e.what());
+  }
+  EvaluatedPolicy p{{}, TrainingConfig{}, h.steps};
+  p.config.model = model_option(model.empty() ? h.airframe : model);
+  if (p.config.model.name != h.airframe)
+    throw CommandError(path + " flies airframe "" + h.airframe + "", --model gives "" + p.config.model.name + """);
+  p.config.mdp.action_history = h.action_history;
+  p.config.mdp.position_integral_gain = h.position_integral_gain;
+  p.config.mdp.position_integral_limit = h.position_integral_limit;
+  if (p.config.mdp.actor_observation_dim() != h.observation_dim)
+    throw CommandError(path + ": its observation has " + std::to_string(h.observation_dim) +
+                       " values, which rotorlab's MDP does not lay out for an action history of " +
+                       std::to_string(h.action_history));
+  std::vector<int> sizes = {h.layers.front().inputs};
+  for (const auto& layer : h.layers) sizes.push_back(layer.outputs);
+  const nn::Activation act = h.activation == PolicyActivation::tanh ? nn::Activation::tanh : nn::Activation::fast_tanh;
+  p.actor = nn::Mlp<float>(sizes, act, act);
+  for (size_t l = 0; l < h.layers.size(); ++l) {
+    auto& layer = p.actor.layer(static_cast<int>(l));
+    layer.weight = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        h.layers[l].weight.data(), h.layers[l].outputs, h.layers[l].inputs);
+    layer.bias = Eigen::Map<const Eigen::VectorXf>(h.layers[l].bias.data(), h.layers[l].outputs);
+  }
+  return p;
+}
+
 void run_eval(const EvalOptions& o) {
-  const auto td3 = open_checkpoint(o.checkpoint);
+  if (o.checkpoint.empty() == o.header.empty())
+    throw CommandError("eval flies a run's --checkpoint DIR or a firmware --header FILE: give one of them");
+  const EvaluatedPolicy policy = o.header.empty() ? from_checkpoint(o.checkpoint) : from_header(o.header, o.model);
   // --eval-overrides: the same JSON as `rotorlab train --eval-overrides`.
   const auto overrides = o.overrides.empty() ? nlohmann::json::object() : read_json_file(o.overrides);
-  EvaluationSetting s = evaluation_setting(td3->config(), overrides);
+  EvaluationSetting s = evaluation_setting(policy.config, overrides);
   if (!o.model.empty()) s.model = model_option(o.model);  // the policy flown on another airframe
-  const EvaluationResult e = evaluate_policy(td3->policy(), s.model, s.mdp, o.episodes, o.seed);
-  const HoverResult h = hover_test(td3->policy(), s.model, s.mdp, o.episodes, o.seed + 1);
+  const nn::Mlp<float>& actor = policy.actor;
+  const EvaluationResult e = evaluate_policy(actor, s.model, s.mdp, o.episodes, o.seed);
+  const HoverResult h = hover_test(actor, s.model, s.mdp, o.episodes, o.seed + 1);
   const bool flies = meets_flight_bar(e, h);
   const nlohmann::json flew = recorded_flight(o.checkpoint);
   std::vector<PerturbedEvaluation> perturbed;
   for (double spread : o.perturb)
-    perturbed.push_back(evaluate_perturbed(td3->policy(), s.model, s.mdp, spread, o.perturb_models,
+    perturbed.push_back(evaluate_perturbed(actor, s.model, s.mdp, spread, o.perturb_models,
                                            o.perturb_episodes, o.seed + 2));
   if (o.as_json) {
     nlohmann::json out = evaluation_to_json(e);
-    out.update({{"step", td3->step()},
+    out.update({{"step", policy.step},
                 {"model", s.model.name},
                 {"hover_survival", h.survival},
                 {"hover_position_error_m", h.position_error_m},
@@ -76,7 +132,7 @@ void run_eval(const EvalOptions& o) {
     std::cout << out.dump() << "\n";
     return;
   }
-  std::printf("policy after %lld steps on %s, %d episodes\n", static_cast<long long>(td3->step()), s.model.name.c_str(),
+  std::printf("policy after %lld steps on %s, %d episodes\n", static_cast<long long>(policy.step), s.model.name.c_str(),
               o.episodes);
   std::printf("  episode length  %.1f +- %.1f of %d\n", e.length_mean, e.length_std, s.mdp.episode_steps);
   std::printf("  return          %.1f +- %.1f\n", e.return_mean, e.return_std);
@@ -101,7 +157,8 @@ void run_eval(const EvalOptions& o) {
 void add_eval_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("eval", "Evaluate a trained policy: episodes from the training distribution and a hover test");
   static EvalOptions o;
-  cmd->add_option("--checkpoint", o.checkpoint, "Run directory or checkpoint file")->required();
+  cmd->add_option("--checkpoint", o.checkpoint, "Run directory or checkpoint file");
+  cmd->add_option("--header", o.header, "A firmware policy header (policy.h, export's or the page's download) instead of a checkpoint");
   cmd->add_option("--episodes", o.episodes, "Episodes")->check(whole_number(1, kMaxEvaluationEpisodes));
   cmd->add_option("--seed", o.seed, "Evaluation seed")->check(seed_number());
   cmd->add_flag("--json", o.as_json, "Print one JSON object");

@@ -1,6 +1,10 @@
 #include "core/nn/policy_header.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdlib>
+#include <limits>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -402,6 +406,125 @@ void save_policy_header(const PolicyHeaderInfo& info, const std::string& path) {
     std::remove(temporary.c_str());
     throw std::runtime_error("save_policy_header: cannot rename " + temporary + " to " + path);
   }
+}
+
+namespace {
+
+[[noreturn]] void unreadable(const std::string& what) {
+  throw std::invalid_argument("not a rotorlab policy header: " + what);
+}
+
+// The value text of `#define NAME value` (up to a comment or the line's end).
+std::string define_value(const std::string& text, const std::string& name) {
+  const std::string key = "\n#define " + name + " ";
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) unreadable("it has no " + name);
+  const std::size_t start = at + key.size();
+  std::size_t end = text.find('\n', start);
+  if (end == std::string::npos) end = text.size();
+  std::string value = text.substr(start, end - start);
+  const std::size_t comment = value.find(" /*");
+  if (comment != std::string::npos) value.resize(comment);
+  return value;
+}
+
+long long define_integer(const std::string& text, const std::string& name, long long lo, long long hi) {
+  const std::string v = define_value(text, name);
+  char* end = nullptr;
+  errno = 0;
+  const long long n = std::strtoll(v.c_str(), &end, 10);
+  if (end == v.c_str() || errno != 0 || n < lo || n > hi) unreadable(name + " is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]: " + v);
+  return n;
+}
+
+float parse_c_float(const std::string& token, const std::string& where) {
+  if (token.empty() || token.back() != 'f') unreadable(where + " holds \"" + token + "\", not a float literal");
+  char* end = nullptr;
+  const float v = std::strtof(token.c_str(), &end);
+  if (end != token.c_str() + token.size() - 1) unreadable(where + " holds \"" + token + "\", not a float literal");
+  return v;
+}
+
+// The numbers of `static const float NAME[...] ... = { ... };`, comments skipped.
+std::vector<float> array_values(const std::string& text, const std::string& name, std::size_t count) {
+  const std::size_t at = text.find("static const float " + name + "[");
+  if (at == std::string::npos) unreadable("it has no array " + name);
+  const std::size_t open = text.find("= {", at), close = text.find("};", at);
+  if (open == std::string::npos || close == std::string::npos || close < open) unreadable("array " + name + " is not closed");
+  std::vector<float> values;
+  values.reserve(count);
+  std::string token;
+  for (std::size_t i = open + 3; i < close; ++i) {
+    const char c = text[i];
+    if (c == '/' && i + 1 < close && text[i + 1] == '*') {
+      const std::size_t end = text.find("*/", i + 2);
+      if (end == std::string::npos || end > close) unreadable("array " + name + " has an open comment");
+      i = end + 1;
+    } else if (c == ',') {
+      values.push_back(parse_c_float(token, name));
+      token.clear();
+      if (values.size() > count) unreadable("array " + name + " holds more than " + std::to_string(count) + " values");
+    } else if (!std::isspace(static_cast<unsigned char>(c))) {
+      token += c;
+    }
+  }
+  if (!token.empty() || values.size() != count)
+    unreadable("array " + name + " holds " + std::to_string(values.size()) + " values, its size says " + std::to_string(count));
+  return values;
+}
+
+}  // namespace
+
+PolicyHeaderInfo read_policy_header(const std::string& text) {
+  if (text.rfind("/*\n * rotorlab policy header", 0) != 0) unreadable("it does not start with rotorlab's comment block");
+  PolicyHeaderInfo info;
+  constexpr long long kMaxDim = 1 << 20;
+  info.observation_dim = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_OBS_DIM", 1, kMaxDim));
+  info.action_dim = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_ACTION_DIM", 1, 64));
+  info.action_history = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_ACTION_HISTORY", 0, kMaxDim));
+  info.control_hz = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_CONTROL_HZ", 1, 1000000));
+  const int layers = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_NUM_LAYERS", 1, 64));
+  info.activation = define_integer(text, "ROTORLAB_POLICY_FAST_TANH", 0, 1) ? PolicyActivation::fast_tanh : PolicyActivation::tanh;
+  const std::string seed = define_value(text, "ROTORLAB_POLICY_SEED");
+  info.seed = std::strtoull(seed.c_str(), nullptr, 10);
+  info.steps = define_integer(text, "ROTORLAB_POLICY_STEPS", 0, std::numeric_limits<long long>::max());
+  const std::string airframe = define_value(text, "ROTORLAB_POLICY_AIRFRAME");
+  if (airframe.size() < 2 || airframe.front() != '"' || airframe.back() != '"') unreadable("ROTORLAB_POLICY_AIRFRAME is not a string");
+  info.airframe = airframe.substr(1, airframe.size() - 2);
+  info.rpm_min = parse_c_float(define_value(text, "ROTORLAB_POLICY_RPM_MIN"), "ROTORLAB_POLICY_RPM_MIN");
+  info.rpm_max = parse_c_float(define_value(text, "ROTORLAB_POLICY_RPM_MAX"), "ROTORLAB_POLICY_RPM_MAX");
+  info.position_integral_gain =
+      parse_c_float(define_value(text, "ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN"), "ROTORLAB_POLICY_POSITION_INTEGRAL_GAIN");
+  info.position_integral_limit =
+      parse_c_float(define_value(text, "ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT"), "ROTORLAB_POLICY_POSITION_INTEGRAL_LIMIT");
+  for (int l = 0; l < layers; ++l) {
+    const std::string k = std::to_string(l);
+    PolicyHeaderLayer layer;
+    layer.inputs = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_LAYER" + k + "_INPUTS", 1, kMaxDim));
+    layer.outputs = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_LAYER" + k + "_OUTPUTS", 1, kMaxDim));
+    layer.weight = array_values(text, "rotorlab_policy_layer" + k + "_weight",
+                                static_cast<std::size_t>(layer.inputs) * static_cast<std::size_t>(layer.outputs));
+    layer.bias = array_values(text, "rotorlab_policy_layer" + k + "_bias", static_cast<std::size_t>(layer.outputs));
+    info.layers.push_back(std::move(layer));
+  }
+  info.test_observation = array_values(text, "rotorlab_policy_test_obs", static_cast<std::size_t>(info.observation_dim));
+  info.test_action = array_values(text, "rotorlab_policy_test_action", static_cast<std::size_t>(info.action_dim));
+  // The writer validates (dimensions, finite values, the test pair) and renders: a header
+  // it wrote comes back byte for byte, so any difference is an edit or damage.
+  std::string again;
+  try {
+    again = write_policy_header(info);
+  } catch (const std::invalid_argument& e) {
+    unreadable(e.what());
+  }
+  if (again != text) {
+    std::size_t at = 0;
+    while (at < again.size() && at < text.size() && again[at] == text[at]) ++at;
+    const long line = 1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+    unreadable("it differs from what rotorlab writes for the same values from line " + std::to_string(line) +
+               " on (edited by hand, or damaged)");
+  }
+  return info;
 }
 
 }  // namespace rotorlab

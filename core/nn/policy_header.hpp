@@ -54,6 +54,12 @@ std::string write_policy_header(const PolicyHeaderInfo& info);
 // sees half a header. Throws std::invalid_argument on bad input, std::runtime_error on I/O.
 void save_policy_header(const PolicyHeaderInfo& info, const std::string& path);
 
+// A header's contents back from its text, e.g. a file downloaded from the page, so that the
+// trainer can fly exactly what the drone will (`rotorlab eval --header`). Only a header this
+// writer produced reads: the parsed contents are written again and must give the same text,
+// so a hand-edited or truncated file is refused (std::invalid_argument, saying where).
+PolicyHeaderInfo read_policy_header(const std::string& text);
+
 // The forward pass the header implements, in the header's own float arithmetic and order.
 // Used by the writer to check the test pair and by host tools that need the header's
 // actions without compiling it. Expects a validated layout (throws if observation is short).
