@@ -66,7 +66,8 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
 }
 
 // The recipe's changes (README, "Recipes"): reward, termination, exploration, integral
-// action, short training episodes and the critics' shared batch.
+// action, short training episodes, the critics' shared batch, and faster learning and
+// target averaging.
 TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(TrainingConfig{}),
@@ -77,21 +78,27 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
                                             "mdp.position_norm_weight", "mdp.position_integral_gain",
                                             "mdp.action_baseline", "mdp.short_episode_steps",
                                             "mdp.full_episode_fraction", "td3.exploration_noise",
-                                            "td3.shared_critic_batch"}));
+                                            "td3.shared_critic_batch", "td3.polyak",
+                                            "td3.actor_optimizer.learning_rate",
+                                            "td3.critic_optimizer.learning_rate"}));
 }
 
 // The paper's tracking choice (no exploration-noise decay), stronger disturbances (a steady
 // force of up to 0.3 of the weight per axis, what a reference's acceleration looks like
 // from the drone), starts within 1.5 m/s per axis (a figure eight at 3.5 s drives the
 // drone to 2 m/s off its reference's velocity) and a fifth of the episodes in full
-// (docs/results.md, "Tracking at 3.5 s: wider velocity starts").
+// (docs/results.md, "Tracking at 3.5 s: wider velocity starts"); it keeps the learning
+// rates and Polyak factor it was measured with, the recipe's before "Time to a flying policy".
 TEST(ShippedConfigs, TrackingIsTheRecipeForFasterFlight) {
   const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "tracking.json");
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
   EXPECT_EQ(changed, (std::set<std::string>{"mdp.exploration_noise_decay", "mdp.disturbance_force",
                                             "mdp.disturbance_distribution", "mdp.initial_linear_velocity",
-                                            "mdp.full_episode_fraction"}));
+                                            "mdp.full_episode_fraction", "td3.polyak",
+                                            "td3.actor_optimizer.learning_rate",
+                                            "td3.critic_optimizer.learning_rate"}));
+  EXPECT_FLOAT_EQ(c.td3.polyak, 0.995f);
   EXPECT_FALSE(c.mdp.exploration_noise_decay);
   EXPECT_FLOAT_EQ(c.mdp.disturbance_force, 0.3f);
   EXPECT_EQ(c.mdp.disturbance_distribution, rotorlab::DisturbanceDistribution::uniform);

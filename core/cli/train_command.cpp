@@ -49,6 +49,8 @@ struct TrainOptions {
   std::string out, config, resume, eval_overrides_file, model;
   nlohmann::json eval_overrides = nlohmann::json::object();
   int64_t eval_interval = kDefaultEvaluationInterval;
+  // 256: a curve of 32 episodes, though cheaper, misses the flight screen more often
+  // (docs/results.md, "Time to a flying policy"), so runs fly no sooner.
   int eval_episodes = 256;
   int64_t checkpoint_interval = 100000;
   bool single_thread = false;

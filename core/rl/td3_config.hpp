@@ -10,13 +10,21 @@
 namespace rotorlab {
 
 struct Td3Config {
+  static nn::AdamConfig recipe_optimizer() {
+    nn::AdamConfig c;
+    c.learning_rate = 3e-3;
+    return c;
+  }
+
   int hidden_units = 64;  // two hidden layers for actor and critics
   nn::Activation activation = nn::Activation::fast_tanh;  // or exact tanh
-  nn::AdamConfig actor_optimizer{};   // lr 1e-3, betas 0.9/0.999, eps 1e-8, wd 1e-4
-  nn::AdamConfig critic_optimizer{};
+  // Learning rates 3e-3 (the reference: 1e-3) and Polyak 0.98 (0.995): the recipe learns
+  // to fly in fewer updates (docs/results.md, "Time to a flying policy").
+  nn::AdamConfig actor_optimizer = recipe_optimizer();  // betas 0.9/0.999, eps 1e-8, wd 1e-4
+  nn::AdamConfig critic_optimizer = recipe_optimizer();
   int batch_size = 256;
   float gamma = 0.99f;
-  float polyak = 0.995f;
+  float polyak = 0.98f;
   int critic_interval = 10;  // env steps between critic updates (sheet: 20)
   int actor_interval = 20;   // policy delay
   float target_noise = 0.2f;  // target policy smoothing (sheet: 0.5)
@@ -46,6 +54,9 @@ struct Td3Config {
   // its exploration noise of 0.1 leaves one seed in five still learning at 300k steps.
   static Td3Config paper() {
     Td3Config c;
+    c.actor_optimizer = nn::AdamConfig{};
+    c.critic_optimizer = nn::AdamConfig{};
+    c.polyak = 0.995f;
     c.exploration_noise = 0.1f;
     c.shared_critic_batch = false;
     return c;
