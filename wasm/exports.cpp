@@ -5,13 +5,18 @@
 //       configuration's mdp and td3; the page reads these, not copies)
 //   rl_threads()                               rl_last_error()
 //   rl_create(config json) -> session | 0      rl_destroy(session)
-//   rl_set_evaluation_interval(session, n)     rl_train(session, n) -> 1 at an evaluation
+//   rl_set_schedule(session, n, until_flying)  rl_train(session, n) -> 1 at an evaluation
 //   rl_run(session, n) -> steps taken          rl_step / rl_total_steps / rl_finished
+//   rl_kept_step(session) -> the step of the policy the header exports (TrainingRun::kept_step)
 //   rl_flops(session) -> matrix-product FLOPs trained so far (Td3::work), for GFLOP/s
 //   rl_config(session) -> JSON                 rl_timing(session) -> JSON
 //   rl_evaluate(session, episodes, seed) -> JSON, or in pieces:
 //   rl_eval_start(session, episodes, seed) -> job; rl_eval_advance(job, steps) -> done;
 //   rl_eval_result(job) -> JSON; rl_eval_destroy(job)
+//   rl_evaluated(session, job) -> 1 when the flight check is due after that curve evaluation;
+//   rl_check_start(session) -> check; rl_check_advance(check, steps) -> done;
+//   rl_check_result(check) -> JSON; rl_checked(session, check, seconds); rl_check_destroy(check)
+//   rl_flight(session) -> JSON: null, or when the run first flew (step, seconds, check)
 //   rl_rollout_sampled(session, drones, steps, seed) / rl_rollout(session, starts, ...)
 //       -> float buffer: drones lengths, then frames (see session.hpp)
 //   rl_figure_eight(session, period, scale, cycles, seed) -> JSON (rmse, rmse_xy, crashed), float buffer
@@ -29,10 +34,12 @@
 #include <string>
 
 #include "core/rl/evaluation.hpp"
+#include "core/rl/flight_check.hpp"
 #include "core/sim/model_presets.hpp"
 #include "core/sim/quadrotor_model_json.hpp"
 #include "wasm/session.hpp"
 
+using rotorlab::FlightCheck;
 using rotorlab::PolicyEvaluation;
 using rotorlab::web::TrainerSession;
 
@@ -74,12 +81,13 @@ void put_rollout(const rotorlab::web::Rollout& r) {
 }
 
 // JSON has no infinity or NaN; a diverged evaluation reads as 0 on the page.
-const char* evaluation_json(const rotorlab::EvaluationResult& r) {
-  nlohmann::json j = rotorlab::evaluation_to_json(r);
+const char* finite_json(nlohmann::json j) {
   for (auto& value : j)
     if (value.is_number_float() && !std::isfinite(value.get<double>())) value = 0.0;
   return text(j.dump());
 }
+
+const char* evaluation_json(const rotorlab::EvaluationResult& r) { return finite_json(rotorlab::evaluation_to_json(r)); }
 
 }  // namespace
 
@@ -128,10 +136,10 @@ EMSCRIPTEN_KEEPALIVE double rl_run(TrainerSession* s, double steps) {
   return guarded([&] { return static_cast<double>(s->run(static_cast<int64_t>(steps))); }, -1.0);
 }
 
-EMSCRIPTEN_KEEPALIVE int rl_set_evaluation_interval(TrainerSession* s, double interval) {
+EMSCRIPTEN_KEEPALIVE int rl_set_schedule(TrainerSession* s, double interval, int until_flying) {
   return guarded(
       [&] {
-        s->set_evaluation_interval(static_cast<int64_t>(interval));
+        s->set_schedule(static_cast<int64_t>(interval), until_flying != 0);
         return 1;
       },
       0);
@@ -145,6 +153,7 @@ EMSCRIPTEN_KEEPALIVE int rl_train(TrainerSession* s, double steps) {
 EMSCRIPTEN_KEEPALIVE double rl_step(TrainerSession* s) { return static_cast<double>(s->step()); }
 EMSCRIPTEN_KEEPALIVE double rl_total_steps(TrainerSession* s) { return static_cast<double>(s->total_steps()); }
 EMSCRIPTEN_KEEPALIVE int rl_finished(TrainerSession* s) { return s->finished() ? 1 : 0; }
+EMSCRIPTEN_KEEPALIVE double rl_kept_step(TrainerSession* s) { return static_cast<double>(s->kept_step()); }
 EMSCRIPTEN_KEEPALIVE double rl_flops(TrainerSession* s) { return s->trainer().work().flops; }
 
 EMSCRIPTEN_KEEPALIVE const char* rl_config(TrainerSession* s) {
@@ -166,6 +175,26 @@ EMSCRIPTEN_KEEPALIVE PolicyEvaluation* rl_eval_start(TrainerSession* s, int epis
 EMSCRIPTEN_KEEPALIVE int rl_eval_advance(PolicyEvaluation* job, int steps) { return job->advance(steps) ? 1 : 0; }
 EMSCRIPTEN_KEEPALIVE const char* rl_eval_result(PolicyEvaluation* job) { return evaluation_json(job->result()); }
 EMSCRIPTEN_KEEPALIVE void rl_eval_destroy(PolicyEvaluation* job) { delete job; }
+
+EMSCRIPTEN_KEEPALIVE int rl_evaluated(TrainerSession* s, PolicyEvaluation* job) {
+  return s->evaluated(job->result()) ? 1 : 0;
+}
+EMSCRIPTEN_KEEPALIVE FlightCheck* rl_check_start(TrainerSession* s) {
+  return guarded([&] { return s->start_flight_check().release(); }, nullptr);
+}
+EMSCRIPTEN_KEEPALIVE int rl_check_advance(FlightCheck* check, int steps) { return check->advance(steps) ? 1 : 0; }
+EMSCRIPTEN_KEEPALIVE const char* rl_check_result(FlightCheck* check) {
+  return finite_json(rotorlab::flight_check_to_json(check->result()));
+}
+EMSCRIPTEN_KEEPALIVE void rl_checked(TrainerSession* s, FlightCheck* check, double seconds) {
+  s->checked(check->result(), seconds);
+}
+EMSCRIPTEN_KEEPALIVE void rl_check_destroy(FlightCheck* check) { delete check; }
+EMSCRIPTEN_KEEPALIVE const char* rl_flight(TrainerSession* s) {
+  const auto& f = s->flight();
+  if (!f) return text("null");
+  return finite_json({{"step", f->step}, {"seconds", f->seconds}, {"check", rotorlab::flight_check_to_json(f->check)}});
+}
 
 EMSCRIPTEN_KEEPALIVE const char* rl_timing(TrainerSession* s) {
   const auto& t = s->trainer().timing();

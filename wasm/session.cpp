@@ -120,7 +120,9 @@ FigureEightFlight TrainerSession::figure_eight(const FigureEightOptions& o) cons
   return r;
 }
 
-std::string TrainerSession::export_header() const { return export_policy_header(*td3_); }
+std::string TrainerSession::export_header() const {
+  return write_policy_header(policy_header_info(*td3_, run_.kept_policy(), run_.kept_step()));
+}
 
 std::string TrainerSession::checkpoint() { return checkpoint_bytes(*td3_); }
 

@@ -65,13 +65,20 @@ class TrainerSession {
 
   int64_t run(int64_t steps) { return td3_->run(steps); }
   // The train-and-evaluate loop (training_run.hpp): evaluations every `interval` steps
-  // (kDefaultEvaluationInterval until set) and at the end; train(n) stops at the next
-  // one and says whether it is due.
-  void set_evaluation_interval(int64_t interval) { run_ = TrainingRun(*td3_, interval); }
+  // (kDefaultEvaluationInterval until set) and at the end, and whether the run ends once
+  // it flies; train(n) stops at the next evaluation and says whether it is due.
+  void set_schedule(int64_t interval, bool until_flying) { run_ = TrainingRun(*td3_, interval, until_flying); }
   bool train(int64_t steps) { return run_.train(steps); }
   int64_t step() const { return td3_->step(); }
   int64_t total_steps() const { return td3_->config().td3.total_steps; }
-  bool finished() const { return td3_->finished(); }
+  // The budget is spent, or the run trains until it flies and has flown.
+  bool finished() const { return run_.finished(); }
+  // The flight check's part of the loop (TrainingRun::evaluated, start_flight_check, checked).
+  bool evaluated(const EvaluationResult& curve) { return run_.evaluated(curve); }
+  std::unique_ptr<FlightCheck> start_flight_check() const { return run_.start_flight_check(); }
+  void checked(const FlightCheckResult& check, double seconds) { run_.checked(check, seconds); }
+  const std::optional<FlightRecord>& flight() const { return run_.flight(); }
+  int64_t kept_step() const { return run_.kept_step(); }
   uint64_t seed() const { return td3_->seed(); }
   const Td3& trainer() const { return *td3_; }
   std::string config_json() const;
@@ -87,6 +94,7 @@ class TrainerSession {
   Rollout rollout(const std::vector<EpisodeStart>& starts, int steps, uint64_t seed) const;
   FigureEightFlight figure_eight(const FigureEightOptions& options) const;
 
+  // The kept policy's header (TrainingRun::kept_policy: a run that never flew keeps its best).
   std::string export_header() const;
   std::string checkpoint();
 

@@ -2,7 +2,8 @@
 //   node tests/bench/browser_train.mjs [--runs 3] [--steps 300000] [--seed 1]
 //        [--eval-interval 10000] [--threads 0|1] [--simd 128|both] [--query K=V&...]
 //        [--native] [--json FILE]
-// For each run: a fresh page, Start training, wait for "Training finished". Reports the
+//   node tests/bench/browser_train.mjs --default-run [--seeds 1,2,3] [--native] ...
+// For each run: a fresh page, Start training, wait for the run's end. Reports the
 // wall time from the click to the end (the median over the runs), the worker's own
 // training time, steps/s, the last evaluation, the frame rate while training (per
 // second, minimum and median) and the worker's memory (the WebAssembly heap's peak, and
@@ -10,7 +11,11 @@
 // (wasm/native/reference, the same session code) for the ratio. --simd 128 leaves relaxed
 // SIMD out (web/src/module-choice.js); --simd both alternates the module the browser picks
 // with that one, run by run, and reports each. --query adds the page's other parameters
-// (main.js: maxfps, scale, aa).
+// (main.js: maxfps, scale, aa). --default-run times the page's default run as a user
+// meets it: only the seed is set (run k takes the k-th of --seeds), the run trains until
+// it flies (the flight check, core/rl/flight_check.hpp) and the time is the time to a
+// flying policy; --native then times `rotorlab train --seed N` (build/rotorlab, the same
+// stop) on the same seeds, for the ratio.
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 
@@ -24,9 +29,11 @@ function option(name, fallback) {
   return v === undefined || v.startsWith('--') ? true : v;
 }
 
-const runs = Number(option('runs', 3));
+const defaultRun = Boolean(option('default-run', false));
+const seedList = String(option('seeds', '')).split(',').filter(Boolean).map(Number);
+const runs = Number(option('runs', seedList.length || 3));
 const steps = Number(option('steps', 300000));
-const seed = Number(option('seed', 1));
+const seedOption = Number(option('seed', 1));
 const evalInterval = Number(option('eval-interval', 10000));
 const threads = option('threads', null);
 const simd = option('simd', null);
@@ -43,14 +50,18 @@ const median = (xs) => {
 
 async function oneRun(index, b, simd) {
   const { page, url } = b;
+  const seed = seedList.length ? seedList[index % seedList.length] : seedOption;
   const query = new URLSearchParams(extraQuery || '');
   if (threads !== null) query.set('threads', threads);
   if (simd !== null) query.set('simd', simd);
   await page.goto(query.size ? `${url}?${query}` : url);
   await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
   await page.fill('#setting-seed', String(seed));
-  await page.fill('#setting-total-steps', String(steps));
-  await page.fill('#setting-eval-interval', String(evalInterval));
+  if (!defaultRun) {
+    await page.fill('#setting-total-steps', String(steps));
+    await page.fill('#setting-eval-interval', String(evalInterval));
+    await page.uncheck('#setting-until-flying');
+  }
   await page.evaluate(() => {
     // Frames the 3D view actually drew, per whole second of training.
     const w = window.__rotorlab;
@@ -116,10 +127,13 @@ async function oneRun(index, b, simd) {
   const fps = r.fps.length ? r.fps : [0];
   const result = {
     run: index + 1,
+    seed,
     module: r.module,
     wall_s: wall,
     train_s: r.finished.elapsed,
-    steps_per_s: steps / r.finished.elapsed,
+    steps: r.finished.step,
+    steps_per_s: r.finished.step / r.finished.elapsed,
+    flew: r.finished.flight ? { step: r.finished.flight.step, seconds: r.finished.flight.seconds } : null,
     last_evaluation: {
       step: r.last.step,
       episode_length_mean: r.last.lengthMean,
@@ -159,9 +173,10 @@ const summarise = (rs) => ({
 });
 const modules = [...new Set(results.map((r) => r.module))];
 const summary = {
-  steps,
-  seed,
+  steps: defaultRun ? 'until it flies' : steps,
+  seeds: [...new Set(results.map((r) => r.seed))],
   runs,
+  flew: results.filter((r) => r.flew).length,
   threads: threads === null ? 'auto' : threads,
   modules,
   ...summarise(results),
@@ -169,7 +184,23 @@ const summary = {
 };
 if (modules.length > 1) summary.by_module = Object.fromEntries(modules.map((m) => [m, summarise(results.filter((r) => r.module === m))]));
 
-if (native) {
+if (native && defaultRun) {
+  // The command a user types, timed as a whole (its evaluations, checks and files included).
+  const times = [];
+  for (const r of results) {
+    const dir = fs.mkdtempSync('/tmp/rotorlab-native-');
+    const t0 = process.hrtime.bigint();
+    const p = spawnSync('build/rotorlab', ['train', '--seed', String(r.seed), '--out', `${dir}/run`], { encoding: 'utf8' });
+    const seconds = Number(process.hrtime.bigint() - t0) / 1e9;
+    fs.rmSync(dir, { recursive: true, force: true });
+    if (p.status !== 0) throw new Error(`rotorlab train failed: ${p.stderr}`);
+    times.push(seconds);
+    console.log(JSON.stringify({ native_seed: r.seed, seconds, last_line: p.stderr.trim().split('\n').pop() }));
+  }
+  summary.native_median_s = median(times);
+  summary.browser_over_native = summary.median_wall_s / summary.native_median_s;
+} else if (native) {
+  const seed = seedOption;
   const exe = buildNativeReference();
   const config = JSON.stringify({ seed, td3: { total_steps: steps } });
   const times = [];

@@ -40,7 +40,7 @@ int main(int argc, char** argv) try {
     const uint64_t seed = std::strtoull(argv[5], nullptr, 10);
     const auto t0 = Clock::now();
     double eval_seconds = 0;
-    session.set_evaluation_interval(interval);
+    session.set_schedule(interval, false);
     while (!session.finished()) {
       session.train(interval);  // stops at the next evaluation
       const auto e0 = Clock::now();

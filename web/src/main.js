@@ -19,6 +19,7 @@ import {
   writeSettings,
 } from './controls.js';
 import { checkHeader, CHECKPOINT_TYPE, HEADER_TYPE, readFileBytes, saveFile } from './download.js';
+import { checkText, finishedText } from './flight-status.js';
 import { errorText } from './protocol.js';
 import { moduleDescription } from './module-choice.js';
 import { FlightScene } from './scene.js';
@@ -37,6 +38,7 @@ const page = {
   step: 0,
   total: 0,
   evaluations: [],
+  checks: [], // flight checks of this run (flight-check events)
   errors: [],
   rolloutSeed: 1000,
   rolloutPending: false,
@@ -82,6 +84,7 @@ client.on('ready', (m) => {
   page.defaults = defaultSettings(m.constants);
   buildAirframeChoice($('setting-airframe'), m.constants.model_presets);
   resetSettings(page.defaults);
+  $('setting-until-flying').checked = true;
   drawAirframe();
   $('setting-eval-interval').value = String(m.constants.evaluation_interval);
   curves.setTotal(page.defaults.totalSteps);
@@ -118,10 +121,15 @@ client.on('evaluation', (m) => {
   $('stat-eval').textContent = `length ${m.lengthMean.toFixed(0)} / ${page.constants.episode_steps}, return ${m.returnMean.toFixed(0)} (step ${formatSteps(m.step)})`;
 });
 
+client.on('flight-check', (m) => {
+  page.checks.push(m);
+  $('stat-check').textContent = checkText(m);
+});
+
 client.on('finished', (m) => {
   page.finishedAt = m;
   $('stat-eta').textContent = '0 s';
-  setStatus(`Training finished: ${m.step.toLocaleString('en-US')} steps in ${formatDuration(m.elapsed)}`);
+  setStatus(finishedText(m));
   refreshControls();
 });
 
@@ -161,6 +169,8 @@ $('start').addEventListener('click', () => {
     return;
   }
   page.evaluations = [];
+  page.checks = [];
+  $('stat-check').textContent = '–';
   page.finishedAt = null;
   page.hasRun = true;
   page.seed = settings.seed;
@@ -172,7 +182,10 @@ $('start').addEventListener('click', () => {
   $('tracking-result').textContent = '';
   $('show-hover').hidden = true;
   $('stat-eval').textContent = '–';
-  client.send('start', { config: trainingConfig(settings, page.constants), evaluation: { interval } });
+  client.send('start', {
+    config: trainingConfig(settings, page.constants),
+    evaluation: { interval, untilFlying: $('setting-until-flying').checked },
+  });
 });
 
 $('pause').addEventListener('click', () => {
@@ -183,10 +196,13 @@ $('reset').addEventListener('click', () => {
   showError('');
   page.hasRun = false;
   page.evaluations = [];
+  page.checks = [];
+  $('stat-check').textContent = '–';
   page.finishedAt = null;
   curves.clear();
   scene.reset();
   resetSettings(page.defaults);
+  $('setting-until-flying').checked = true;
   airframeKey = page.defaults.airframe;
   drawAirframe();
   for (const id of ['stat-steps', 'stat-rate', 'stat-gflops', 'stat-elapsed', 'stat-eta', 'stat-eval', 'stat-memory']) $(id).textContent = '–';
@@ -273,6 +289,8 @@ onFileChosen('checkpoint-file', async (file) => {
     page.seed = r.config.seed;
     page.step = r.step;
     page.evaluations = [];
+  page.checks = [];
+  $('stat-check').textContent = '–';
     curves.setTotal(r.total);
     curves.clear();
     scene.reset();

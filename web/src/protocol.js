@@ -4,7 +4,8 @@
 //
 // Page -> worker: commands. Those with an `id` are requests and get exactly one
 // `reply` with the same id ({ok: true, result} or {ok: false, error}).
-// Worker -> page: `ready`, `state`, `progress`, `evaluation`, `finished`, `error`, `reply`.
+// Worker -> page: `ready`, `state`, `progress`, `evaluation`, `flight-check`, `finished`,
+// `error`, `reply`.
 
 export const STATES = Object.freeze(['idle', 'running', 'paused', 'finished']);
 
@@ -27,7 +28,8 @@ const EVENTS = {
   state: { state: 'string', step: 'number', total: 'number' },
   progress: { step: 'number', total: 'number', stepsPerSecond: 'number', elapsed: 'number' },
   evaluation: { step: 'number', lengthMean: 'number', lengthStd: 'number', returnMean: 'number', returnStd: 'number' },
-  finished: { step: 'number', elapsed: 'number' },
+  'flight-check': { step: 'number', flies: 'boolean', lengthMean: 'number', elapsed: 'number' },
+  finished: { step: 'number', elapsed: 'number', flight: 'object?' },
   error: { message: 'string' },
   reply: { id: 'number', ok: 'boolean' },
 };

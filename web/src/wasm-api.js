@@ -91,9 +91,10 @@ export class WasmTrainer {
   }
 
   // The core's train-and-evaluate schedule: evaluations every `interval` steps and at the
-  // end; train(steps) stops at the next one and returns whether it is due now.
-  setEvaluationInterval(interval) {
-    if (!this.m._rl_set_evaluation_interval(this.handle, interval)) throw new Error(lastError(this.m));
+  // end, and whether the run ends once it flies (core/rl/training_run.hpp); train(steps)
+  // stops at the next evaluation and returns whether it is due now.
+  setSchedule({ interval, untilFlying = false }) {
+    if (!this.m._rl_set_schedule(this.handle, interval, untilFlying ? 1 : 0)) throw new Error(lastError(this.m));
   }
   train(steps) {
     const due = this.m._rl_train(this.handle, steps);
@@ -104,11 +105,25 @@ export class WasmTrainer {
   get step() {
     return this.m._rl_step(this.handle);
   }
+  // The training step of the policy exportHeader() writes: the current one, or the best
+  // curve's of a run that spent its budget without flying.
+  get keptStep() {
+    return this.m._rl_kept_step(this.handle);
+  }
   get totalSteps() {
     return this.m._rl_total_steps(this.handle);
   }
+  // The budget is spent, or the run trains until it flies and has flown.
   get finished() {
     return this.m._rl_finished(this.handle) === 1;
+  }
+  // After a curve evaluation (an EvaluationJob that is done): whether the flight check is due.
+  evaluated(job) {
+    return this.m._rl_evaluated(this.handle, job.handle) === 1;
+  }
+  // When the run first flew: null, or {step, seconds, check: {flies, episode_length_mean, ...}}.
+  flight() {
+    return json(this.m, this.m._rl_flight(this.handle));
   }
   // Matrix-product FLOPs of the training so far (the core's count, Td3::work).
   get flops() {
@@ -190,6 +205,30 @@ export class EvaluationJob {
   }
   destroy() {
     if (this.handle) this.m._rl_eval_destroy(this.handle);
+    this.handle = 0;
+  }
+}
+
+// The full flight check (core/rl/flight_check.hpp) of the current policy in pieces, like
+// EvaluationJob; record(seconds) hands its verdict to the run.
+export class FlightCheckJob {
+  constructor(trainer) {
+    this.m = trainer.m;
+    this.trainer = trainer;
+    this.handle = this.m._rl_check_start(trainer.handle);
+    if (!this.handle) throw new Error(lastError(this.m));
+  }
+  advance(steps) {
+    return this.m._rl_check_advance(this.handle, steps) === 1;
+  }
+  result() {
+    return json(this.m, this.m._rl_check_result(this.handle));
+  }
+  record(seconds) {
+    this.m._rl_checked(this.trainer.handle, this.handle, seconds);
+  }
+  destroy() {
+    if (this.handle) this.m._rl_check_destroy(this.handle);
     this.handle = 0;
   }
 }

@@ -5,7 +5,7 @@ import { ChunkSizer, RateMeter } from './chunking.js';
 import { errorText, event, replyError, replyOk, transferables, validateCommand } from './protocol.js';
 import { moduleNames } from './module-choice.js';
 import { canResume } from './run-control.js';
-import { EvaluationJob, moduleConstants, WasmTrainer } from './wasm-api.js';
+import { EvaluationJob, FlightCheckJob, moduleConstants, WasmTrainer } from './wasm-api.js';
 
 const DEFAULT_EVALUATION = { episodes: 32, seed: 12345 }; // every evaluation_interval steps (the module's)
 const PROGRESS_INTERVAL_MS = 100;
@@ -15,8 +15,9 @@ let moduleName = null; // which of them (module-choice.js)
 let broken = null; // why the module can no longer be used (a WebAssembly trap)
 let session = null; // WasmTrainer
 let state = 'idle';
-let evaluation = null; // {interval, episodes, seed} of the current run
+let evaluation = null; // {interval, episodes, seed, untilFlying} of the current run
 let job = null; // {job: EvaluationJob, step}
+let check = null; // {job: FlightCheckJob, step}: the full flight check after a curve that passed the screen
 let elapsedMs = 0; // training time, pauses excluded
 let sliceStart = 0;
 let lastProgress = 0;
@@ -98,8 +99,14 @@ function progressEvent() {
   });
 }
 
+// A run started from the page trains until it flies unless told otherwise; a loaded
+// checkpoint continues to its budget.
 function defaultEvaluation() {
-  return { ...DEFAULT_EVALUATION, interval: moduleConstants(module).evaluation_interval };
+  return { ...DEFAULT_EVALUATION, interval: moduleConstants(module).evaluation_interval, untilFlying: true };
+}
+
+function setSchedule(untilFlying) {
+  session.setSchedule({ interval: evaluation.interval, untilFlying });
 }
 
 // How the page reads a flight's frames: seconds per frame and values per frame.
@@ -112,15 +119,37 @@ function startEvaluation() {
   job = { job: new EvaluationJob(session, evaluation.episodes, evaluation.seed), step: session.step };
 }
 
-// One slice of work: a piece of the pending evaluation, or a chunk of training.
+function checkEvent(step, r) {
+  return event('flight-check', {
+    step,
+    flies: r.flies,
+    lengthMean: r.episode_length_mean,
+    hoverSurvival: r.hover_survival ?? null,
+    hoverErrorXy: r.hover_position_error_xy_m ?? null,
+    elapsed: elapsedMs / 1000,
+  });
+}
+
+// One slice of work: a piece of the pending flight check or evaluation, or a chunk of training.
 function slice() {
   const t0 = performance.now();
-  if (job) {
+  if (check) {
+    const n = evalSizer.next();
+    const done = check.job.advance(n);
+    evalSizer.record(n, performance.now() - t0);
+    if (done) {
+      check.job.record((elapsedMs + performance.now() - t0) / 1000);
+      post(checkEvent(check.step, check.job.result()));
+      check.job.destroy();
+      check = null;
+    }
+  } else if (job) {
     const n = evalSizer.next();
     const done = job.job.advance(n);
     evalSizer.record(n, performance.now() - t0);
     if (done) {
       post(evaluationEvent(job.step, job.job.result()));
+      if (session.evaluated(job.job)) check = { job: new FlightCheckJob(session), step: job.step };
       job.job.destroy();
       job = null;
     }
@@ -139,10 +168,16 @@ function slice() {
     lastProgress = now;
     post(progressEvent());
   }
-  if (session.finished && !job) {
+  if (session.finished && !job && !check) {
     post(progressEvent());
     setState('finished');
-    post(event('finished', { step: session.step, elapsed: elapsedMs / 1000 }));
+    post(event('finished', {
+      step: session.step,
+      total: session.totalSteps,
+      elapsed: elapsedMs / 1000,
+      untilFlying: evaluation.untilFlying,
+      flight: session.flight(),
+    }));
   }
 }
 
@@ -180,6 +215,8 @@ async function loop() {
 function destroySession() {
   if (job) job.job.destroy();
   job = null;
+  if (check) check.job.destroy();
+  check = null;
   if (session) session.destroy();
   session = null;
   elapsedMs = 0;
@@ -211,7 +248,7 @@ const handlers = {
       setState('idle');
       throw new Error(`Bad settings: ${errorText(e)}`);
     }
-    session.setEvaluationInterval(evaluation.interval);
+    setSchedule(evaluation.untilFlying);
     rate.add(0, 0);
     flopRate.add(0, 0);
     setState('running');
@@ -221,7 +258,7 @@ const handlers = {
     if (state === 'running') setState('paused');
   },
   resume() {
-    if (canResume({ state, hasSession: !!session, finished: !!session?.finished, evaluationPending: job !== null })) {
+    if (canResume({ state, hasSession: !!session, finished: !!session?.finished, evaluationPending: job !== null || check !== null })) {
       setState('running');
       loop();
     }
@@ -247,7 +284,7 @@ const handlers = {
   },
   'export-header'() {
     const s = requireSession();
-    return { text: s.exportHeader(), step: s.step, seed: s.config().seed, airframe: s.config().model.name };
+    return { text: s.exportHeader(), step: s.keptStep, seed: s.config().seed, airframe: s.config().model.name };
   },
   'save-checkpoint'() {
     const s = requireSession();
@@ -267,8 +304,8 @@ const handlers = {
     destroySession();
     session = loaded;
     job = null;
-    evaluation = evaluation || defaultEvaluation();
-    session.setEvaluationInterval(evaluation.interval);
+    evaluation = { ...(evaluation || defaultEvaluation()), untilFlying: false };
+    setSchedule(false);
     setState(session.finished ? 'finished' : 'paused');
     return { step: session.step, total: session.totalSteps, config: session.config() };
   },

@@ -1,10 +1,13 @@
 // The page in Debian's Chromium (headless, playwright-core): what a person does with it.
-// Short runs (a few thousand steps) keep the suite fast; the full 300k-step run is the
-// benchmark's (tests/bench/browser_train.mjs).
+// Short fixed-length runs (a few thousand steps) keep the suite fast; one default run
+// trains until it flies (the page's main job), and the full benchmark is
+// tests/bench/browser_train.mjs.
 import fs from 'node:fs';
 import path from 'node:path';
 
 import { launch } from '../browser.mjs';
+import { spawnSync } from 'node:child_process';
+
 import { compileAndRunHeader, tempDir } from '../helpers.mjs';
 
 let b;
@@ -14,10 +17,12 @@ let dir;
 const state = () => page.evaluate(() => ({ ...window.__rotorlab.page, status: document.getElementById('status').textContent }));
 const button = (name) => page.getByRole('button', { name, exact: true });
 
+// A fixed-length run: exactly `steps` steps, not stopping once it flies.
 async function setRun(steps, evalInterval) {
   await page.fill('#setting-seed', '1');
   await page.fill('#setting-total-steps', String(steps));
   await page.fill('#setting-eval-interval', String(evalInterval));
+  await page.uncheck('#setting-until-flying');
 }
 
 beforeAll(async () => {
@@ -225,6 +230,28 @@ describe('browser trainer page', () => {
     expect(await page.evaluate(() => window.__rotorlab.scene.fleet.scale)).toBeCloseTo(5, 3);
     await page.selectOption('#setting-airframe', 'crazyflie');
     expect(await page.evaluate(() => window.__rotorlab.scene.fleet.scale)).toBeCloseTo(2.5, 3);
+  });
+
+  test('the default run trains until it flies, says when, and the header it downloads flies in rotorlab eval', async () => {
+    await page.goto(b.url);
+    await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+    expect(await page.isChecked('#setting-until-flying')).toBe(true);
+    await button('Start training').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 240000, polling: 500 });
+    const s = await state();
+    expect(s.status).toMatch(/^Flies: it passed the flight check at step [\d,]+ after \d+\.\d s .*training stopped there$/);
+    expect(s.step).toBeLessThan(300000);
+    expect(s.checks[s.checks.length - 1].flies).toBe(true);
+    expect(await page.textContent('#stat-check')).toMatch(/: flies \(episode length/);
+    const [download] = await Promise.all([page.waitForEvent('download'), button('Download policy header').click()]);
+    const file = path.join(dir, download.suggestedFilename());
+    await download.saveAs(file);
+    expect(download.suggestedFilename()).toBe(`rotorlab_policy_crazyflie_seed1_${Math.round(s.step / 1000)}k.h`);
+    // The file that would go onto the drone, flown by the native core: the same verdict.
+    const rotorlab = path.join(path.dirname(new URL(import.meta.url).pathname), '../../../build/rotorlab');
+    const r = spawnSync(rotorlab, ['eval', '--header', file, '--json'], { encoding: 'utf8' });
+    expect(r.status).toBe(0);
+    expect(JSON.parse(r.stdout).flies).toBe(true);
   });
 
   // Loads the page with `query`, checks which module it chose, trains 2000 steps to the end;

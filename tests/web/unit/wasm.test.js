@@ -1,6 +1,6 @@
 // The WebAssembly trainer through its JavaScript API, in Node.
 import { compileAndRunHeader, loadWasm } from '../helpers.mjs';
-import { EvaluationJob, moduleConstants, WasmTrainer } from '../../../web/src/wasm-api.js';
+import { EvaluationJob, FlightCheckJob, moduleConstants, WasmTrainer } from '../../../web/src/wasm-api.js';
 
 let m;
 beforeAll(async () => {
@@ -51,11 +51,38 @@ describe('WebAssembly trainer', () => {
 
   test('trains up to each evaluation the core schedules, and says when one is due', () => {
     const t = WasmTrainer.create(m, small(2500));
-    t.setEvaluationInterval(1000);
+    t.setSchedule({ interval: 1000 });
     const due = [];
     while (!t.finished) if (t.train(300)) due.push(t.step);
     expect(due).toEqual([1000, 2000, 2500]);
-    expect(() => t.setEvaluationInterval(0)).toThrow('evaluation interval');
+    expect(() => t.setSchedule({ interval: 0 })).toThrow('evaluation interval');
+    t.destroy();
+  });
+
+  test("runs the core's flight check in pieces after a curve evaluation, and an unflown run ends at its budget", () => {
+    const t = WasmTrainer.create(m, small(2000));
+    t.setSchedule({ interval: 1000, untilFlying: true });
+    while (!t.train(500)) {}
+    const curve = new EvaluationJob(t, 8, 1);
+    while (!curve.advance(100)) {}
+    // An untrained policy falls at once: below the screen, no check is due.
+    expect(curve.result().episode_length_mean).toBeLessThan(470);
+    expect(t.evaluated(curve)).toBe(false);
+    curve.destroy();
+    // The check itself, as the worker runs it when the screen passes.
+    const check = new FlightCheckJob(t);
+    let pieces = 0;
+    while (!check.advance(8)) pieces += 1;
+    expect(pieces).toBeGreaterThan(3);
+    const r = check.result();
+    expect(r.flies).toBe(false);
+    expect(r.episode_length_mean).toBeLessThan(480);
+    expect(r.hover_survival).toBeUndefined(); // the episodes missed the bar: no hover test
+    check.record(1.5);
+    check.destroy();
+    expect(t.flight()).toBeNull();
+    while (!t.finished) t.train(1000);
+    expect(t.step).toBe(2000);
     t.destroy();
   });
 
