@@ -21,6 +21,8 @@
 //       -> float buffer: drones lengths, then frames (see session.hpp)
 //   rl_figure_eight(session, period, scale, cycles, seed) -> JSON (rmse, rmse_xy, crashed), float buffer
 //   rl_export_header(session) -> text
+//   rl_bench_gemm(repeats) -> JSON: the matrix kernels on the recipe's shapes beside this
+//       module's own FMA peak (core/rl/gemm_benchmark.hpp)
 //   rl_checkpoint(session) -> bytes (rl_bytes_size, rl_release_bytes)
 //   rl_checkpoint_input(size) -> where to write a file; rl_load_checkpoint() -> session | 0
 // Every call that can fail returns 0 (or -1) and leaves the reason in rl_last_error().
@@ -35,6 +37,7 @@
 
 #include "core/rl/evaluation.hpp"
 #include "core/rl/flight_check.hpp"
+#include "core/rl/gemm_benchmark.hpp"
 #include "core/sim/model_presets.hpp"
 #include "core/sim/quadrotor_model_json.hpp"
 #include "wasm/session.hpp"
@@ -94,6 +97,14 @@ const char* evaluation_json(const rotorlab::EvaluationResult& r) { return finite
 extern "C" {
 
 EMSCRIPTEN_KEEPALIVE const char* rl_last_error() { return g_error.c_str(); }
+EMSCRIPTEN_KEEPALIVE const char* rl_bench_gemm(int repeats) {
+  return guarded(
+      [&] {
+        if (repeats < 1 || repeats > 100) throw std::invalid_argument("bench gemm: 1 to 100 repeats");
+        return text(rotorlab::gemm_benchmark(rotorlab::TrainingConfig{}, repeats).dump());
+      },
+      nullptr);
+}
 EMSCRIPTEN_KEEPALIVE int rl_threads() { return kThreads ? 1 : 0; }
 EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
   // The paper's preset as the page offers it: what a run changes (MDP and TD3), so the

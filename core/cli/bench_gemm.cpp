@@ -1,252 +1,46 @@
-// `rotorlab bench gemm`: GFLOP/s of the matrix kernels on the shapes the trainer runs
-// (its configuration's networks and batch: every layer's forward, input gradient and
-// weight gradient as TD3's updates call them), beside the one-thread FMA peak
-// (nn/fma_peak.hpp), and the same for a whole critic and actor update's products,
-// each kernel weighted by how often an update runs it.
-#include <algorithm>
+// `rotorlab bench gemm`: the matrix kernels on the trainer's shapes beside the one-thread
+// FMA peak (core/rl/gemm_benchmark.hpp), as a table or JSON.
 #include <cstdio>
-#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <string>
-#include <vector>
 
 #include "core/cli/commands.hpp"
-#include "core/nn/flop_count.hpp"
-#include "core/nn/fma_peak.hpp"
-#include "core/nn/mlp.hpp"
+#include "core/rl/gemm_benchmark.hpp"
 #include "core/rl/training_config.hpp"
-#include "core/util/cpu_clock.hpp"
 
 namespace rotorlab::cli {
 namespace {
 
-using Matrix = Eigen::MatrixXf;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-// Kernel samples last about this long, in this thread's CPU time; each is paired with a
-// peak sample as long, so what a shared machine's neighbours still cost (caches, a
-// shared core) weighs on both alike.
-constexpr double kSampleSeconds = 0.005;
-using Layer = nn::DenseLayer<float>;
-
-enum class Pass { forward, input_gradient, weight_gradient };
-const char* pass_name(Pass p) {
-  switch (p) {
-    case Pass::forward: return "forward";
-    case Pass::input_gradient: return "input gradient";
-    case Pass::weight_gradient: return "weight gradient";
-  }
-  return "";
-}
-
-// One kernel call on one layer shape, with its own operands, and how many times each
-// update runs it (both critics, both actor halves).
-struct Kernel {
-  std::string network;
-  Layer layer;
-  Pass pass;
-  int batch;
-  int input_rows;  // input gradient: the rows asked for
-  int per_critic_update = 0, per_actor_update = 0;
-  Matrix input, pre, out, delta, weight_t, d_input, weight_grad;
-  Eigen::VectorXf bias_grad;
-  std::vector<double> seconds;  // per call, one sample per repeat
-  std::vector<double> of_peak;  // each sample's GFLOP/s over the peak sampled just before it
-
-  double flops() const {
-    const int rows = pass == Pass::input_gradient ? input_rows : static_cast<int>(layer.output_size());
-    const int depth = pass == Pass::input_gradient ? static_cast<int>(layer.output_size()) : static_cast<int>(layer.input_size());
-    return pass == Pass::weight_gradient ? nn::product_flops(layer.output_size(), batch, layer.input_size())
-                                         : nn::product_flops(rows, depth, batch);
-  }
-  void allocate(std::mt19937& rng) {
-    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    const auto random = [&](Eigen::Index r, Eigen::Index c) { return Matrix(Matrix::NullaryExpr(r, c, [&] { return u(rng); })); };
-    const Eigen::Index in = layer.input_size(), out_rows = layer.output_size();
-    input = random(in, batch);
-    pre = Matrix(out_rows, batch);
-    out = Matrix(out_rows, batch);
-    delta = random(out_rows, batch);
-    weight_t = Matrix(in, out_rows);
-    d_input = Matrix(input_rows, batch);
-    weight_grad = Matrix(out_rows, in);
-    bias_grad = Eigen::VectorXf(out_rows);
-  }
-  void call() {
-    switch (pass) {
-      case Pass::forward: layer.forward(input, pre, out); return;
-      case Pass::input_gradient: layer.input_gradient(delta, weight_t, d_input); return;
-      case Pass::weight_gradient: layer.parameter_gradient(input, delta, weight_grad, bias_grad); return;
-    }
-  }
-  // CPU seconds per call (util/cpu_clock.hpp) over about 5 ms of calls.
-  void sample() {
-    const auto time = [&](int calls) {
-      const double start = thread_cpu_seconds();
-      for (int i = 0; i < calls; ++i) call();
-      return (thread_cpu_seconds() - start) / calls;
-    };
-    const double once = time(3);
-    const int calls = std::max(1, static_cast<int>(kSampleSeconds / std::max(once, 1e-9)));
-    seconds.push_back(time(calls));
-  }
-  double median_seconds() const { return median(seconds); }
-  double gflops() const { return flops() / median_seconds() * 1e-9; }
-  double fraction_of_peak() const { return median(of_peak); }
-};
-
-// The kernels of TD3's updates (core/rl/td3.cpp), deduplicated, with their use counts.
-class KernelSet {
- public:
-  explicit KernelSet(const TrainingConfig& config) {
-    const int h = config.td3.hidden_units, b = config.td3.batch_size, half = b / 2;
-    const int actor_in = config.mdp.actor_observation_dim(), action = MdpConfig::action_dim();
-    const int critic_in = config.mdp.critic_observation_dim() + action;
-    const nn::Mlp<float> actor({actor_in, h, h, action}, config.td3.activation, config.td3.activation);
-    const nn::Mlp<float> critic({critic_in, h, h, 1}, config.td3.activation, nn::Activation::identity);
-    // Per critic update: the targets (the target action and both target critics), of one
-    // shared batch in two halves or of each critic's own batch; then for each critic its
-    // forward and its backward with parameters.
-    if (config.td3.shared_critic_batch) {
-      add_forward("actor", actor, half, 2, 0);
-      add_forward("critic", critic, half, 2 * 2, 0);
-    } else {
-      add_forward("actor", actor, b, 2, 0);
-      add_forward("critic", critic, b, 2 * 2, 0);
-    }
-    add_forward("critic", critic, b, 2, 0);
-    add_backward("critic", critic, b, true, 0, 2, 0);
-    // Per actor update, for each half batch: actor forward, critic forward, the critic's
-    // gradient to its action rows, the actor's backward with parameters.
-    add_forward("actor", actor, half, 0, 2);
-    add_forward("critic", critic, half, 0, 2);
-    add_backward("critic", critic, half, false, action, 0, 2);
-    add_backward("actor", actor, half, true, 0, 0, 2);
-    std::mt19937 rng(1);
-    std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    const auto uniform = [&] { return u(rng); };
-    for (Kernel& k : kernels_) {
-      k.layer.init(uniform);
-      k.allocate(rng);
-    }
-  }
-  std::vector<Kernel>& kernels() { return kernels_; }
-
-  // Products of one update: FLOPs and seconds, each kernel times its use count.
-  struct Total {
-    double flops = 0, seconds = 0;
-  };
-  Total critic_update() const { return total([](const Kernel& k) { return k.per_critic_update; }); }
-  Total actor_update() const { return total([](const Kernel& k) { return k.per_actor_update; }); }
-
- private:
-  void add(const std::string& network, const Layer& layer, Pass pass, int batch, int input_rows, int critic_uses,
-           int actor_uses) {
-    for (Kernel& k : kernels_)
-      if (k.network == network && k.pass == pass && k.batch == batch && k.input_rows == input_rows &&
-          k.layer.input_size() == layer.input_size() && k.layer.output_size() == layer.output_size()) {
-        k.per_critic_update += critic_uses;
-        k.per_actor_update += actor_uses;
-        return;
-      }
-    kernels_.push_back({network, layer, pass, batch, input_rows, critic_uses, actor_uses, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}});
-  }
-  void add_forward(const std::string& network, const nn::Mlp<float>& net, int batch, int critic_uses, int actor_uses) {
-    for (int l = 0; l < net.layer_count(); ++l) add(network, net.layer(l), Pass::forward, batch, 0, critic_uses, actor_uses);
-  }
-  // As Mlp::backward: weight gradients (with_parameters), input gradients above the first
-  // layer and, for the first, the first_layer_rows asked for.
-  void add_backward(const std::string& network, const nn::Mlp<float>& net, int batch, bool with_parameters,
-                    int first_layer_rows, int critic_uses, int actor_uses) {
-    for (int l = net.layer_count() - 1; l >= 0; --l) {
-      const Layer& layer = net.layer(l);
-      if (with_parameters) add(network, layer, Pass::weight_gradient, batch, 0, critic_uses, actor_uses);
-      const int rows = l > 0 ? static_cast<int>(layer.input_size()) : first_layer_rows;
-      if (rows > 0) add(network, layer, Pass::input_gradient, batch, rows, critic_uses, actor_uses);
-    }
-  }
-  Total total(const std::function<int(const Kernel&)>& uses) const {
-    Total t;
-    for (const Kernel& k : kernels_) {
-      t.flops += uses(k) * k.flops();
-      t.seconds += uses(k) * k.median_seconds();
-    }
-    return t;
-  }
-
-  std::vector<Kernel> kernels_;
-};
-
-const char* simd_name() {
-#if defined(__AVX512F__)
-  return "AVX-512";
-#elif defined(__AVX__)
-  return "AVX2";
-#elif defined(__wasm_simd128__)
-  return "SIMD128";
-#else
-  return "SSE";
-#endif
-}
-
 void bench_gemm(const TrainingConfig& config, int repeats, bool as_json) {
-  KernelSet set(config);
-  std::vector<double> peaks;
-  for (int r = 0; r < repeats; ++r)
-    for (Kernel& k : set.kernels()) {
-      peaks.push_back(nn::fma_peak_sample(kSampleSeconds));
-      k.sample();
-      k.of_peak.push_back(k.flops() / k.seconds.back() * 1e-9 / peaks.back());
-    }
-  const double peak = median(peaks);
-  const auto layer_name = [](const Kernel& k) {
-    return std::to_string(k.layer.input_size()) + "->" + std::to_string(k.layer.output_size());
-  };
-  const auto summary = [&](const KernelSet::Total& t) {
-    return nlohmann::json{{"flops", t.flops}, {"seconds", t.seconds}, {"gflops", t.flops / t.seconds * 1e-9},
-                          {"fraction_of_peak", t.flops / t.seconds * 1e-9 / peak}};
-  };
+  const nlohmann::json r = gemm_benchmark(config, repeats);
   if (as_json) {
-    nlohmann::json kernels = nlohmann::json::array();
-    for (const Kernel& k : set.kernels())
-      kernels.push_back({{"network", k.network}, {"layer", layer_name(k)}, {"inputs", k.layer.input_size()},
-                         {"outputs", k.layer.output_size()}, {"batch", k.batch}, {"pass", pass_name(k.pass)},
-                         {"input_rows", k.input_rows}, {"flops", k.flops()}, {"gflops", k.gflops()},
-                         {"fraction_of_peak", k.fraction_of_peak()}, {"per_critic_update", k.per_critic_update},
-                         {"per_actor_update", k.per_actor_update}});
-    std::cout << nlohmann::json{{"simd", simd_name()}, {"lanes", nn::gemm_detail::kLanes<float>},
-                                {"peak_gflops", peak}, {"repeats", repeats}, {"kernels", kernels},
-                                {"critic_update", summary(set.critic_update())},
-                                {"actor_update", summary(set.actor_update())}}
-                     .dump()
-              << "\n";
+    std::cout << r.dump() << "\n";
     return;
   }
+  const double peak = r.at("peak_gflops").get<double>();
   std::printf("rotorlab bench gemm: fp32 kernels on the trainer's shapes, one thread (%s, %d lanes; median of %d)\n",
-              simd_name(), static_cast<int>(nn::gemm_detail::kLanes<float>), repeats);
+              r.at("simd").get<std::string>().c_str(), r.at("lanes").get<int>(), repeats);
   std::printf("  peak, register-only FMA loop: %.1f GFLOP/s (each kernel's share: over the peak sampled beside it)\n", peak);
   std::printf("  %-7s %-9s %6s  %-24s %8s %9s %8s  %s\n", "network", "layer", "batch", "pass", "MFLOP", "GFLOP/s",
               "of peak", "calls per critic / actor update");
-  for (const Kernel& k : set.kernels()) {
-    const std::string pass = k.pass == Pass::input_gradient && k.input_rows < k.layer.input_size()
-                                 ? std::string(pass_name(k.pass)) + " (" + std::to_string(k.input_rows) + " rows)"
-                                 : pass_name(k.pass);
-    std::printf("  %-7s %-9s %6d  %-24s %8.3f %9.1f %7.0f %%  %d / %d\n", k.network.c_str(), layer_name(k).c_str(),
-                k.batch, pass.c_str(), k.flops() * 1e-6, k.gflops(), 100 * k.fraction_of_peak(), k.per_critic_update,
-                k.per_actor_update);
+  for (const auto& k : r.at("kernels")) {
+    const int rows = k.at("input_rows").get<int>();
+    std::string pass = k.at("pass").get<std::string>();
+    if (pass == "input gradient" && rows < k.at("inputs").get<int>()) pass += " (" + std::to_string(rows) + " rows)";
+    std::printf("  %-7s %-9s %6d  %-24s %8.3f %9.1f %7.0f %%  %d / %d\n", k.at("network").get<std::string>().c_str(),
+                k.at("layer").get<std::string>().c_str(), k.at("batch").get<int>(), pass.c_str(),
+                k.at("flops").get<double>() * 1e-6, k.at("gflops").get<double>(),
+                100 * k.at("fraction_of_peak").get<double>(), k.at("per_critic_update").get<int>(),
+                k.at("per_actor_update").get<int>());
   }
-  const auto line = [&](const char* name, const KernelSet::Total& t) {
-    std::printf("  %s: %.1f MFLOP in %.3f ms, %.1f GFLOP/s, %.0f %% of peak\n", name, t.flops * 1e-6, t.seconds * 1e3,
-                t.flops / t.seconds * 1e-9, 100 * t.flops / t.seconds * 1e-9 / peak);
+  const auto line = [&](const char* name, const nlohmann::json& t) {
+    std::printf("  %s: %.1f MFLOP in %.3f ms, %.1f GFLOP/s, %.0f %% of peak\n", name, t.at("flops").get<double>() * 1e-6,
+                t.at("seconds").get<double>() * 1e3, t.at("gflops").get<double>(),
+                100 * t.at("fraction_of_peak").get<double>());
   };
-  line("critic update's products (both critics)", set.critic_update());
-  line("actor update's products (both halves)  ", set.actor_update());
+  line("critic update's products (both critics)", r.at("critic_update"));
+  line("actor update's products (both halves)  ", r.at("actor_update"));
 }
 
 }  // namespace

@@ -21,7 +21,9 @@ inline constexpr double kFlopsPerFmaIteration = 2.0 * kFmaChains * gemm_detail::
 
 // GFLOP/s (2 per multiply-add) of `iterations` passes over the chains, per second of
 // this thread's CPU time (util/cpu_clock.hpp).
-inline double fma_loop_gflops(std::int64_t iterations) {
+// Not inlined, so that it stays a function of its own in WebAssembly, which the engine
+// optimises once it has been called often (fma_peak_sample).
+[[gnu::noinline]] inline double fma_loop_gflops(std::int64_t iterations) {
   using V = gemm_detail::Wide<float>;
   V acc[kFmaChains];
   for (int c = 0; c < kFmaChains; ++c) acc[c] = V{} + 1.0f + 0.001f * static_cast<float>(c);
@@ -32,7 +34,7 @@ inline double fma_loop_gflops(std::int64_t iterations) {
   const V scale = V{} + scale_value, add = V{} + add_value;
   const double start = thread_cpu_seconds();
   for (std::int64_t i = 0; i < iterations; ++i)
-    for (int c = 0; c < kFmaChains; ++c) acc[c] = acc[c] * scale + add;
+    for (int c = 0; c < kFmaChains; ++c) acc[c] = gemm_detail::multiply_add(add, acc[c], scale);
   const double seconds = thread_cpu_seconds() - start;
   V sum{};
   for (int c = 0; c < kFmaChains; ++c) sum += acc[c];
@@ -41,9 +43,13 @@ inline double fma_loop_gflops(std::int64_t iterations) {
   return kFlopsPerFmaIteration * static_cast<double>(iterations) / seconds * 1e-9;
 }
 
-// One sample of about `seconds` (sized by a short loop first).
+// One sample of about `seconds` (sized by a short loop first). The probe runs several
+// times: a WebAssembly engine first runs a function as baseline code and optimises it
+// only for later calls, so one long call would time the baseline (a quarter of the
+// optimised speed in V8), while the kernels, called thousands of times, run optimised.
 inline double fma_peak_sample(double seconds) {
-  const double probe = fma_loop_gflops(100000);
+  double probe = 0;
+  for (int i = 0; i < 8; ++i) probe = fma_loop_gflops(100000);
   return fma_loop_gflops(static_cast<std::int64_t>(seconds * probe * 1e9 / kFlopsPerFmaIteration) + 1);
 }
 

@@ -21,6 +21,7 @@ const COMMANDS = {
   'save-checkpoint': { id: 'number' },
   'load-checkpoint': { id: 'number', bytes: 'object' },
   stats: { id: 'number' },
+  'bench-gemm': { id: 'number', repeats: 'number' },
 };
 
 const EVENTS = {

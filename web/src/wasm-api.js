@@ -64,6 +64,12 @@ export class WasmTrainer {
     return json(module, withString(module, JSON.stringify(model), (ptr) => module._rl_check_model(ptr)));
   }
 
+  // The matrix kernels on the recipe's shapes beside this module's own FMA peak, one
+  // thread (rotorlab bench gemm's JSON): how far the page is from its own limit.
+  static benchGemm(module, repeats = 3) {
+    return json(module, module._rl_bench_gemm(repeats));
+  }
+
   static create(module, config) {
     const handle = withString(module, JSON.stringify(config), (ptr) => module._rl_create(ptr));
     if (!handle) throw new Error(lastError(module));

@@ -309,6 +309,13 @@ const handlers = {
     setState(session.finished ? 'finished' : 'paused');
     return { step: session.step, total: session.totalSteps, config: session.config() };
   },
+  // The kernels beside the module's own peak, measured where the page trains; refused
+  // while training, which it would slow and be slowed by.
+  async 'bench-gemm'(m) {
+    await ensureModule();
+    if (state === 'running') throw new Error('bench gemm: pause or finish the training first');
+    return WasmTrainer.benchGemm(module, m.repeats);
+  },
   stats() {
     return {
       memoryBytes: module ? module.HEAPU8.length : 0,

@@ -49,6 +49,20 @@ describe('WebAssembly trainer', () => {
     t.destroy();
   });
 
+  test("measures the kernels on the recipe's shapes beside the module's own FMA peak", () => {
+    const r = WasmTrainer.benchGemm(m, 1);
+    expect(r.simd).toBe('SIMD128');
+    expect(r.lanes).toBe(4);
+    expect(r.peak_gflops).toBeGreaterThan(0);
+    expect(r.kernels.length).toBeGreaterThan(10);
+    for (const k of r.kernels) {
+      expect(k.gflops).toBeGreaterThan(0);
+      expect(k.fraction_of_peak).toBeGreaterThan(0);
+    }
+    expect(r.critic_update.flops).toBeGreaterThan(r.actor_update.flops);
+    expect(() => WasmTrainer.benchGemm(m, 0)).toThrow('1 to 100 repeats');
+  });
+
   test('trains up to each evaluation the core schedules, and says when one is due', () => {
     const t = WasmTrainer.create(m, small(2500));
     t.setSchedule({ interval: 1000 });
