@@ -509,8 +509,12 @@ TEST(firmware_sil, matches_environment) {
         worst_observation = std::max(worst_observation, d);
         ASSERT_LE(d, kObservationTolerance) << "observation entry " << i << ", episode " << episode << " step " << step;
       }
+      // The policy's action for the observation the firmware built (equal to the
+      // Environment's within the tolerance above): only the PWM rounding may differ. Taken
+      // from the Environment's observation instead, the difference would also carry the
+      // observation's float differences times the policy's gain, which training sets.
       float reference[4];
-      rotorlab_compiled_policy()->eval(env_obs.data(), reference);
+      rotorlab_compiled_policy()->eval(controller.observation, reference);
       const std::array<float, 4> action = rotor_actions(out.motor);
       for (int r = 0; r < 4; ++r) {
         const float d = std::abs(action[r] - std::clamp(reference[r], -1.0f, 1.0f));
