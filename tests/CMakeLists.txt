@@ -72,3 +72,4 @@ rotorlab_filtered_test(rotorlab_reliability_tests reliability_complete_output "C
 rotorlab_filtered_test(rotorlab_reliability_tests reliability_input_limits "InputLimits.*")
 rotorlab_filtered_test(rotorlab_reliability_tests reliability_divergence "Divergence.*")
 rotorlab_filtered_test(rotorlab_reliability_tests reliability_truthful_reports "TruthfulReports.*")
+rotorlab_filtered_test(rotorlab_reliability_tests reliability_hostile_input "HostileInput.*")

@@ -41,6 +41,7 @@
 #include "core/sim/model_presets.hpp"
 #include "core/sim/quadrotor_model_json.hpp"
 #include "wasm/session.hpp"
+#include "core/util/json_limits.hpp"
 
 using rotorlab::FlightCheck;
 using rotorlab::PolicyEvaluation;
@@ -133,7 +134,7 @@ EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
 // core reads it, or null with the error naming the field (rl_last_error).
 EMSCRIPTEN_KEEPALIVE const char* rl_check_model(const char* model_json) {
   return guarded(
-      [&] { return text(rotorlab::model_to_json(rotorlab::model_from_json(nlohmann::json::parse(model_json))).dump()); },
+      [&] { return text(rotorlab::model_to_json(rotorlab::model_from_json(rotorlab::parse_json(std::string(model_json)))).dump()); },
       static_cast<const char*>(nullptr));
 }
 

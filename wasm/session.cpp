@@ -11,12 +11,13 @@
 #include "core/mdp/observation.hpp"
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/policy_export.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab::web {
 namespace {
 
 TrainingConfig parse_config(const std::string& text, bool threads) {
-  TrainingConfig config = training_config_from_json(nlohmann::json::parse(text));
+  TrainingConfig config = training_config_from_json(parse_json(text));
   if (!threads) config.td3.parallel_critics = false;
   validate(config);
   return config;

@@ -7,6 +7,7 @@
 
 #include "core/cli/commands.hpp"
 #include "core/sweep/run_files.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab::cli {
 
@@ -115,7 +116,7 @@ void check_config_unchanged(const fs::path& config_file, const TrainingConfig& t
   nlohmann::json held;
   try {
     std::ifstream in(config_file);
-    held = training_config_to_json(saved_training_config_from_json(nlohmann::json::parse(in)));
+    held = training_config_to_json(saved_training_config_from_json(parse_json(in)));
   } catch (const std::exception& e) {
     throw CommandError(refuse + " no longer holds this run's configuration (" + e.what() + ")" + advice);
   }

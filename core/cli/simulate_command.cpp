@@ -12,6 +12,7 @@
 #include "core/cli/simulate_line.hpp"
 #include "core/sim/quadrotor_dynamics.hpp"
 #include "core/sim/quadrotor_model_json.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab::cli {
 namespace {
@@ -45,7 +46,7 @@ void append(std::string& out, float x) {
 std::string simulate_line(const std::string& line, const DynamicsConstants<float>& constants) {
   json rollout;
   try {
-    rollout = json::parse(line);
+    rollout = parse_json(line);
   } catch (const json::exception& e) {  // syntax errors, and numbers beyond double range
     throw InputError(std::string("malformed JSON: ") + e.what());
   }

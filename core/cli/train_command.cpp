@@ -31,6 +31,7 @@
 #include "core/rl/policy_export.hpp"
 #include "core/rl/training_run.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab::cli {
 namespace {
@@ -109,7 +110,7 @@ void load_schedule(TrainOptions& o, const fs::path& dir) {
   std::ifstream in(dir / "run.json");
   if (!in) throw CommandError("cannot resume: " + (dir / "run.json").string() + " is missing");
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
+    const nlohmann::json j = parse_json(in);
     o.eval_interval = j.at("eval_interval").get<int64_t>();
     o.eval_episodes = j.at("eval_episodes").get<int>();
     o.checkpoint_interval = j.at("checkpoint_interval").get<int64_t>();

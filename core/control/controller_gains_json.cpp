@@ -1,4 +1,5 @@
 #include "core/control/controller_gains_json.hpp"
+#include "core/util/json_limits.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -98,7 +99,7 @@ json load_gains_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw GainsError("cannot open gains file " + path);
   try {
-    return json::parse(in);
+    return parse_json(in);
   } catch (const json::parse_error& e) {
     throw GainsError("gains file " + path + " is not valid JSON: " + e.what());
   }

@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab {
 namespace {
@@ -138,7 +139,7 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string
 
   TrainingConfig config;
   try {
-    config = saved_training_config_from_json(nlohmann::json::parse(config_text));
+    config = saved_training_config_from_json(parse_json(config_text));
   } catch (const std::exception& e) {
     throw CheckpointError(std::string("checkpoint configuration is invalid: ") + e.what());
   }

@@ -8,6 +8,7 @@
 
 #include "core/sim/model_presets.hpp"
 #include "core/sim/quadrotor_model_json.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab {
 namespace {
@@ -352,7 +353,7 @@ TrainingConfig load_training_config_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError("cannot open config file " + path);
   try {
-    return training_config_from_json(json::parse(in));
+    return training_config_from_json(parse_json(in));
   } catch (const json::exception& e) {
     throw ConfigError("config file " + path + " is not valid JSON: " + e.what());
   }

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "core/sim/quadrotor_model_json.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab {
 
@@ -45,7 +46,7 @@ const char* model_preset_json(const std::string& name) {
 QuadrotorModel model_preset(const std::string& name) {
   const char* text = model_preset_json(name);
   try {
-    return model_from_json(nlohmann::json::parse(text));
+    return model_from_json(parse_json(text));
   } catch (const nlohmann::json::exception& e) {
     throw ModelError("model preset \"" + name + "\" is not valid JSON: " + e.what());
   } catch (const ModelError& e) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab {
 namespace {
@@ -157,7 +158,7 @@ QuadrotorModel load_model_file(const std::string& path) {
   if (!in) throw ModelError("cannot open model file " + path);
   json j;
   try {
-    j = json::parse(in);
+    j = parse_json(in);
   } catch (const json::parse_error& e) {
     throw ModelError("model file " + path + " is not valid JSON: " + e.what());
   }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab {
 
@@ -70,7 +71,7 @@ std::optional<json> read_json(const fs::path& path) {
   std::ifstream in(path);
   if (!in) return std::nullopt;
   try {
-    return json::parse(in);
+    return parse_json(in);
   } catch (const json::exception&) {
     return std::nullopt;
   }

@@ -7,6 +7,7 @@
 
 #include "core/sweep/child_process.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab {
 
@@ -21,7 +22,7 @@ json read_submissions(const fs::path& sweep_dir) {
   std::ifstream in(submissions_file(sweep_dir));
   if (!in) return json::array();
   try {
-    return json::parse(in);
+    return parse_json(in);
   } catch (const json::exception& e) {
     throw SweepError(submissions_file(sweep_dir).string() + " is damaged: " + e.what());
   }

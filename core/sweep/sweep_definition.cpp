@@ -6,6 +6,7 @@
 
 #include "core/rl/evaluation.hpp"
 #include "core/util/json_source_lines.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab {
 namespace {
@@ -198,7 +199,7 @@ void read_configurations(const Reader& r, const json& j, SweepDefinition& sweep)
 SweepDefinition parse_sweep(const std::string& text, const std::string& source) {
   json j;
   try {
-    j = json::parse(text);
+    j = parse_json(text);
   } catch (const json::parse_error& e) {
     // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: why".
     std::string why = e.what();

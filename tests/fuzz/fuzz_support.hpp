@@ -1,11 +1,14 @@
 #pragma once
 // What every fuzz target shares: the input as text, and parsing it as JSON the way the
-// commands do (a syntax error is a normal rejection, not a finding).
+// commands do, within the limits of core/util/json_limits.hpp (a syntax error or a text
+// past a limit is a normal rejection, not a finding).
 #include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+
+#include "core/util/json_limits.hpp"
 
 namespace fuzz {
 
@@ -13,7 +16,7 @@ inline std::string text(const uint8_t* data, size_t size) { return std::string(r
 
 inline std::optional<nlohmann::json> json_of(const uint8_t* data, size_t size) {
   try {
-    return nlohmann::json::parse(text(data, size));
+    return rotorlab::parse_json(text(data, size));
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
   }

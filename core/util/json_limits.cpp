@@ -1,0 +1,42 @@
+#include "core/util/json_limits.hpp"
+
+#include <vector>
+
+namespace rotorlab {
+
+namespace {
+
+using json = nlohmann::json;
+
+[[noreturn]] void over_limit(std::size_t byte, const std::string& what) {
+  throw json::parse_error::create(101, byte, what, nullptr);
+}
+
+}  // namespace
+
+json parse_json(const std::string& text) {
+  if (text.size() > kMaxJsonBytes)
+    over_limit(kMaxJsonBytes, "the text is longer than " + std::to_string(kMaxJsonBytes >> 20) +
+                                  " MiB, rotorlab's limit for JSON input");
+  // The callback sees each value's depth as it is parsed, before anything deeper is built.
+  const json::parser_callback_t depth_guard = [](int depth, json::parse_event_t event, json&) {
+    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
+        depth >= kMaxJsonDepth)
+      over_limit(0, "values are nested deeper than " + std::to_string(kMaxJsonDepth) +
+                        " levels, rotorlab's limit for JSON input");
+    return true;
+  };
+  return json::parse(text, depth_guard);
+}
+
+json parse_json(std::istream& in) {
+  std::string text;
+  std::vector<char> chunk(1 << 16);
+  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxJsonBytes) break;  // parse_json refuses it, naming the limit
+  }
+  return parse_json(text);
+}
+
+}  // namespace rotorlab
