@@ -80,7 +80,8 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
                                             "mdp.full_episode_fraction", "td3.exploration_noise",
                                             "td3.shared_critic_batch", "td3.polyak",
                                             "td3.actor_optimizer.learning_rate",
-                                            "td3.critic_optimizer.learning_rate"}));
+                                            "td3.critic_optimizer.learning_rate", "td3.critic_warmup",
+                                            "td3.actor_warmup"}));
 }
 
 // The paper's tracking choice (no exploration-noise decay), stronger disturbances (a steady
@@ -88,7 +89,8 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
 // from the drone), starts within 1.5 m/s per axis (a figure eight at 3.5 s drives the
 // drone to 2 m/s off its reference's velocity) and a fifth of the episodes in full
 // (docs/results.md, "Tracking at 3.5 s: wider velocity starts"); it keeps the learning
-// rates and Polyak factor it was measured with, the recipe's before "Time to a flying policy".
+// rates, Polyak factor and warm-up it was measured with, the recipe's before "Time to a
+// flying policy".
 TEST(ShippedConfigs, TrackingIsTheRecipeForFasterFlight) {
   const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "tracking.json");
   std::set<std::string> changed;
@@ -97,7 +99,8 @@ TEST(ShippedConfigs, TrackingIsTheRecipeForFasterFlight) {
                                             "mdp.disturbance_distribution", "mdp.initial_linear_velocity",
                                             "mdp.full_episode_fraction", "td3.polyak",
                                             "td3.actor_optimizer.learning_rate",
-                                            "td3.critic_optimizer.learning_rate"}));
+                                            "td3.critic_optimizer.learning_rate", "td3.critic_warmup",
+                                            "td3.actor_warmup"}));
   EXPECT_FLOAT_EQ(c.td3.polyak, 0.995f);
   EXPECT_FALSE(c.mdp.exploration_noise_decay);
   EXPECT_FLOAT_EQ(c.mdp.disturbance_force, 0.3f);

@@ -33,8 +33,10 @@ struct Td3Config {
   float exploration_decay = 0.9f;  // applied every decay interval from decay start
   int64_t exploration_decay_start = 500000;
   int64_t exploration_decay_interval = 100000;
-  int64_t critic_warmup = 15000;
-  int64_t actor_warmup = 30000;
+  // Steps before the first critic and actor updates (the reference: 15000 and 30000): a
+  // third of the reference's, which flies sooner (docs/results.md, "Time to a flying policy").
+  int64_t critic_warmup = 5000;
+  int64_t actor_warmup = 10000;
   // The reference training configuration's step count (reference §3, "total": 300001,
   // one past the paper's 300k), also the replay capacity in transitions. The paper's
   // numbers and the README's are for 300000 (`rotorlab train --steps 300000`).
@@ -57,6 +59,8 @@ struct Td3Config {
     c.actor_optimizer = nn::AdamConfig{};
     c.critic_optimizer = nn::AdamConfig{};
     c.polyak = 0.995f;
+    c.critic_warmup = 15000;
+    c.actor_warmup = 30000;
     c.exploration_noise = 0.1f;
     c.shared_critic_batch = false;
     return c;

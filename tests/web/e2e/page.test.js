@@ -63,8 +63,8 @@ describe('browser trainer page', () => {
     await page.waitForFunction(() => window.__rotorlab.page.step > 0, null, { timeout: 20000 });
     expect((await state()).status).toMatch('Training');
 
-    // Pause once the critics train (before 15k steps nothing learns and the steps fly by;
-    // after it they take a few seconds): the steps stop.
+    // Pause once the critics train (before the warm-up's 5k steps nothing learns and the
+    // steps fly by; after it they take a few seconds): the steps stop.
     await page.waitForFunction(() => window.__rotorlab.page.step >= 15500, null, { timeout: 30000 });
     await button('Pause').click();
     await page.waitForFunction(() => window.__rotorlab.page.state === 'paused', null, { timeout: 10000 });
@@ -278,7 +278,7 @@ describe('browser trainer page', () => {
   });
 
   test("the relaxed module's kernels give the SIMD128 module's evaluations, rounding apart", async () => {
-    // 2000 steps are before the first update (critic warm-up 15k): both evaluate the same
+    // 2000 steps are before the first update (critic warm-up 5k): both evaluate the same
     // initial actor, so what differs is the forward products' fused against unfused rounding.
     const relaxed = await trainsWithModule('threads=1', 'rotorlab-threads-relaxed');
     const plain = await trainsWithModule('simd=128', 'rotorlab-threads');
