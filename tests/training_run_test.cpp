@@ -116,6 +116,23 @@ TEST(TrainingRun, AFixedLengthRunRecordsItsFlightAndTrainsOn) {
   EXPECT_EQ(run.kept_step(), 3000);
 }
 
+TEST(TrainingRun, AFlightRecordReadsBackFromItsJson) {
+  FlightRecord r{70000, 2.25, verdict(true)};
+  r.check.hover = {256, 0.996, 0.01, 0.008};
+  const FlightRecord back = flight_record_from_json(flight_record_to_json(r));
+  EXPECT_EQ(back.step, 70000);
+  EXPECT_EQ(back.seconds, 2.25);
+  EXPECT_TRUE(back.check.flies);
+  EXPECT_EQ(back.check.episodes.length_mean, 490);
+  EXPECT_EQ(back.check.hover.survival, 0.996);
+  EXPECT_EQ(back.check.hover.position_error_xy_m, 0.008);
+  // A check whose episodes missed the bar has no hover numbers, and reads back without them.
+  const FlightRecord missed = flight_record_from_json(flight_record_to_json({10000, 0.5, verdict(false)}));
+  EXPECT_FALSE(missed.check.flies);
+  EXPECT_EQ(missed.check.hover.episodes, 0);
+  EXPECT_THROW(flight_record_from_json(nlohmann::json{{"step", 1}}), nlohmann::json::exception);
+}
+
 TEST(TrainingRun, ARunThatNeverFliesKeepsItsBestCurvesPolicy) {
   Td3 td3(short_run(3000));
   TrainingRun run(td3, 1000, true);

@@ -16,9 +16,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "core/cli/commands.hpp"
@@ -99,10 +99,7 @@ void save_schedule(const TrainOptions& o, const fs::path& dir) {
                             {"metrics_hash", o.metrics.hash},
                             {"until_flying", o.until_flying}};
   nlohmann::json out = j;
-  if (o.flight)
-    out["flew"] = {{"step", o.flight->step},
-                   {"seconds", o.flight->seconds},
-                   {"check", flight_check_to_json(o.flight->check)}};
+  if (o.flight) out["flew"] = flight_record_to_json(*o.flight);
   write_file_atomically((dir / "run.json").string(), out.dump(2) + "\n");
 }
 
@@ -118,16 +115,7 @@ void load_schedule(TrainOptions& o, const fs::path& dir) {
     o.run_id = j.value("run_id", std::string());                               // the same
     o.metrics = {j.value("metrics_bytes", uint64_t{0}), j.value("metrics_hash", uint64_t{0})};
     o.until_flying = j.value("until_flying", false);  // older runs trained their steps
-    if (j.contains("flew")) {
-      const nlohmann::json& f = j.at("flew");
-      FlightRecord r{f.at("step").get<int64_t>(), f.at("seconds").get<double>(), {}};
-      const nlohmann::json& c = f.at("check");
-      r.check.flies = c.at("flies").get<bool>();
-      r.check.episodes.length_mean = c.at("episode_length_mean").get<double>();
-      r.check.hover.survival = c.at("hover_survival").get<double>();
-      r.check.hover.position_error_xy_m = c.at("hover_position_error_xy_m").get<double>();
-      o.flight = r;
-    }
+    if (j.contains("flew")) o.flight = flight_record_from_json(j.at("flew"));
   } catch (const nlohmann::json::exception& e) {
     throw CommandError("cannot resume: " + (dir / "run.json").string() + " is damaged: " + e.what());
   }

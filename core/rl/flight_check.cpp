@@ -5,7 +5,8 @@
 namespace rotorlab {
 
 namespace {
-// The curve's mean over 32 episodes may fall this far below the full check's.
+// A curve's mean (other episodes, and as few as the page's 32) may fall this far below
+// the full check's.
 constexpr double kScreenMargin = 10;
 }  // namespace
 

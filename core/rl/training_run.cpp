@@ -66,6 +66,22 @@ void TrainingRun::checked(const FlightCheckResult& check, double seconds) {
   if (check.flies && !flight_) flight_ = FlightRecord{td3_->step(), seconds, check};
 }
 
+nlohmann::json flight_record_to_json(const FlightRecord& r) {
+  return {{"step", r.step}, {"seconds", r.seconds}, {"check", flight_check_to_json(r.check)}};
+}
+
+FlightRecord flight_record_from_json(const nlohmann::json& j) {
+  FlightRecord r{j.at("step").get<int64_t>(), j.at("seconds").get<double>(), {}};
+  const nlohmann::json& c = j.at("check");
+  r.check.flies = c.at("flies").get<bool>();
+  r.check.episodes.length_mean = c.at("episode_length_mean").get<double>();
+  if (c.contains("hover_survival")) {  // a check whose episodes missed the bar flew no hover test
+    r.check.hover.survival = c.at("hover_survival").get<double>();
+    r.check.hover.position_error_xy_m = c.at("hover_position_error_xy_m").get<double>();
+  }
+  return r;
+}
+
 const nn::Mlp<float>& TrainingRun::kept_policy() const { return keeps_best() ? best_policy_ : td3_->policy(); }
 
 int64_t TrainingRun::kept_step() const { return keeps_best() ? best_step_ : td3_->step(); }

@@ -28,6 +28,11 @@ struct FlightRecord {
   FlightCheckResult check;
 };
 
+// Its JSON (run.json's "flew"): step, seconds, check (flight_check_to_json). from_json
+// throws nlohmann's exception naming what is missing.
+nlohmann::json flight_record_to_json(const FlightRecord& r);
+FlightRecord flight_record_from_json(const nlohmann::json& j);
+
 class TrainingRun {
  public:
   // Evaluates in `setting` (evaluation_setting: the training configuration with overrides).
