@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,7 @@
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/flight_check.hpp"
+#include "core/rl/training_run.hpp"
 #include "core/rl/perturbed_evaluation.hpp"
 #include "core/rl/policy_export.hpp"
 #include "core/util/atomic_file.hpp"
@@ -35,17 +37,16 @@ struct EvalOptions {
   int perturb_models = 32, perturb_episodes = 16;
 };
 
-// When the run in this folder first flew, as `train` recorded it in run.json (null if not).
-nlohmann::json recorded_flight(const std::string& where) {
+// When the run in this folder first flew, as `train` recorded it in run.json.
+std::optional<FlightRecord> recorded_flight(const std::string& where) {
   const std::filesystem::path run = std::filesystem::path(where) / "run.json";
-  if (!std::filesystem::is_directory(where) || !std::filesystem::is_regular_file(run)) return nullptr;
+  if (!std::filesystem::is_directory(where) || !std::filesystem::is_regular_file(run)) return std::nullopt;
   try {
     const nlohmann::json j = read_json_file(run.string());
-    if (!j.contains("flew")) return nullptr;
-    const nlohmann::json& f = j.at("flew");
-    return {{"step", f.at("step").get<int64_t>()}, {"seconds", f.at("seconds").get<double>()}};
+    if (!j.contains("flew")) return std::nullopt;
+    return flight_record_from_json(j.at("flew"));
   } catch (const std::exception&) {
-    return nullptr;  // the checkpoint is what eval flies; a damaged run.json only loses this note
+    return std::nullopt;  // the checkpoint is what eval flies; a damaged run.json only loses this note
   }
 }
 
@@ -86,16 +87,7 @@ EvaluatedPolicy from_header(const std::string& path, const std::string& model) {
     throw CommandError(path + ": its observation has " + std::to_string(h.observation_dim) +
                        " values, which rotorlab's MDP does not lay out for an action history of " +
                        std::to_string(h.action_history));
-  std::vector<int> sizes = {h.layers.front().inputs};
-  for (const auto& layer : h.layers) sizes.push_back(layer.outputs);
-  const nn::Activation act = h.activation == PolicyActivation::tanh ? nn::Activation::tanh : nn::Activation::fast_tanh;
-  p.actor = nn::Mlp<float>(sizes, act, act);
-  for (size_t l = 0; l < h.layers.size(); ++l) {
-    auto& layer = p.actor.layer(static_cast<int>(l));
-    layer.weight = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        h.layers[l].weight.data(), h.layers[l].outputs, h.layers[l].inputs);
-    layer.bias = Eigen::Map<const Eigen::VectorXf>(h.layers[l].bias.data(), h.layers[l].outputs);
-  }
+  p.actor = actor_from_header(h);
   return p;
 }
 
@@ -111,7 +103,7 @@ void run_eval(const EvalOptions& o) {
   const EvaluationResult e = evaluate_policy(actor, s.model, s.mdp, o.episodes, o.seed);
   const HoverResult h = hover_test(actor, s.model, s.mdp, o.episodes, o.seed + 1);
   const bool flies = meets_flight_bar(e, h);
-  const nlohmann::json flew = recorded_flight(o.checkpoint);
+  const std::optional<FlightRecord> flew = recorded_flight(o.checkpoint);
   std::vector<PerturbedEvaluation> perturbed;
   for (double spread : o.perturb)
     perturbed.push_back(evaluate_perturbed(actor, s.model, s.mdp, spread, o.perturb_models,
@@ -124,7 +116,7 @@ void run_eval(const EvalOptions& o) {
                 {"hover_position_error_m", h.position_error_m},
                 {"hover_position_error_xy_m", h.position_error_xy_m},
                 {"flies", flies}});
-    if (!flew.is_null()) out["flew_at"] = {{"step", flew.at("step")}, {"seconds", flew.at("seconds")}};
+    if (flew) out["flew_at"] = {{"step", flew->step}, {"seconds", flew->seconds}};
     if (!perturbed.empty()) {
       out["perturbed"] = nlohmann::json::array();
       for (const auto& p : perturbed) out["perturbed"].push_back(perturbed_evaluation_to_json(p));
@@ -141,9 +133,9 @@ void run_eval(const EvalOptions& o) {
   const FlightBar bar;
   std::printf("  flies           %s (the bar: episode length >= %.0f, hover survival >= %.0f %%, xy error <= %.2f m)\n",
               flies ? "yes" : "NO", bar.min_episode_length_mean, 100 * bar.min_hover_survival, bar.max_hover_error_xy_m);
-  if (!flew.is_null())
-    std::printf("  first flew      at step %lld, %.1f s into training\n", flew.at("step").get<long long>(),
-                flew.at("seconds").get<double>());
+  if (flew)
+    std::printf("  first flew      at step %lld, %.1f s into training\n", static_cast<long long>(flew->step),
+                flew->seconds);
   for (const auto& p : perturbed)
     std::printf("  perturbed +-%.0f %% (%d models x %d): hover %.1f %% survive (worst model %.1f %%), error %.3f m, "
                 "%.3f m in xy; episode length %.1f\n",

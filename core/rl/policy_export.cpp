@@ -44,4 +44,19 @@ PolicyHeaderInfo policy_header_info(const Td3& td3, const nn::Mlp<float>& actor,
 
 std::string export_policy_header(const Td3& td3) { return write_policy_header(policy_header_info(td3)); }
 
+nn::Mlp<float> actor_from_header(const PolicyHeaderInfo& info) {
+  std::vector<int> sizes = {info.layers.front().inputs};
+  for (const auto& layer : info.layers) sizes.push_back(layer.outputs);
+  const nn::Activation act = info.activation == PolicyActivation::tanh ? nn::Activation::tanh : nn::Activation::fast_tanh;
+  nn::Mlp<float> actor(sizes, act, act);
+  for (size_t l = 0; l < info.layers.size(); ++l) {
+    const PolicyHeaderLayer& in = info.layers[l];
+    auto& layer = actor.layer(static_cast<int>(l));
+    layer.weight = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        in.weight.data(), in.outputs, in.inputs);
+    layer.bias = Eigen::Map<const Eigen::VectorXf>(in.bias.data(), in.outputs);
+  }
+  return actor;
+}
+
 }  // namespace rotorlab
