@@ -68,3 +68,37 @@ TEST(HoverTest, ExactHoverThrustStaysAtTheOriginAndMoreClimbsOut) {
   EXPECT_EQ(climbing.survival, 0.0);
   EXPECT_TRUE(std::isinf(climbing.position_error_m));
 }
+
+TEST(PolicyEvaluation, AHelperThreadFliesHalfTheLanesWithTheSameNumbers) {
+  // 100 episodes: lanes in two unequal parts. An untrained 64-wide actor: episodes end at
+  // many different steps, and the hidden layers take the kernels' every path.
+  const MdpConfig mdp;
+  Rng rng(5);
+  nn::Mlp<float> actor({mdp.actor_observation_dim(), 64, 64, 4}, nn::Activation::fast_tanh, nn::Activation::fast_tanh);
+  auto uniform = [&rng] { return rng.uniform(); };
+  actor.init(uniform);
+  WorkerThread helper(true), none(false);
+  const EvaluationResult alone = evaluate_policy(actor, crazyflie_model(), mdp, 100, 9, &none);
+  const EvaluationResult shared = evaluate_policy(actor, crazyflie_model(), mdp, 100, 9, &helper);
+  EXPECT_EQ(shared.length_mean, alone.length_mean);
+  EXPECT_EQ(shared.length_std, alone.length_std);
+  EXPECT_EQ(shared.return_mean, alone.return_mean);
+  EXPECT_EQ(shared.return_std, alone.return_std);
+  EXPECT_GT(alone.length_std, 0.0);
+  // The hover test of a policy that survives it, where the error sums are long.
+  const QuadrotorModel model = crazyflie_model();
+  const double hover_rpm = std::sqrt(model.mass * -model.gravity.z() / (4 * model.thrust_curve[2]));
+  MdpConfig calm = mdp;
+  calm.initial_linear_velocity = 0;
+  calm.initial_angular_velocity = 0;
+  calm.disturbances = false;
+  calm.rotor_delay = false;
+  const nn::Mlp<float> hover = constant_actor(calm, model, hover_rpm);
+  const HoverResult h1 = hover_test(hover, model, calm, 100, 4, 300, &none);
+  const HoverResult h2 = hover_test(hover, model, calm, 100, 4, 300, &helper);
+  EXPECT_GT(h1.survival, 0.0);
+  EXPECT_GT(h1.position_error_m, 0.0);
+  EXPECT_EQ(h2.survival, h1.survival);
+  EXPECT_EQ(h2.position_error_m, h1.position_error_m);
+  EXPECT_EQ(h2.position_error_xy_m, h1.position_error_xy_m);
+}

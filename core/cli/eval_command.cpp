@@ -100,8 +100,10 @@ void run_eval(const EvalOptions& o) {
   EvaluationSetting s = evaluation_setting(policy.config, overrides);
   if (!o.model.empty()) s.model = model_option(o.model);  // the policy flown on another airframe
   const nn::Mlp<float>& actor = policy.actor;
-  const EvaluationResult e = evaluate_policy(actor, s.model, s.mdp, o.episodes, o.seed);
-  const HoverResult h = hover_test(actor, s.model, s.mdp, o.episodes, o.seed + 1);
+  // Two threads where the run trained on two (td3.parallel_critics): the same numbers.
+  WorkerThread helper(policy.config.td3.parallel_critics);
+  const EvaluationResult e = evaluate_policy(actor, s.model, s.mdp, o.episodes, o.seed, &helper);
+  const HoverResult h = hover_test(actor, s.model, s.mdp, o.episodes, o.seed + 1, kHoverTestSteps, &helper);
   const bool flies = meets_flight_bar(e, h);
   const std::optional<FlightRecord> flew = recorded_flight(o.checkpoint);
   std::vector<PerturbedEvaluation> perturbed;

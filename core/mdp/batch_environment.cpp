@@ -114,6 +114,11 @@ void BatchEnvironment::restart(int env) {
 }
 
 void BatchEnvironment::step(const float* actions, const RewardWeights& weights) {
+  step_lanes(actions, weights, 0, width_);
+  finish_step(actions);
+}
+
+void BatchEnvironment::step_lanes(const float* actions, const RewardWeights& weights, int begin, int end) {
   const int w = width_;
   float* state = state_.data();
   const float* disturbance = disturbance_.data();
@@ -121,7 +126,7 @@ void BatchEnvironment::step(const float* actions, const RewardWeights& weights) 
   float* worst = worst_.data();
   const PositionIntegral integral = position_integral(config_, model_.dt);
   // Dynamics, reward and the state rows of the observation, 16 environments at a time.
-  for (int i = 0; i < w; i += Pack::kWidth) {
+  for (int i = begin; i < end; i += Pack::kWidth) {
     QuadrotorState<Pack> s = load_state(state, w, i);
     const Disturbance<Pack> d = load_disturbance(disturbance, w, i);
     Pack a[4];
@@ -148,12 +153,17 @@ void BatchEnvironment::step(const float* actions, const RewardWeights& weights) 
     largest(s.angular_velocity()).store(worst + 2 * w + i);
   }
   // Termination (as is_terminal: NaN counts as out of bounds) and truncation.
-  for (int i = 0; i < w; ++i) {
+  for (int i = begin; i < end; ++i) {
     terminated_[i] = !(worst[i] <= config_.position_limit) || !(worst[w + i] <= config_.linear_velocity_limit) ||
                      !(worst[2 * w + i] <= config_.angular_velocity_limit);
     steps_[i] += 1;
     truncated_[i] = steps_[i] >= limit_[i];
   }
+}
+
+void BatchEnvironment::finish_step(const float* actions) {
+  const int w = width_;
+  float* obs = observation_.data();
   // Action history: shift one slot towards "oldest" and append the clamped actions.
   const int n = config_.action_history;
   if (n > 0) {

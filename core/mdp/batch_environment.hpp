@@ -30,6 +30,14 @@ class BatchEnvironment {
 
   // actions: feature-major [4][width()]. Rewards use the state before the step.
   void step(const float* actions, const RewardWeights& weights);
+  // step() in two parts, for a caller that spreads the lanes over threads: step_lanes for
+  // disjoint ranges [begin, end) that cover [0, width()), each a multiple of kLaneBlock
+  // (dynamics, reward, termination: nothing shared between lanes), at once or in any
+  // order; then finish_step (action history, observation noise and restarts, which draw
+  // from the batch's one Rng in lane order). Together they are step(), number for number.
+  static constexpr int kLaneBlock = Pack::kWidth;
+  void step_lanes(const float* actions, const RewardWeights& weights, int begin, int end);
+  void finish_step(const float* actions);
 
   const float* observation() const { return observation_.data(); }  // [actor dim][width()]
   const float* reward() const { return reward_.data(); }

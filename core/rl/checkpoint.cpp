@@ -1,10 +1,13 @@
 #include "core/rl/checkpoint.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <new>
+#include <vector>
 
 #include "core/util/atomic_file.hpp"
 #include "core/util/json_limits.hpp"
@@ -44,10 +47,18 @@ uint32_t crc32_update(uint32_t crc, const void* data, size_t n) {
   return ~crc;
 }
 
-size_t state_size(Td3& td3) {
-  size_t n = 0;
-  td3.for_each_state([&](void*, size_t bytes) { n += bytes; });
-  return n;
+// The state's named sections in order (consecutive pieces of one name), with their sizes.
+struct Section {
+  std::string name;
+  uint64_t bytes;
+};
+std::vector<Section> state_sections(Td3& td3) {
+  std::vector<Section> out;
+  td3.for_each_state([&](const char* name, void*, size_t bytes) {
+    if (out.empty() || out.back().name != name) out.push_back({name, 0});
+    out.back().bytes += bytes;
+  });
+  return out;
 }
 
 template <class T>
@@ -55,6 +66,10 @@ void append_pod(std::string& out, const T& value) {
   out.append(reinterpret_cast<const char*>(&value), sizeof value);
 }
 
+// Section names and counts a version 3 file may declare: far more than any build writes,
+// few enough that a crafted table of contents costs nothing to read.
+constexpr uint32_t kMaxSections = 256;
+constexpr uint32_t kMaxSectionName = 64;
 }  // namespace
 
 uint32_t checkpoint_crc32(const void* data, size_t n) { return crc32_update(0, data, n); }
@@ -77,18 +92,105 @@ void write_checkpoint(Td3& td3, const std::string& run_id, Sink&& sink) {
   header += config;
   append_pod(header, static_cast<uint64_t>(run_id.size()));
   header += run_id;
-  append_pod(header, static_cast<uint64_t>(state_size(td3)));
+  const std::vector<Section> sections = state_sections(td3);
+  append_pod(header, static_cast<uint32_t>(sections.size()));
+  for (const Section& section : sections) {
+    append_pod(header, static_cast<uint32_t>(section.name.size()));
+    header += section.name;
+    append_pod(header, section.bytes);
+  }
   put(header.data(), header.size());
-  td3.for_each_state(put);
+  td3.for_each_state([&](const char*, void* data, size_t bytes) { put(data, bytes); });
   sink(&crc, sizeof crc);
 }
 
 std::string checkpoint_bytes(Td3& td3, const std::string& run_id) {
   std::string out;
-  out.reserve(state_size(td3) + (1 << 14));
+  size_t state = 0;
+  for (const Section& section : state_sections(td3)) state += section.bytes;
+  out.reserve(state + (1 << 14));
   write_checkpoint(td3, run_id, [&](const void* data, size_t bytes) { out.append(static_cast<const char*>(data), bytes); });
   return out;
 }
+
+namespace {
+
+TrainingConfig checkpoint_config(const std::string& text) {
+  try {
+    return saved_training_config_from_json(parse_json(text));
+  } catch (const std::exception& e) {
+    throw CheckpointError(std::string("checkpoint configuration is invalid: ") + e.what());
+  }
+}
+
+// The run a checkpoint's configuration describes, built to be loaded into.
+std::unique_ptr<Td3> build_run(const TrainingConfig& config) {
+  try {
+    return std::make_unique<Td3>(config);
+  } catch (const std::bad_alloc&) {
+    throw CheckpointError("checkpoint configuration (td3.total_steps " + std::to_string(config.td3.total_steps) +
+                          ") needs a larger replay buffer than this machine can allocate");
+  }
+}
+
+// Versions 1 and 2: the state in one piece of `size` bytes at `data`, the whole ring in it.
+void load_whole_state(Td3& td3, const std::string& bytes, size_t data, uint64_t size) {
+  uint64_t expected = 0;
+  td3.for_each_state([&](const char*, void*, size_t n) { expected += n; }, ReplayBuffer::Layout::whole);
+  if (expected != size)
+    throw CheckpointError("checkpoint state (" + std::to_string(size) + " bytes) does not match its configuration (" +
+                          std::to_string(expected) + " bytes expected)");
+  try {
+    td3.for_each_state(
+        [&](const char*, void* out, size_t n) {
+          std::memcpy(out, bytes.data() + data, n);
+          data += n;
+        },
+        ReplayBuffer::Layout::whole);
+  } catch (const std::invalid_argument& e) {  // the replay buffer's counters
+    throw CheckpointError(std::string("checkpoint replay buffer: ") + e.what());
+  }
+}
+
+// Version 3: the state as named sections, each loaded into the part of the run of that
+// name; a section whose name, order or size differs from this build's layout is an
+// error naming it. `data` is where the sections' bytes start, `toc` their table.
+void load_sections(Td3& td3, const std::string& bytes, size_t data, const std::vector<Section>& toc) {
+  size_t index = 0, used = 0, offset = data;  // the current section, bytes of it loaded
+  const char* current = nullptr;               // this build's current section
+  const auto finish = [&] {
+    if (used != toc[index].bytes)
+      throw CheckpointError("checkpoint section " + toc[index].name + " holds " + std::to_string(toc[index].bytes) +
+                            " bytes where this build's layout has " + std::to_string(used));
+    offset += toc[index].bytes;
+  };
+  try {
+    td3.for_each_state([&](const char* name, void* out, size_t n) {
+      if (!current || std::strcmp(current, name) != 0) {
+        if (current) finish(), ++index;
+        current = name;
+        used = 0;
+        if (index == toc.size())
+          throw CheckpointError(std::string("checkpoint has no section ") + name + " (it ends after " +
+                                (index ? toc[index - 1].name : std::string("its table")) + ")");
+        if (toc[index].name != name)
+          throw CheckpointError("checkpoint has section " + toc[index].name + " where this build expects " + name);
+      }
+      if (n > toc[index].bytes - used)
+        throw CheckpointError("checkpoint section " + toc[index].name + " holds " + std::to_string(toc[index].bytes) +
+                              " bytes, fewer than this build's layout needs");
+      std::memcpy(out, bytes.data() + offset + used, n);
+      used += n;
+    });
+  } catch (const std::invalid_argument& e) {  // the replay buffer's counters
+    throw CheckpointError(std::string("checkpoint section replay_buffer: ") + e.what());
+  }
+  finish();
+  if (index + 1 != toc.size())
+    throw CheckpointError("checkpoint has a section " + toc[index + 1].name + " this build does not know");
+}
+
+}  // namespace
 
 std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string* run_id) {
   size_t at = 0;
@@ -97,35 +199,47 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string
       throw CheckpointError(std::string("checkpoint is truncated: it ends inside the ") + what + " (" +
                             std::to_string(bytes.size()) + " bytes)");
   };
-  const auto read_u64 = [&](const char* what) {
-    need(8, what);
-    uint64_t v;
-    std::memcpy(&v, bytes.data() + at, 8);
-    at += 8;
-    return v;
+  const auto read_pod = [&](auto value, const char* what) {
+    need(sizeof value, what);
+    std::memcpy(&value, bytes.data() + at, sizeof value);
+    at += sizeof value;
+    return value;
+  };
+  const auto read_text = [&](uint64_t n, const char* what) {
+    need(n, what);
+    std::string text = bytes.substr(at, n);
+    at += n;
+    return text;
   };
   if (bytes.size() < kMagicSize || bytes.compare(0, kMagicSize, kMagic) != 0)
     throw CheckpointError("not a rotorlab checkpoint (the file does not start with ROTORLAB-CHECKPOINT)");
   at = kMagicSize;
-  need(4, "version");
-  uint32_t version;
-  std::memcpy(&version, bytes.data() + at, 4);
-  at += 4;
-  if (version != kCheckpointVersion && version != 1)
+  const uint32_t version = read_pod(uint32_t{}, "version");
+  if (version < 1 || version > kCheckpointVersion)
     throw CheckpointError("checkpoint format version " + std::to_string(version) + " is not supported (this build reads " +
-                          std::to_string(kCheckpointVersion) + ")");
-  const uint64_t config_size = read_u64("configuration size");
-  need(config_size, "configuration");
-  const std::string config_text = bytes.substr(at, config_size);
-  at += config_size;
-  std::string identity;
-  if (version >= 2) {
-    const uint64_t identity_size = read_u64("run identity size");
-    need(identity_size, "run identity");
-    identity = bytes.substr(at, identity_size);
-    at += identity_size;
+                          "1 to " + std::to_string(kCheckpointVersion) + ")");
+  const std::string config_text = read_text(read_pod(uint64_t{}, "configuration size"), "configuration");
+  const std::string identity = version >= 2 ? read_text(read_pod(uint64_t{}, "run identity size"), "run identity") : "";
+  // Versions 1 and 2: the state in one piece, its size first.
+  uint64_t state = version < 3 ? read_pod(uint64_t{}, "state size") : 0;
+  std::vector<Section> toc;
+  if (version >= 3) {
+    const uint32_t count = read_pod(uint32_t{}, "table of sections");
+    if (count == 0 || count > kMaxSections)
+      throw CheckpointError("checkpoint declares " + std::to_string(count) + " sections (at most " +
+                            std::to_string(kMaxSections) + ")");
+    for (uint32_t i = 0; i < count; ++i) {
+      const uint32_t length = read_pod(uint32_t{}, "table of sections");
+      if (length == 0 || length > kMaxSectionName)
+        throw CheckpointError("checkpoint section " + std::to_string(i + 1) + " has a name of " + std::to_string(length) +
+                              " bytes (1 to " + std::to_string(kMaxSectionName) + ")");
+      std::string name = read_text(length, "table of sections");
+      const uint64_t size = read_pod(uint64_t{}, "table of sections");
+      if (size > bytes.size()) throw CheckpointError("checkpoint is truncated: it ends inside section " + name);
+      state += size;  // no overflow: each term is at most the file's size, and there are few
+      toc.push_back({std::move(name), size});
+    }
   }
-  const uint64_t state = read_u64("state size");
   if (state > bytes.size() - at || bytes.size() - at - state < 4)  // without overflow for any stored size
     throw CheckpointError("checkpoint is truncated: it ends inside the training state (" + std::to_string(bytes.size()) +
                           " bytes)");
@@ -136,29 +250,19 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string
                           " unexpected bytes after its end");
   if (crc32_update(0, bytes.data(), at + state) != stored_crc)
     throw CheckpointError("checkpoint is corrupted (checksum mismatch)");
-
-  TrainingConfig config;
-  try {
-    config = saved_training_config_from_json(parse_json(config_text));
-  } catch (const std::exception& e) {
-    throw CheckpointError(std::string("checkpoint configuration is invalid: ") + e.what());
+  const TrainingConfig config = checkpoint_config(config_text);
+  if (version < 3) {
+    // The whole ring was stored (at least 23 floats a record) with the networks and their
+    // optimiser moments: a state smaller than that cannot match, and the run it describes
+    // is not built (a crafted header could ask for gigabytes).
+    const double records = static_cast<double>(config.td3.total_steps) * 1.25;
+    const double hidden = config.td3.hidden_units;
+    if (static_cast<double>(state) < records * 23 * 4 + 12 * hidden * hidden * 4)
+      throw CheckpointError("checkpoint state (" + std::to_string(state) + " bytes) is too small for its configuration");
   }
-  // The state holds the replay buffer (at least 23 floats a record) and the networks with
-  // their optimiser moments: a state smaller than that cannot match, and the run it
-  // describes is not built (a crafted header could ask for gigabytes).
-  const double records = static_cast<double>(config.td3.total_steps) * 1.25;
-  const double hidden = config.td3.hidden_units;
-  if (static_cast<double>(state) < records * 23 * 4 + 12 * hidden * hidden * 4)
-    throw CheckpointError("checkpoint state (" + std::to_string(state) + " bytes) is too small for its configuration");
-  auto td3 = std::make_unique<Td3>(config);
-  if (state_size(*td3) != state)
-    throw CheckpointError("checkpoint state (" + std::to_string(state) + " bytes) does not match its configuration (" +
-                          std::to_string(state_size(*td3)) + " bytes expected)");
-  size_t offset = at;
-  td3->for_each_state([&](void* data, size_t n) {
-    std::memcpy(data, bytes.data() + offset, n);
-    offset += n;
-  });
+  std::unique_ptr<Td3> td3 = build_run(config);
+  if (version >= 3) load_sections(*td3, bytes, at, toc);
+  else load_whole_state(*td3, bytes, at, state);
   // A run that diverged must not come back as a policy that prints normal-looking numbers.
   if (!all_finite(td3->actor()) || !all_finite(td3->actor_target())) throw CheckpointError("checkpoint holds non-finite network weights: the run diverged before it was saved");
   if (run_id) *run_id = identity;
@@ -172,21 +276,19 @@ void save_checkpoint(Td3& td3, const std::string& path, const std::string& run_i
 }
 
 std::unique_ptr<Td3> load_checkpoint(const std::string& path, std::string* run_id) {
+  // A checkpoint is a file `train` wrote; a device or pipe (/dev/zero) would be read forever.
+  std::error_code error;
+  if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
+    throw CheckpointError("checkpoint " + path + " is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CheckpointError("cannot open checkpoint " + path);
   // One read of the whole file: a checkpoint is tens of megabytes.
-  std::string bytes;
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   in.seekg(0);
-  if (size > 0) {
-    bytes.resize(static_cast<size_t>(size));
-    in.read(bytes.data(), size);
-    bytes.resize(static_cast<size_t>(in.gcount()));
-  } else {  // not a regular file (a pipe): read what comes
-    in.clear();
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string bytes(static_cast<size_t>(std::max<std::streamoff>(size, 0)), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<size_t>(in.gcount()));
   try {
     return checkpoint_from_bytes(bytes, run_id);
   } catch (const CheckpointError& e) {

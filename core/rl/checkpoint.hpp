@@ -1,12 +1,18 @@
 #pragma once
 // Checkpoints: everything a run needs to continue bit for bit (networks, optimiser
 // moments, replay buffer, curriculum, random generators, environment, step), in a
-// versioned binary format:
+// versioned binary format (version 3):
 //   "ROTORLAB-CHECKPOINT\n", u32 version, u64 n + n bytes of TrainingConfig JSON,
-//   u64 k + k bytes of run identity (version 2; see core/cli/run_folder.hpp),
-//   u64 m + m bytes of state, u32 CRC-32 of all that precedes it.
-// Files are written atomically. Loading a truncated, corrupted, foreign or mismatched
-// file, or one whose networks hold non-finite weights, throws CheckpointError saying which.
+//   u64 k + k bytes of run identity (see core/cli/run_folder.hpp),
+//   u32 s sections, each u32 l + l bytes of name and u64 its size (Td3::for_each_state's
+//   sections: networks, optimisers, random streams, environment, acting, curriculum,
+//   replay buffer with only the records written), the sections' bytes in that order,
+//   u32 CRC-32 of all that precedes it.
+// Versions 1 (no run identity) and 2 (u64 m + m bytes of state with the whole replay ring,
+// in place of the sections) still load. Files are written atomically. Loading a truncated,
+// corrupted, foreign or mismatched file (a section's name, order or size unlike this
+// build's layout), or one whose networks hold non-finite weights, throws CheckpointError
+// saying which.
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -20,7 +26,7 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-constexpr uint32_t kCheckpointVersion = 2;  // version 1 (no run identity) is still read
+constexpr uint32_t kCheckpointVersion = 3;  // versions 1 and 2 are still read
 
 // `run_id` names the run the checkpoint belongs to (empty: none, as in version 1 files);
 // loading hands it back through `run_id` when given.

@@ -25,34 +25,68 @@ MdpConfig whole_episodes(MdpConfig mdp) {
 }  // namespace
 
 // `episodes` environments flown by the deterministic policy until each has ended once.
+// The lanes are flown in two parts when a helper thread is given (one on it, one here):
+// each part acts for its own lanes with its own network workspace and steps their
+// dynamics, then the batch finishes the step in lane order, so the numbers are the same
+// with or without the helper.
 struct PolicyFlight {
+  struct Part {
+    int begin, end;
+    nn::MlpWorkspace<float> workspace;
+  };
   BatchEnvironment batch;
-  nn::MlpWorkspace<float> workspace;
+  WorkerThread* helper;
+  std::vector<Part> parts;
   Eigen::MatrixXf input;
   std::vector<float> actions;
   std::vector<uint8_t> alive;  // not ended before the current step
   int episodes, remaining, t = 0;
 
-  PolicyFlight(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int n, uint64_t seed)
+  PolicyFlight(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int n, uint64_t seed,
+               WorkerThread* helper_thread)
       : batch(model, mdp, n, seed, 7),
-        workspace(actor, batch.width()),
+        helper(helper_thread && helper_thread->enabled() ? helper_thread : nullptr),
         input(mdp.actor_observation_dim(), batch.width()),
         actions(4 * static_cast<size_t>(batch.width())),
         alive(static_cast<size_t>(batch.width()), 1),
         episodes(n),
-        remaining(n) {}
+        remaining(n) {
+    const int width = batch.width(), block = BatchEnvironment::kLaneBlock;
+    const int split = helper ? (width / 2 + block - 1) / block * block : width;
+    parts.push_back({0, split, nn::MlpWorkspace<float>(actor, split)});
+    if (split < width) parts.push_back({split, width, nn::MlpWorkspace<float>(actor, width - split)});
+    else helper = nullptr;  // one part: nothing to share
+  }
+
+  // The policy's actions for the part's lanes, and their dynamics.
+  void act_and_step(const nn::Mlp<float>& actor, const RewardWeights& weights, Part& part) {
+    using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const int dim = static_cast<int>(input.rows()), width = batch.width(), n = part.end - part.begin;
+    // The batch stores observations feature-major; the network takes one column each.
+    input.middleCols(part.begin, n) = Eigen::Map<const RowMajor>(batch.observation(), dim, width).middleCols(part.begin, n);
+    Eigen::Map<RowMajor>(actions.data(), 4, width).middleCols(part.begin, n) =
+        actor.forward(input.middleCols(part.begin, n), part.workspace);
+    batch.step_lanes(actions.data(), weights, part.begin, part.end);
+  }
 
   // Up to `steps` more steps (at most `limit` in all), calling per_step(batch, alive)
   // after each, alive[i] still true for episodes that had not ended before that step.
   template <class PerStep>
   void fly(const nn::Mlp<float>& actor, const MdpConfig& mdp, int steps, int limit, PerStep&& per_step) {
-    using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    const int dim = mdp.actor_observation_dim(), width = batch.width();
+    struct Task {
+      PolicyFlight* flight;
+      const nn::Mlp<float>* actor;
+      const RewardWeights* weights;
+    } task{this, &actor, &mdp.reward_weights.target};
+    const auto second_part = [](void* context) {
+      auto* t = static_cast<Task*>(context);
+      t->flight->act_and_step(*t->actor, *t->weights, t->flight->parts[1]);
+    };
     for (int k = 0; k < steps && t < limit && remaining > 0; ++k, ++t) {
-      // The batch stores observations feature-major; the network takes one column each.
-      input = Eigen::Map<const RowMajor>(batch.observation(), dim, width);
-      Eigen::Map<RowMajor>(actions.data(), 4, width) = actor.forward(input, workspace);
-      batch.step(actions.data(), mdp.reward_weights.target);
+      if (helper) helper->start(second_part, &task);
+      act_and_step(actor, mdp.reward_weights.target, parts[0]);
+      if (helper) helper->wait();
+      batch.finish_step(actions.data());
       per_step(batch, alive);
       for (int i = 0; i < episodes; ++i)
         if (alive[i] && (batch.terminated()[i] || batch.truncated()[i])) {
@@ -64,10 +98,10 @@ struct PolicyFlight {
 };
 
 PolicyEvaluation::PolicyEvaluation(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
-                                   int episodes, uint64_t seed)
+                                   int episodes, uint64_t seed, WorkerThread* helper)
     : actor_(actor),
       mdp_(whole_episodes(mdp)),
-      flight_(std::make_unique<PolicyFlight>(actor_, model, mdp_, episodes, seed)),
+      flight_(std::make_unique<PolicyFlight>(actor_, model, mdp_, episodes, seed, helper)),
       length_(static_cast<size_t>(episodes), 0),
       total_(static_cast<size_t>(episodes), 0) {}
 
@@ -104,8 +138,8 @@ EvaluationResult PolicyEvaluation::result() const {
 }
 
 EvaluationResult evaluate_policy(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
-                                 int episodes, uint64_t seed) {
-  PolicyEvaluation evaluation(actor, model, mdp, episodes, seed);
+                                 int episodes, uint64_t seed, WorkerThread* helper) {
+  PolicyEvaluation evaluation(actor, model, mdp, episodes, seed, helper);
   evaluation.advance(mdp.episode_steps);
   return evaluation.result();
 }
@@ -120,11 +154,11 @@ MdpConfig hover_flight(const MdpConfig& mdp, int steps) {
 }  // namespace
 
 HoverTest::HoverTest(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
-                     uint64_t seed, int steps)
+                     uint64_t seed, int steps, WorkerThread* helper)
     : actor_(actor),
       mdp_(hover_flight(mdp, steps)),
       steps_(steps),
-      flight_(std::make_unique<PolicyFlight>(actor_, model, mdp_, episodes, seed)),
+      flight_(std::make_unique<PolicyFlight>(actor_, model, mdp_, episodes, seed, helper)),
       error_(static_cast<size_t>(episodes), 0),
       error_xy_(static_cast<size_t>(episodes), 0),
       samples_(static_cast<size_t>(episodes), 0),
@@ -173,8 +207,8 @@ HoverResult HoverTest::result() const {
 }
 
 HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
-                       uint64_t seed, int steps) {
-  HoverTest test(actor, model, mdp, episodes, seed, steps);
+                       uint64_t seed, int steps, WorkerThread* helper) {
+  HoverTest test(actor, model, mdp, episodes, seed, steps, helper);
   test.advance(steps);
   return test.result();
 }

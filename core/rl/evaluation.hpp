@@ -3,6 +3,8 @@
 // batch of episodes from the training initial distribution with the target reward
 // weights, one batched forward pass per step; and the hover test: level start at the
 // origin (velocities, noise and disturbances still sampled), 20 s of flight.
+// Given a helper thread (enabled, idle: the trainer's own between updates), each flies
+// half of the batch's lanes there, with the same numbers as without it.
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -10,6 +12,7 @@
 
 #include "core/mdp/mdp_config.hpp"
 #include "core/nn/mlp.hpp"
+#include "core/rl/worker_thread.hpp"
 #include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
@@ -44,7 +47,7 @@ struct PolicyFlight;  // evaluation.cpp: the batch the policy flies
 class PolicyEvaluation {
  public:
   PolicyEvaluation(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
-                   uint64_t seed);
+                   uint64_t seed, WorkerThread* helper = nullptr);
   ~PolicyEvaluation();
   // Flies up to `steps` more steps; true once every episode has ended.
   bool advance(int steps);
@@ -59,7 +62,7 @@ class PolicyEvaluation {
 };
 
 EvaluationResult evaluate_policy(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
-                                 int episodes, uint64_t seed);
+                                 int episodes, uint64_t seed, WorkerThread* helper = nullptr);
 
 // The hover test's flight length: 20 s of the paper's 100 Hz control.
 constexpr int kHoverTestSteps = 2000;
@@ -68,7 +71,7 @@ constexpr int kHoverTestSteps = 2000;
 class HoverTest {
  public:
   HoverTest(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
-            uint64_t seed, int steps = kHoverTestSteps);
+            uint64_t seed, int steps = kHoverTestSteps, WorkerThread* helper = nullptr);
   ~HoverTest();
   bool advance(int steps);
   bool done() const;
@@ -84,6 +87,6 @@ class HoverTest {
 };
 
 HoverResult hover_test(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
-                       uint64_t seed, int steps = kHoverTestSteps);
+                       uint64_t seed, int steps = kHoverTestSteps, WorkerThread* helper = nullptr);
 
 }  // namespace rotorlab

@@ -20,14 +20,15 @@ bool passes_flight_screen(const EvaluationResult& curve, const FlightBar& bar) {
 }
 
 FlightCheck::FlightCheck(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
-                         uint64_t seed, const FlightBar& bar)
+                         uint64_t seed, const FlightBar& bar, WorkerThread* helper)
     : actor_(actor),
       model_(model),
       mdp_(mdp),
       episodes_(episodes),
       seed_(seed),
       bar_(bar),
-      evaluation_(actor_, model_, mdp_, episodes, seed) {}
+      helper_(helper),
+      evaluation_(actor_, model_, mdp_, episodes, seed, helper) {}
 
 FlightCheck::~FlightCheck() = default;
 
@@ -42,7 +43,7 @@ bool FlightCheck::advance(int steps) {
       episodes_missed_ = true;
       return true;
     }
-    hover_ = std::make_unique<HoverTest>(actor_, model_, mdp_, episodes_, seed_ + 1);
+    hover_ = std::make_unique<HoverTest>(actor_, model_, mdp_, episodes_, seed_ + 1, kHoverTestSteps, helper_);
     return false;
   }
   if (hover_) hover_->advance(steps);
@@ -58,8 +59,8 @@ FlightCheckResult FlightCheck::result() const {
 }
 
 FlightCheckResult check_flight(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
-                               int episodes, uint64_t seed, const FlightBar& bar) {
-  FlightCheck check(actor, model, mdp, episodes, seed, bar);
+                               int episodes, uint64_t seed, const FlightBar& bar, WorkerThread* helper) {
+  FlightCheck check(actor, model, mdp, episodes, seed, bar, helper);
   while (!check.advance(std::numeric_limits<int>::max())) {
   }
   return check.result();

@@ -39,10 +39,12 @@ bool passes_flight_screen(const EvaluationResult& curve, const FlightBar& bar = 
 
 // The full check in pieces (for a driver with a time budget, the browser's worker): the
 // episodes, then, if they meet the bar, the hover test. It owns a copy of the actor.
+// With a helper thread both fly half their lanes there (evaluation.hpp).
 class FlightCheck {
  public:
   FlightCheck(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
-              int episodes = kFlightCheckEpisodes, uint64_t seed = kFlightCheckSeed, const FlightBar& bar = {});
+              int episodes = kFlightCheckEpisodes, uint64_t seed = kFlightCheckSeed, const FlightBar& bar = {},
+              WorkerThread* helper = nullptr);
   ~FlightCheck();
   // Flies up to `steps` more control steps; true once the verdict is in.
   bool advance(int steps);
@@ -56,6 +58,7 @@ class FlightCheck {
   int episodes_;
   uint64_t seed_;
   FlightBar bar_;
+  WorkerThread* helper_;
   PolicyEvaluation evaluation_;
   std::unique_ptr<HoverTest> hover_;
   bool episodes_missed_ = false;
@@ -63,7 +66,7 @@ class FlightCheck {
 
 FlightCheckResult check_flight(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp,
                                int episodes = kFlightCheckEpisodes, uint64_t seed = kFlightCheckSeed,
-                               const FlightBar& bar = {});
+                               const FlightBar& bar = {}, WorkerThread* helper = nullptr);
 
 // "flies", and the check's numbers: episode_length_mean, hover_survival, hover_position_error_xy_m.
 nlohmann::json flight_check_to_json(const FlightCheckResult& r);

@@ -3,25 +3,35 @@
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
-#include "core/mdp/observation.hpp"
 #include "core/mdp/reward.hpp"
 
 namespace rotorlab {
 
 ReplayBuffer::ReplayBuffer(const MdpConfig& config, int64_t capacity)
-    : config_(config), capacity_(capacity), privileged_dim_(config.privileged_observation_dim()) {
-  if (capacity < 2) throw std::invalid_argument("replay buffer capacity must be at least 2");
+    : config_(config),
+      capacity_(capacity >= 2 ? capacity : throw std::invalid_argument("replay buffer capacity must be at least 2")),
+      privileged_dim_(config.privileged_observation_dim()),
+      actor_state_(static_cast<size_t>(capacity) * kStateObservationDim),
+      privileged_(static_cast<size_t>(capacity) * static_cast<size_t>(privileged_dim_)),
+      actions_(static_cast<size_t>(capacity) * 4),
+      rewards_(static_cast<size_t>(capacity)),
+      episode_steps_(static_cast<size_t>(capacity)),
+      kinds_(static_cast<size_t>(capacity), static_cast<uint8_t>(RecordKind::terminated)) {
   // Recalculated rewards must equal the environment's: the baseline it resolved, not "hover".
   if (config.action_baseline.hover)
     throw std::invalid_argument("replay buffer: the MDP's action baseline must be resolved for the model (Environment::config())");
-  const auto n = static_cast<size_t>(capacity);
-  actor_state_.assign(n * kStateObservationDim, 0.0f);
-  privileged_.assign(n * static_cast<size_t>(privileged_dim_), 0.0f);
-  actions_.assign(n * 4, 0.0f);
-  rewards_.assign(n, 0.0f);
-  episode_steps_.assign(n, 0);
-  kinds_.assign(n, static_cast<uint8_t>(RecordKind::terminated));
+}
+
+// What append() keeps true: the ring fills from record 0, so until it wraps head == size.
+void ReplayBuffer::check_counters() const {
+  const bool fits = size_ >= 0 && size_ <= capacity_ && head_ >= 0 && head_ < capacity_ &&
+                    (size_ == capacity_ || head_ == size_) && transitions_ >= 0 && transitions_ <= size_;
+  if (!fits)
+    throw std::invalid_argument("replay buffer counters (head " + std::to_string(head_) + ", size " +
+                                std::to_string(size_) + ", transitions " + std::to_string(transitions_) +
+                                ") do not fit its ring of " + std::to_string(capacity_) + " records");
 }
 
 void ReplayBuffer::append(const float* actor_state, const float* privileged, int episode_step, RecordKind kind) {

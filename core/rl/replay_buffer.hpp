@@ -9,7 +9,8 @@
 // so a 146-wide observation costs 18 stored floats and nothing is stored twice: about
 // 210 bytes per step, a tenth of storing (s, s') observations.
 //
-// Records live in a ring of fixed capacity, allocated once; sampling is uniform with
+// Records live in a ring of fixed capacity, allocated once (as zero pages that cost memory
+// only once written: the ring is sized for the whole run); sampling is uniform with
 // replacement over stored transitions. Reward recalculation rewrites every stored reward
 // from the stored privileged state and action (reference §2, curriculum).
 #include <cstddef>
@@ -17,7 +18,9 @@
 #include <vector>
 
 #include "core/mdp/mdp_config.hpp"
+#include "core/mdp/observation.hpp"
 #include "core/util/random.hpp"
+#include "core/util/zeroed_array.hpp"
 
 namespace rotorlab {
 
@@ -63,33 +66,45 @@ class ReplayBuffer {
   // Rewrites every stored reward with new weights.
   void recalculate_rewards(const RewardWeights& weights);
 
-  // Raw storage for checkpoints.
+  // Raw storage for checkpoints, in one of two layouts. `written`: the counters, then the
+  // records written so far (those before head while the ring has not wrapped), so the
+  // checkpoint of a young run is not mostly empty ring. `whole` (checkpoint versions 1 and
+  // 2): every record of the ring, then the counters. Either way the counters are checked
+  // once visited (after a load): std::invalid_argument says what does not fit the ring.
+  enum class Layout { written, whole };
   template <class F>
-  void for_each_array(F&& f) {
-    f(actor_state_.data(), actor_state_.size() * sizeof(float));
-    f(privileged_.data(), privileged_.size() * sizeof(float));
-    f(actions_.data(), actions_.size() * sizeof(float));
-    f(rewards_.data(), rewards_.size() * sizeof(float));
-    f(episode_steps_.data(), episode_steps_.size() * sizeof(int32_t));
-    f(kinds_.data(), kinds_.size());
-    f(&head_, sizeof head_);
-    f(&size_, sizeof size_);
-    f(&transitions_, sizeof transitions_);
+  void for_each_array(F&& f, Layout layout) {
+    const auto counters = [&] {
+      f(&head_, sizeof head_);
+      f(&size_, sizeof size_);
+      f(&transitions_, sizeof transitions_);
+      check_counters();
+    };
+    if (layout == Layout::written) counters();
+    const size_t n = layout == Layout::written ? static_cast<size_t>(size_) : static_cast<size_t>(capacity_);
+    f(actor_state_.data(), n * kStateObservationDim * sizeof(float));
+    f(privileged_.data(), n * static_cast<size_t>(privileged_dim_) * sizeof(float));
+    f(actions_.data(), n * 4 * sizeof(float));
+    f(rewards_.data(), n * sizeof(float));
+    f(episode_steps_.data(), n * sizeof(int32_t));
+    f(kinds_.data(), n);
+    if (layout == Layout::whole) counters();
   }
 
  private:
   void append(const float* actor_state, const float* privileged, int episode_step, RecordKind kind);
   bool complete(int64_t i) const;
+  void check_counters() const;
 
   MdpConfig config_;
   int64_t capacity_;
   int privileged_dim_;
-  std::vector<float> actor_state_;  // [capacity][18]
-  std::vector<float> privileged_;   // [capacity][privileged_dim]
-  std::vector<float> actions_;      // [capacity][4]
-  std::vector<float> rewards_;
-  std::vector<int32_t> episode_steps_;
-  std::vector<uint8_t> kinds_;
+  ZeroedArray<float> actor_state_;  // [capacity][18]
+  ZeroedArray<float> privileged_;   // [capacity][privileged_dim]
+  ZeroedArray<float> actions_;      // [capacity][4]
+  ZeroedArray<float> rewards_;
+  ZeroedArray<int32_t> episode_steps_;
+  std::vector<uint8_t> kinds_;      // written whole: unwritten records read as "terminated"
   int64_t head_ = 0;  // next record written
   int64_t size_ = 0;
   int64_t transitions_ = 0;

@@ -375,36 +375,43 @@ void Td3::update_actor() {
   timing_.actor_updates += since(t);
 }
 
-void Td3::for_each_state(const std::function<void(void*, size_t)>& visit) {
-  const auto tensors = [&](auto& net) {
-    net.for_each_parameter([&](auto values, nn::ParameterKind) { visit(values.data(), values.size() * sizeof(float)); });
+void Td3::for_each_state(const StateVisitor& visit, ReplayBuffer::Layout layout) {
+  const auto in = [&](const char* section) {
+    return [&visit, section](void* data, size_t bytes) { visit(section, data, bytes); };
   };
-  const auto optimizer = [&](nn::Adam<float>& adam) {
-    adam.state().for_each_tensor([&](auto values, nn::ParameterKind) { visit(values.data(), values.size() * sizeof(float)); });
-    visit(&adam.state().step, sizeof adam.state().step);
+  const auto tensors = [&](auto& net, const char* section) {
+    net.for_each_parameter([&](auto values, nn::ParameterKind) { visit(section, values.data(), values.size() * sizeof(float)); });
   };
-  tensors(actor_);
-  tensors(actor_target_);
+  const auto optimizer = [&](nn::Adam<float>& adam, const char* section) {
+    adam.state().for_each_tensor([&](auto values, nn::ParameterKind) { visit(section, values.data(), values.size() * sizeof(float)); });
+    visit(section, &adam.state().step, sizeof adam.state().step);
+  };
+  static constexpr const char* kCritic[2] = {"critic_1", "critic_2"};
+  static constexpr const char* kCriticTarget[2] = {"critic_target_1", "critic_target_2"};
+  static constexpr const char* kCriticOptimizer[2] = {"critic_optimizer_1", "critic_optimizer_2"};
+  static constexpr const char* kCriticSampler[2] = {"critic_sampler_1", "critic_sampler_2"};
+  tensors(actor_, "actor");
+  tensors(actor_target_, "actor_target");
   for (int i = 0; i < 2; ++i) {
-    tensors(critics_[i]);
-    tensors(critic_targets_[i]);
-    optimizer(critic_optimizers_[i]);
-    visit(&critic_workers_[i]->rng, sizeof(Rng));
+    tensors(critics_[i], kCritic[i]);
+    tensors(critic_targets_[i], kCriticTarget[i]);
+    optimizer(critic_optimizers_[i], kCriticOptimizer[i]);
+    visit(kCriticSampler[i], &critic_workers_[i]->rng, sizeof(Rng));
   }
-  optimizer(actor_optimizer_);
-  visit(&env_rng_, sizeof(Rng));
-  visit(&exploration_rng_, sizeof(Rng));
-  visit(&actor_batch_rng_, sizeof(Rng));
-  env_.for_each_state(visit);
-  visit(observation_.data(), observation_.size() * sizeof(float));
-  visit(privileged_.data(), privileged_.size() * sizeof(float));
-  visit(&episode_over_, sizeof episode_over_);
-  visit(&step_, sizeof step_);
-  visit(&exploration_sigma_, sizeof exploration_sigma_);
+  optimizer(actor_optimizer_, "actor_optimizer");
+  visit("random_streams", &env_rng_, sizeof(Rng));
+  visit("random_streams", &exploration_rng_, sizeof(Rng));
+  visit("random_streams", &actor_batch_rng_, sizeof(Rng));
+  env_.for_each_state(in("environment"));
+  visit("acting", observation_.data(), observation_.size() * sizeof(float));
+  visit("acting", privileged_.data(), privileged_.size() * sizeof(float));
+  visit("acting", &episode_over_, sizeof episode_over_);
+  visit("acting", &step_, sizeof step_);
+  visit("acting", &exploration_sigma_, sizeof exploration_sigma_);
   RewardWeights weights = curriculum_.weights();
-  visit(&weights, sizeof weights);
+  visit("curriculum", &weights, sizeof weights);
   curriculum_.set_weights(weights);
-  buffer_.for_each_array(visit);
+  buffer_.for_each_array(in("replay_buffer"), layout);
 }
 
 }  // namespace rotorlab

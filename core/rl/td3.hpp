@@ -76,10 +76,16 @@ class Td3 {
   const std::vector<float>& observation() const { return observation_; }
   // The trained policy, deterministic, on a batch of observations (actor dim x n, column-major).
   void act(const float* observations, int n, float* actions) const;
+  // The helper thread of the updates (enabled with parallel_critics), idle between calls
+  // to run(): evaluations of the run may borrow it.
+  WorkerThread& helper() { return worker_; }
 
-  // Every piece of mutable state, for checkpoints: visit(data, bytes) is called in a fixed
-  // order, the same for saving and loading, so a loaded run continues bit for bit.
-  void for_each_state(const std::function<void(void*, size_t)>& visit);
+  // Every piece of mutable state, for checkpoints: visit(section, data, bytes) is called in
+  // a fixed order, the same for saving and loading, so a loaded run continues bit for bit.
+  // Consecutive pieces under one section name make one named section of the file (the
+  // networks, each optimiser, the random streams, ...). `layout`: the replay buffer's.
+  using StateVisitor = std::function<void(const char* section, void* data, size_t bytes)>;
+  void for_each_state(const StateVisitor& visit, ReplayBuffer::Layout layout = ReplayBuffer::Layout::written);
 
  private:
   struct CriticBatch;

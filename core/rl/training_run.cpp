@@ -36,11 +36,12 @@ bool TrainingRun::train(int64_t steps) {
 bool TrainingRun::finished() const { return td3_->finished() || (until_flying_ && flight_); }
 
 EvaluationResult TrainingRun::evaluate(int episodes, uint64_t seed) const {
-  return evaluate_policy(td3_->policy(), setting_.model, setting_.mdp, episodes, seed);
+  return evaluate_policy(td3_->policy(), setting_.model, setting_.mdp, episodes, seed, &td3_->helper());
 }
 
 std::unique_ptr<PolicyEvaluation> TrainingRun::start_evaluation(int episodes, uint64_t seed) const {
-  return std::make_unique<PolicyEvaluation>(td3_->policy(), setting_.model, setting_.mdp, episodes, seed);
+  return std::make_unique<PolicyEvaluation>(td3_->policy(), setting_.model, setting_.mdp, episodes, seed,
+                                            &td3_->helper());
 }
 
 bool TrainingRun::evaluated(const EvaluationResult& curve) {
@@ -55,11 +56,13 @@ bool TrainingRun::evaluated(const EvaluationResult& curve) {
 }
 
 FlightCheckResult TrainingRun::check_flight() const {
-  return rotorlab::check_flight(td3_->policy(), paper_setting_.model, paper_setting_.mdp);
+  return rotorlab::check_flight(td3_->policy(), paper_setting_.model, paper_setting_.mdp, kFlightCheckEpisodes,
+                                kFlightCheckSeed, {}, &td3_->helper());
 }
 
 std::unique_ptr<FlightCheck> TrainingRun::start_flight_check() const {
-  return std::make_unique<FlightCheck>(td3_->policy(), paper_setting_.model, paper_setting_.mdp);
+  return std::make_unique<FlightCheck>(td3_->policy(), paper_setting_.model, paper_setting_.mdp, kFlightCheckEpisodes,
+                                       kFlightCheckSeed, FlightBar{}, &td3_->helper());
 }
 
 void TrainingRun::checked(const FlightCheckResult& check, double seconds) {

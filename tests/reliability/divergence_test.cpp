@@ -71,7 +71,7 @@ TEST(Divergence, CheckpointWithNonFiniteWeightsIsRefused) {
   rotorlab::Td3 td3(small());
   td3.run(10);
   bool first = true;  // the first state visited is the actor's first weight
-  td3.for_each_state([&](void* data, size_t) {
+  td3.for_each_state([&](const char*, void* data, size_t) {
     if (first) static_cast<float*>(data)[0] = NAN;
     first = false;
   });
