@@ -100,15 +100,16 @@ inline Index b_offset(Index k, Index j, Index ldb) {
   return TransposedB ? j + k * ldb : k + j * ldb;
 }
 
-// One register tile: C[0 : MR*lanes, 0 : NR] = bias + sum_k A[:, k] B[k, 0 : NR].
+// One register tile: C[0 : MR*lanes, 0 : NR] = start + sum_k A[:, k] B[k, 0 : NR], where
+// start is C itself when `accumulate` (a later depth block), else the bias or zero.
 template <class V, int MR, int NR, bool TransposedB, typename Scalar>
 inline void tile(Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
-                 const Scalar* bias, const Output<Scalar>& out) {
+                 const Scalar* bias, bool accumulate, const Output<Scalar>& out) {
   constexpr int kL = sizeof(V) / sizeof(Scalar);
   V acc[MR][NR];
   for (int r = 0; r < MR; ++r) {
     const V init = bias ? load<V>(bias + r * kL) : V{};
-    for (int col = 0; col < NR; ++col) acc[r][col] = init;
+    for (int col = 0; col < NR; ++col) acc[r][col] = accumulate ? load<V>(out.c + r * kL + col * out.ldc) : init;
   }
   for (Index k = 0; k < depth; ++k) {
     V column[MR];
@@ -125,25 +126,31 @@ inline void tile(Index depth, const Scalar* a, Index lda, const Scalar* b, Index
 // The last n < kTileCols columns: pick the tile width at compile time.
 template <class V, int MR, int NR, bool TransposedB, typename Scalar>
 inline void tail_tile(Index n, Index depth, const Scalar* a, Index lda, const Scalar* b,
-                      Index ldb, const Scalar* bias, const Output<Scalar>& out) {
+                      Index ldb, const Scalar* bias, bool accumulate, const Output<Scalar>& out) {
   if constexpr (NR > 0) {
     if (n == NR)
-      tile<V, MR, NR, TransposedB>(depth, a, lda, b, ldb, bias, out);
+      tile<V, MR, NR, TransposedB>(depth, a, lda, b, ldb, bias, accumulate, out);
     else
-      tail_tile<V, MR, NR - 1, TransposedB>(n, depth, a, lda, b, ldb, bias, out);
+      tail_tile<V, MR, NR - 1, TransposedB>(n, depth, a, lda, b, ldb, bias, accumulate, out);
   }
 }
+
+// The depth is walked in blocks of this many: a block of A's and of B's columns stays in
+// L1 while every tile of C takes it (the weight gradients' depth is the batch, 256
+// columns of 64 values each of A and B, more than L1 holds), C summing across blocks in
+// the same order as without them.
+inline constexpr Index kDepthBlock = 128;
 
 // All columns of C for one block of MR vectors of rows.
 template <class V, int MR, bool TransposedB, typename Scalar>
 void row_block(Index cols, Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
-               const Scalar* bias, const Output<Scalar>& out) {
+               const Scalar* bias, bool accumulate, const Output<Scalar>& out) {
   Index j = 0;
   for (; j + kTileCols <= cols; j += kTileCols)
     tile<V, MR, kTileCols, TransposedB>(depth, a, lda, b + b_offset<TransposedB>(0, j, ldb), ldb,
-                                        bias, out.at(0, j));
+                                        bias, accumulate, out.at(0, j));
   tail_tile<V, MR, kTileCols - 1, TransposedB>(
-      cols - j, depth, a, lda, b + b_offset<TransposedB>(0, j, ldb), ldb, bias, out.at(0, j));
+      cols - j, depth, a, lda, b + b_offset<TransposedB>(0, j, ldb), ldb, bias, accumulate, out.at(0, j));
 }
 
 // Rows [0, rows) in blocks of up to kTileVectors wide vectors; returns the number of rows
@@ -155,8 +162,10 @@ Index vector_rows(Index rows, Index cols, Index depth, const Scalar* a, Index ld
   Index row = 0;
   const auto block = [&](auto vectors) {
     constexpr int kVectors = decltype(vectors)::value;
-    row_block<V, kVectors, TransposedB>(cols, depth, a + row, lda, b, ldb,
-                                        bias ? bias + row : nullptr, out.at(row, 0));
+    for (Index k0 = 0; k0 == 0 || k0 < depth; k0 += kDepthBlock)
+      row_block<V, kVectors, TransposedB>(cols, std::min(kDepthBlock, depth - k0), a + row + k0 * lda, lda,
+                                          b + b_offset<TransposedB>(k0, 0, ldb), ldb,
+                                          bias ? bias + row : nullptr, k0 > 0, out.at(row, 0));
     row += kVectors * kLanes<Scalar>;
   };
   while (row + kTileVectors * kLanes<Scalar> <= rows)
