@@ -9,9 +9,11 @@
 #include <vector>
 
 #include "core/cli/commands.hpp"
+#include "core/cli/number_options.hpp"
 #include "core/mdp/batch_environment.hpp"
 #include "core/mdp/environment.hpp"
 #include "core/nn/fma_peak.hpp"
+#include "core/rl/evaluation.hpp"
 #include "core/rl/td3.hpp"
 #include "core/rl/training_config.hpp"
 
@@ -206,25 +208,28 @@ void add_bench_command(CLI::App& app) {
   static int repeats = 5, width = 256;
   static long steps = 4000000;
   static bool as_json = false;
-  sim->add_option("--repeats", repeats, "Repeats; the median is reported")->check(CLI::PositiveNumber);
-  sim->add_option("--steps", steps, "Steps per repeat for the single environment")->check(CLI::PositiveNumber);
-  sim->add_option("--width", width, "Environments per batch")->check(CLI::PositiveNumber);
+  // The same limits as train's and eval's (a batch is an evaluation's width), checked
+  // before anything is allocated.
+  sim->add_option("--repeats", repeats, "Repeats; the median is reported")->check(whole_number(1, kMaxBenchRepeats));
+  sim->add_option("--steps", steps, "Steps per repeat for the single environment")->check(whole_number(1, kMaxTotalSteps));
+  sim->add_option("--width", width, "Environments per batch")->check(whole_number(1, kMaxEvaluationEpisodes));
   sim->add_flag("--json", as_json, "Print one JSON object");
   sim->callback([] { bench_sim(repeats, steps, width, as_json); });
 
   auto* train = bench->add_subcommand("train", "Training runs of the recipe and the paper preset (no evaluation): time, memory, breakdown");
   static int train_repeats = 3;
   static int64_t train_steps = Td3Config{}.total_steps;
-  static bool train_json = false, single_thread = false;
+  static bool train_json = false;
+  static int train_threads = 2;
   static std::string train_config;
   train->add_option("--config", train_config, "Training configuration JSON to time in the recipe's place (default: the recipe)");
-  train->add_option("--repeats", train_repeats, "Runs; the median is reported")->check(CLI::PositiveNumber);
-  train->add_option("--steps", train_steps, "Environment steps per run")->check(CLI::PositiveNumber);
-  train->add_flag("--single-thread", single_thread, "Update the twin critics one after the other");
+  train->add_option("--repeats", train_repeats, "Runs; the median is reported")->check(whole_number(1, kMaxBenchRepeats));
+  train->add_option("--steps", train_steps, "Environment steps per run")->check(whole_number(1, kMaxTotalSteps));
+  train->add_option("--threads", train_threads, kThreadsHelp)->check(whole_number(1, 2));
   train->add_flag("--json", train_json, "Print one JSON object");
   train->callback([] {
     const TrainingConfig config = train_config.empty() ? TrainingConfig{} : load_training_config_file(train_config);
-    bench_train(config, train_config.empty() ? "recipe" : "--config", train_repeats, train_steps, single_thread, train_json);
+    bench_train(config, train_config.empty() ? "recipe" : "--config", train_repeats, train_steps, train_threads == 1, train_json);
   });
 
   add_bench_gemm_command(*bench);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/cli/commands.hpp"
+#include "core/cli/number_options.hpp"
 #include "core/rl/gemm_benchmark.hpp"
 #include "core/rl/training_config.hpp"
 
@@ -50,7 +51,7 @@ void add_bench_gemm_command(CLI::App& bench) {
   static int repeats = 7;
   static std::string config_file;
   static bool as_json = false;
-  gemm->add_option("--repeats", repeats, "Samples of each kernel; the median is reported")->check(CLI::PositiveNumber);
+  gemm->add_option("--repeats", repeats, "Samples of each kernel; the median is reported")->check(whole_number(1, kMaxBenchRepeats));
   gemm->add_option("--config", config_file, "Training configuration JSON whose shapes to measure (default: the recipe)");
   gemm->add_flag("--json", as_json, "Print one JSON object");
   gemm->callback([] {

@@ -1,7 +1,6 @@
 // `rotorlab eval` and `rotorlab export`: use a trained run's checkpoint.
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -18,6 +17,7 @@
 #include "core/rl/perturbed_evaluation.hpp"
 #include "core/rl/policy_export.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab::cli {
 namespace {
@@ -30,7 +30,7 @@ std::unique_ptr<Td3> open_checkpoint(const std::string& where) {
 
 struct EvalOptions {
   std::string checkpoint, header, overrides, model;
-  int episodes = 256;
+  int episodes = 256, threads = 2;
   uint64_t seed = 12345;
   bool as_json = false;
   std::vector<double> perturb;  // relative spreads
@@ -69,7 +69,10 @@ EvaluatedPolicy from_checkpoint(const std::string& where) {
 EvaluatedPolicy from_header(const std::string& path, const std::string& model) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CommandError("cannot open " + path);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = read_at_most(in);
+  if (text.size() > kMaxJsonBytes)
+    throw CommandError(path + " is longer than " + std::to_string(kMaxJsonBytes >> 20) +
+                       " MiB, rotorlab's limit for a text input: not a policy header");
   PolicyHeaderInfo h;
   try {
     h = read_policy_header(text);
@@ -100,8 +103,7 @@ void run_eval(const EvalOptions& o) {
   EvaluationSetting s = evaluation_setting(policy.config, overrides);
   if (!o.model.empty()) s.model = model_option(o.model);  // the policy flown on another airframe
   const nn::Mlp<float>& actor = policy.actor;
-  // Two threads where the run trained on two (td3.parallel_critics): the same numbers.
-  WorkerThread helper(policy.config.td3.parallel_critics);
+  WorkerThread helper(o.threads == 2);  // the same numbers on one thread or two
   const EvaluationResult e = evaluate_policy(actor, s.model, s.mdp, o.episodes, o.seed, &helper);
   const HoverResult h = hover_test(actor, s.model, s.mdp, o.episodes, o.seed + 1, kHoverTestSteps, &helper);
   const bool flies = meets_flight_bar(e, h);
@@ -156,6 +158,7 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--episodes", o.episodes, "Episodes")->check(whole_number(1, kMaxEvaluationEpisodes));
   cmd->add_option("--seed", o.seed, "Evaluation seed")->check(seed_number());
   cmd->add_flag("--json", o.as_json, "Print one JSON object");
+  cmd->add_option("--threads", o.threads, kThreadsHelp)->check(whole_number(1, 2));
   cmd->add_option("--eval-overrides", o.overrides, "JSON overrides of the MDP/model to fly under (as train's)");
   cmd->add_option("--model", o.model, "Fly on this airframe: a preset or a model JSON file (default: the trained one)");
   cmd->add_option("--perturb", o.perturb,

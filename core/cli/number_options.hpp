@@ -17,4 +17,13 @@ CLI::Validator seed_number();
 // A finite number in [lo, hi].
 CLI::Validator number_in(double lo, double hi);
 
+// A benchmark's --repeats: more than anyone waits for.
+inline constexpr int kMaxBenchRepeats = 1000;
+
+// --threads (train, eval, bench train): rotorlab's work splits two ways (the twin critics,
+// the actor's batch halves, an evaluation's lanes), so 1 or 2; the numbers are the same.
+inline constexpr const char* kThreadsHelp =
+    "Threads, 1 or 2 (the default): the twin critics, the actor's batch halves and the evaluations' lanes split "
+    "two ways; the results are the same on either";
+
 }  // namespace rotorlab::cli

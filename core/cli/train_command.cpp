@@ -54,7 +54,7 @@ struct TrainOptions {
   // (docs/results.md, "Time to a flying policy"), so runs fly no sooner.
   int eval_episodes = 256;
   int64_t checkpoint_interval = 100000;
-  bool single_thread = false;
+  int threads = 2;
   bool steps_given = false, seed_given = false, max_steps_given = false;
   // The run's identity, kept in run.json: see run_folder.hpp.
   std::string run_id;
@@ -202,7 +202,7 @@ void run_train(TrainOptions o) {
     o.until_flying = !o.steps_given;
     if (o.steps_given || o.config.empty()) config.td3.total_steps = o.steps;
     if (o.max_steps_given) config.td3.total_steps = o.max_steps;
-    if (o.single_thread) config.td3.parallel_critics = false;
+    config.td3.parallel_critics = o.threads == 2;
     if (!o.model.empty()) config.model = model_option(o.model);  // over the config file's
     validate(config);
     if (!o.eval_overrides_file.empty()) o.eval_overrides = read_json_file(o.eval_overrides_file);
@@ -316,7 +316,7 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--checkpoint-interval", o.checkpoint_interval, "Steps between checkpoints")->check(whole_number(1, kMaxTotalSteps));
   cmd->add_option("--eval-overrides", o.eval_overrides_file,
                   "JSON overrides of the MDP/model the evaluations fly under, e.g. {\"mdp\": {\"rotor_delay\": true}}");
-  cmd->add_flag("--single-thread", o.single_thread, "Update the twin critics one after the other");
+  cmd->add_option("--threads", o.threads, kThreadsHelp)->check(whole_number(1, 2));
   cmd->callback([] { run_train(o); });
 }
 

@@ -2,6 +2,9 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
+
+#include "core/util/json_limits.hpp"
 
 namespace rotorlab {
 
@@ -29,9 +32,11 @@ std::vector<Waypoint> parse_waypoints(const std::string& text, const std::string
 std::vector<Waypoint> load_waypoint_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw TrajectoryError("cannot open waypoint file " + path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_waypoints(text.str(), path);
+  const std::string text = read_at_most(in);
+  if (text.size() > kMaxJsonBytes)
+    throw TrajectoryError("waypoint file " + path + " is longer than " + std::to_string(kMaxJsonBytes >> 20) +
+                          " MiB, rotorlab's limit for a text input");
+  return parse_waypoints(text, path);
 }
 
 }  // namespace rotorlab

@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 namespace rotorlab::nn {
@@ -135,11 +136,13 @@ inline void tail_tile(Index n, Index depth, const Scalar* a, Index lda, const Sc
   }
 }
 
-// The depth is walked in blocks of this many: a block of A's and of B's columns stays in
-// L1 while every tile of C takes it (the weight gradients' depth is the batch, 256
-// columns of 64 values each of A and B, more than L1 holds), C summing across blocks in
-// the same order as without them.
-inline constexpr Index kDepthBlock = 128;
+// With 128-bit vectors (WebAssembly) the depth is walked in blocks of 128: a register
+// tile is then 16 rows by 2 columns, so each of many tiles reads all of B's depth, and at
+// the weight gradients' depth (the batch, 256 columns of 64 values each of A and B) that
+// is more than L1 holds; in blocks, B's block stays in L1 while every tile takes it, C
+// summing across blocks in the same order as without them. AVX-512's 64 x 6 tiles take B
+// in few passes and trained slower in blocks; AVX2's stay as they were measured, unblocked.
+inline constexpr Index kDepthBlock = kSimdBytes == 16 ? 128 : std::numeric_limits<Index>::max();
 
 // All columns of C for one block of MR vectors of rows.
 template <class V, int MR, bool TransposedB, typename Scalar>

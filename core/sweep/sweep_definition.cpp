@@ -242,9 +242,7 @@ SweepDefinition parse_sweep(const std::string& text, const std::string& source) 
 SweepDefinition load_sweep_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw SweepError("cannot open sweep file " + path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_sweep(text.str(), path);
+  return parse_sweep(read_at_most(in), path);  // parse_json refuses a text over the limit
 }
 
 json sweep_to_json(const SweepDefinition& s) {

@@ -29,14 +29,16 @@ json parse_json(const std::string& text) {
   return json::parse(text, depth_guard);
 }
 
-json parse_json(std::istream& in) {
+json parse_json(std::istream& in) { return parse_json(read_at_most(in)); }  // refuses a text over the limit
+
+std::string read_at_most(std::istream& in, std::size_t limit) {
   std::string text;
   std::vector<char> chunk(1 << 16);
-  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+  while (text.size() <= limit &&
+         (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0))
     text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxJsonBytes) break;  // parse_json refuses it, naming the limit
-  }
-  return parse_json(text);
+  if (text.size() > limit) text.resize(limit + 1);
+  return text;
 }
 
 }  // namespace rotorlab

@@ -19,4 +19,9 @@ constexpr std::size_t kMaxJsonBytes = 64u << 20;   // 64 MiB of text
 nlohmann::json parse_json(const std::string& text);
 nlohmann::json parse_json(std::istream& in);
 
+// A text input (JSON, a sweep file, waypoints, a policy header) read whole, but never more
+// than `limit` + 1 bytes: a caller that gets more than `limit` refuses the input naming the
+// limit, and a device or a pipe that never ends (/dev/zero) is not read forever.
+std::string read_at_most(std::istream& in, std::size_t limit = kMaxJsonBytes);
+
 }  // namespace rotorlab

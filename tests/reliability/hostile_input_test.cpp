@@ -85,3 +85,27 @@ TEST(HostileInput, ACheckpointWithADeepConfigurationIsRefused) {
     EXPECT_TRUE(contains(e.what(), kTooDeep)) << e.what();
   }
 }
+
+TEST(HostileInput, CountsPastTrainsLimitsAndFilesThatNeverEndAreRefusedInWords) {
+  const fs::path dir = fresh_dir("hostile_counts");
+  // Each count is checked against the same limits as train's and eval's before anything is
+  // allocated; each text input stops reading at the size limit; a checkpoint is a file.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"bench sim --width 2000000000", "--width: must be a whole number from 1 to 100000"},
+      {"bench sim --steps 2000000000", "--steps: must be a whole number from 1 to 100000000"},
+      {"bench train --steps 2000000000", "--steps: must be a whole number from 1 to 100000000"},
+      {"bench train --repeats 2000000000", "--repeats: must be a whole number from 1 to 1000"},
+      {"bench gemm --repeats 0", "--repeats: must be a whole number from 1 to 1000"},
+      {"train --threads 3 --out " + (dir / "t").string(), "--threads: must be a whole number from 1 to 2"},
+      {"eval --checkpoint /dev/zero", "/dev/zero is not a regular file"},
+      {"eval --header /dev/zero", "/dev/zero is longer than 64 MiB"},
+      {"track --controller pid --trajectory waypoints:/dev/zero", "waypoint file /dev/zero is longer than 64 MiB"},
+      {"sweep run /dev/zero --out " + (dir / "sweep").string(), "longer than 64 MiB"},
+  };
+  for (const auto& [command, message] : cases) {
+    std::string out;
+    const int code = run(command, &out);
+    EXPECT_TRUE(code > 0 && code < 128) << command << ": exit " << code << ": " << out;  // an error, not a crash
+    EXPECT_TRUE(contains(out, message)) << command << ": " << out;
+  }
+}

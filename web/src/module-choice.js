@@ -23,9 +23,14 @@ export function relaxedSimdSupported(wasm = globalThis.WebAssembly) {
 }
 
 // threads: '0' asks for the single-threaded module; simd: '128' leaves relaxed SIMD out
-// (both for comparisons; the URL's parameters of the same names).
-export function moduleNames({ isolated, threads = null, simd = null, relaxed = relaxedSimdSupported() }) {
-  if (threads === '0' || !isolated) return ['rotorlab'];
+// (both for comparisons; the URL's parameters of the same names). cores: the threads the
+// browser offers (navigator.hardwareConcurrency); the trainer's work splits two ways, so
+// with one core the second thread would only take turns with the first.
+export function moduleNames({
+  isolated, threads = null, simd = null, relaxed = relaxedSimdSupported(),
+  cores = globalThis.navigator?.hardwareConcurrency ?? 2,
+}) {
+  if (threads === '0' || !isolated || cores < 2) return ['rotorlab'];
   const names = ['rotorlab-threads', 'rotorlab'];
   return relaxed && simd !== '128' ? ['rotorlab-threads-relaxed', ...names] : names;
 }

@@ -98,6 +98,9 @@ describe('module choice', () => {
     expect(moduleNames({ isolated: true, relaxed: true, simd: '128' })).toEqual(['rotorlab-threads', 'rotorlab']);
     expect(moduleNames({ isolated: true, relaxed: true, threads: '0' })).toEqual(['rotorlab']);
     expect(moduleNames({ isolated: false, relaxed: true })).toEqual(['rotorlab']);
+    // One core offered: the second thread would only take turns with the first.
+    expect(moduleNames({ isolated: true, relaxed: true, cores: 1 })).toEqual(['rotorlab']);
+    expect(moduleNames({ isolated: true, relaxed: true, cores: 16 })[0]).toBe('rotorlab-threads-relaxed');
   });
 
   test('the status panel names threads and SIMD', () => {
