@@ -27,10 +27,12 @@ target_compile_options(rotorlab_firmware_portable PRIVATE ${ROTORLAB_FIRMWARE_C_
 target_link_libraries(rotorlab_firmware_portable PUBLIC m)
 
 # --- test policy and recorded data --------------------------------------------------------
-# The header writer is compiled in directly rather than through rotorlab_core, so the firmware
-# checks build even while the rest of the core is being worked on.
+# The header writer (and the atomic file it writes through) is compiled in directly rather
+# than through rotorlab_core, so the firmware checks build even while the rest of the core
+# is being worked on.
 set(ROTORLAB_FIRMWARE_REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_executable(rotorlab_firmware_make_test_data tools/make_test_data.cpp ${ROTORLAB_FIRMWARE_REPO_ROOT}/core/nn/policy_header.cpp)
+add_executable(rotorlab_firmware_make_test_data tools/make_test_data.cpp ${ROTORLAB_FIRMWARE_REPO_ROOT}/core/nn/policy_header.cpp
+  ${ROTORLAB_FIRMWARE_REPO_ROOT}/core/util/atomic_file.cpp)
 target_include_directories(rotorlab_firmware_make_test_data PRIVATE ${ROTORLAB_FIRMWARE_REPO_ROOT})
 target_link_libraries(rotorlab_firmware_make_test_data PRIVATE rotorlab_firmware_portable)
 

@@ -73,3 +73,4 @@ rotorlab_filtered_test(rotorlab_reliability_tests reliability_input_limits "Inpu
 rotorlab_filtered_test(rotorlab_reliability_tests reliability_divergence "Divergence.*")
 rotorlab_filtered_test(rotorlab_reliability_tests reliability_truthful_reports "TruthfulReports.*")
 rotorlab_filtered_test(rotorlab_reliability_tests reliability_hostile_input "HostileInput.*")
+rotorlab_filtered_test(rotorlab_reliability_tests reliability_user_files "UserFiles.*")

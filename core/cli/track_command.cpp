@@ -115,6 +115,7 @@ void run_comparison_command(const TrackOptions& o) {
     for (Pilot& p : pilots) p.model = model_option(o.model);
   for (double t : o.periods)
     if (!(t > 0) || !std::isfinite(t)) throw CommandError("--periods must be positive seconds");
+  if (!o.plot.empty()) comparison_plot_files(o.periods, o.plot);  // refuse a user's file before flying
   const Comparison c = run_comparison(std::move(pilots), o.periods, o.cycles, o.seeds, o.clip, o.conditions);
   if (o.table) std::cout << comparison_markdown(c);
   if (!o.plot.empty())

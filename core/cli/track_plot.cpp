@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/cli/output_file.hpp"
 #include "core/util/atomic_file.hpp"
 
 namespace rotorlab::cli {
@@ -46,7 +47,17 @@ std::string format(const char* f, double a, double b = 0) {
 
 }  // namespace
 
+std::vector<std::string> comparison_plot_files(const std::vector<double>& periods, const std::string& directory) {
+  std::vector<std::string> files;
+  for (double period : periods) {
+    files.push_back((std::filesystem::path(directory) / format("lissajous_%gs.svg", period)).string());
+    check_replaceable(files.back(), "--plot", "SVG figure", kSvgStart);
+  }
+  return files;
+}
+
 std::vector<std::string> write_comparison_plots(const Comparison& c, const std::string& directory) {
+  const std::vector<std::string> files = comparison_plot_files(c.periods, directory);
   std::filesystem::create_directories(directory);
   // One panel per classical controller, one for all policies together.
   std::vector<std::vector<size_t>> panels;
@@ -58,7 +69,6 @@ std::vector<std::string> write_comparison_plots(const Comparison& c, const std::
       panels.push_back({i});
   }
   if (!policies.empty()) panels.push_back(policies);
-  std::vector<std::string> written;
   for (size_t k = 0; k < c.periods.size(); ++k) {
     std::ostringstream out;
     const double width = kPanelWidth * static_cast<double>(panels.size());
@@ -92,11 +102,9 @@ std::vector<std::string> write_comparison_plots(const Comparison& c, const std::
       out << "<text x=\"" << p.left + kMargin << "\" y=\"28\" fill=\"#555\">RMSE" << errors << "</text>\n";
     }
     out << "</svg>\n";
-    const std::string file = (std::filesystem::path(directory) / format("lissajous_%gs.svg", c.periods[k])).string();
-    write_file_atomically(file, out.str());
-    written.push_back(file);
+    write_file_atomically(files[k], out.str());
   }
-  return written;
+  return files;
 }
 
 }  // namespace rotorlab::cli

@@ -55,7 +55,7 @@ struct TrainOptions {
   int eval_episodes = 256;
   int64_t checkpoint_interval = 100000;
   int threads = 2;
-  bool steps_given = false, seed_given = false, max_steps_given = false;
+  bool steps_given = false, seed_given = false, max_steps_given = false, schedule_given = false, threads_given = false;
   // The run's identity, kept in run.json: see run_folder.hpp.
   std::string run_id;
   FileFingerprint metrics;  // metrics.csv as of the last checkpoint
@@ -167,10 +167,11 @@ void run_train(TrainOptions o) {
   if (!o.resume.empty()) {
     dir = o.resume;
     if (o.steps_given || o.max_steps_given || o.seed_given || !o.config.empty() || !o.out.empty() ||
-        !o.eval_overrides_file.empty() || !o.model.empty())
+        !o.eval_overrides_file.empty() || !o.model.empty() || o.schedule_given || o.threads_given)
       throw CommandError(
-          "--resume continues the run as configured; --steps, --max-steps, --seed, --config, --model, "
-          "--eval-overrides and --out cannot change it");
+          "--resume continues the run as configured and scheduled (run.json); --steps, --max-steps, --seed, "
+          "--config, --model, --eval-overrides, --eval-interval, --eval-episodes, --checkpoint-interval, "
+          "--threads and --out cannot change it");
     if (!fs::exists(dir / "checkpoint")) throw CommandError("nothing to resume: " + (dir / "checkpoint").string() + " does not exist");
     folder = std::make_unique<RunFolder>(dir);
     folder->remove_stale_temporaries();
@@ -311,12 +312,13 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--config", o.config, "Training configuration JSON (model, mdp, td3, seed)");
   cmd->add_option("--model", o.model, "Airframe: a preset (rotorlab model list) or a model JSON file; over --config's");
   cmd->add_option("--resume", o.resume, "Continue the run in this directory from its checkpoint");
-  cmd->add_option("--eval-interval", o.eval_interval, "Steps between evaluations")->check(whole_number(1, kMaxTotalSteps));
-  cmd->add_option("--eval-episodes", o.eval_episodes, "Episodes per evaluation")->check(whole_number(1, kMaxEvaluationEpisodes));
-  cmd->add_option("--checkpoint-interval", o.checkpoint_interval, "Steps between checkpoints")->check(whole_number(1, kMaxTotalSteps));
+  const auto schedule = [](const std::string&) { o.schedule_given = true; };
+  cmd->add_option("--eval-interval", o.eval_interval, "Steps between evaluations")->check(whole_number(1, kMaxTotalSteps))->each(schedule);
+  cmd->add_option("--eval-episodes", o.eval_episodes, "Episodes per evaluation")->check(whole_number(1, kMaxEvaluationEpisodes))->each(schedule);
+  cmd->add_option("--checkpoint-interval", o.checkpoint_interval, "Steps between checkpoints")->check(whole_number(1, kMaxTotalSteps))->each(schedule);
   cmd->add_option("--eval-overrides", o.eval_overrides_file,
                   "JSON overrides of the MDP/model the evaluations fly under, e.g. {\"mdp\": {\"rotor_delay\": true}}");
-  cmd->add_option("--threads", o.threads, kThreadsHelp)->check(whole_number(1, 2));
+  cmd->add_option("--threads", o.threads, kThreadsHelp)->check(whole_number(1, 2))->each([](const std::string&) { o.threads_given = true; });
   cmd->callback([] { run_train(o); });
 }
 

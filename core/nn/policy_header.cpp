@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "core/util/atomic_file.hpp"
+
 namespace rotorlab {
 namespace {
 
@@ -393,19 +395,7 @@ std::string write_policy_header(const PolicyHeaderInfo& info) {
 }
 
 void save_policy_header(const PolicyHeaderInfo& info, const std::string& path) {
-  const std::string text = write_policy_header(info);
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("save_policy_header: cannot open " + temporary);
-    file << text;
-    file.flush();
-    if (!file) throw std::runtime_error("save_policy_header: cannot write " + temporary);
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error("save_policy_header: cannot rename " + temporary + " to " + path);
-  }
+  write_file_atomically(path, write_policy_header(info));  // every file rotorlab writes goes this way
 }
 
 namespace {

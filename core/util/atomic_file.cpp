@@ -12,10 +12,21 @@ namespace rotorlab {
 
 namespace {
 constexpr size_t kBufferBytes = 1 << 16;
+constexpr size_t kMaxNameBytes = 255;  // NAME_MAX of Linux's file systems
+
+// The temporary beside the target: NAME.tmp.PID, with NAME cut short where the whole would
+// pass the file system's name limit (a legal 250-byte name has no room for the suffix).
+std::string temporary_for(const std::string& path) {
+  const std::string suffix = ".tmp." + std::to_string(::getpid());
+  const size_t slash = path.find_last_of('/');
+  const size_t name = slash == std::string::npos ? 0 : slash + 1;
+  const size_t room = kMaxNameBytes - suffix.size();
+  return path.size() - name <= room ? path + suffix : path.substr(0, name + room) + suffix;
+}
 }  // namespace
 
 AtomicFileWriter::AtomicFileWriter(const std::string& path)
-    : path_(path), tmp_(path + ".tmp." + std::to_string(::getpid())), buffer_(kBufferBytes) {
+    : path_(path), tmp_(temporary_for(path)), buffer_(kBufferBytes) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd_ < 0) throw std::runtime_error("cannot write " + tmp_ + ": " + std::strerror(errno));
 }
