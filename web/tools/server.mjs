@@ -1,7 +1,9 @@
 // A small static server for the built page, on the loopback interface only. It sends the
 // cross-origin isolation headers (COOP/COEP), so the page may use SharedArrayBuffer and
 // the pthreads build of the trainer when there is one. No request can stop it: every
-// URL, method and header gets an HTTP answer, and a failure inside the handler a 500.
+// URL, method and header gets an HTTP answer (CONNECT and upgrades too), and a failure
+// inside the handler a 500. It serves files under its root only: a link inside the root
+// that leads out of it is not followed.
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
@@ -19,7 +21,7 @@ const TYPES = {
 
 const LOOPBACK = new Set(['127.0.0.1', '::1', 'localhost']);
 
-function serve(base, isolate, req, res) {
+function serve(base, realBase, isolate, req, res) {
   const headers = { 'Cache-Control': 'no-cache', 'X-Content-Type-Options': 'nosniff' };
   if (isolate) {
     headers['Cross-Origin-Opener-Policy'] = 'same-origin';
@@ -48,11 +50,20 @@ function serve(base, isolate, req, res) {
     res.writeHead(403, headers).end('forbidden');
     return;
   }
-  fs.stat(file, (err, st) => {
-    if (err || !st.isFile()) {
-      res.writeHead(404, { ...headers, 'Content-Type': 'text/plain' }).end('not found');
+  const notFound = () => res.writeHead(404, { ...headers, 'Content-Type': 'text/plain' }).end('not found');
+  fs.realpath(file, (linkErr, real) => {
+    if (linkErr) return notFound();
+    if (real !== realBase && !real.startsWith(realBase + path.sep)) {
+      res.writeHead(403, headers).end('forbidden');
       return;
     }
+    send(real, headers, req, res, notFound);
+  });
+}
+
+function send(file, headers, req, res, notFound) {
+  fs.stat(file, (err, st) => {
+    if (err || !st.isFile()) return notFound();
     res.writeHead(200, {
       ...headers,
       'Content-Type': TYPES[path.extname(file)] || 'application/octet-stream',
@@ -71,14 +82,24 @@ function serve(base, isolate, req, res) {
 export function startServer({ root, port = 8080, host = '127.0.0.1', tries = 20, isolate = true } = {}) {
   if (!LOOPBACK.has(host)) return Promise.reject(new Error(`the page server listens on the loopback interface only, not ${host}`));
   const base = path.resolve(root);
+  let realBase;
+  try {
+    realBase = fs.realpathSync(base);
+  } catch (e) {
+    return Promise.reject(new Error(`the page server's root ${base} cannot be served: ${e.message}`));
+  }
   const server = http.createServer((req, res) => {
     try {
-      serve(base, isolate, req, res);
+      serve(base, realBase, isolate, req, res);
     } catch {
       if (!res.headersSent) res.writeHead(500).end('internal error');
       else res.destroy();
     }
   });
+  // Without these listeners Node closes a CONNECT or Upgrade request's socket unanswered.
+  const refuse = (req, socket) => socket.end('HTTP/1.1 405 Method Not Allowed\r\nConnection: close\r\n\r\n');
+  server.on('connect', refuse);
+  server.on('upgrade', refuse);
   server.on('clientError', (err, socket) => {
     if (socket.writable) socket.end('HTTP/1.1 400 Bad Request\r\nConnection: close\r\n\r\n');
     else socket.destroy();

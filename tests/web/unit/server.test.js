@@ -65,9 +65,26 @@ describe('page server', () => {
       raw('GET / HTTP/9.9\r\n\r\n'),
       raw('\x00\x01\x02garbage\r\n\r\n'),
       raw('GET http://[::1/ HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n'),
+      raw('CONNECT localhost:22 HTTP/1.1\r\nHost: localhost:22\r\n\r\n'),
+      raw('GET / HTTP/1.1\r\nHost: x\r\nConnection: Upgrade\r\nUpgrade: websocket\r\n\r\n'),
     ];
     for (const status of await Promise.all(cases)) expect(typeof status === 'number' && status >= 400).toBe(true);
     expect(await get('/index.html')).toBe(200);
+  });
+
+  test('serves only under its root: a link leading out of it is refused, one inside is followed', async () => {
+    const outside = fs.mkdtempSync(path.join(os.tmpdir(), 'rotorlab-outside-'));
+    fs.writeFileSync(path.join(outside, 'secret.txt'), 'secret');
+    fs.symlinkSync(path.join(outside, 'secret.txt'), path.join(root, 'secret.txt'));
+    fs.symlinkSync(outside, path.join(root, 'out'));
+    fs.symlinkSync(path.join(root, 'index.html'), path.join(root, 'inside.html'));
+    try {
+      expect(await get('/secret.txt')).toBe(403);
+      expect(await get('/out/secret.txt')).toBe(403);
+      expect(await get('/inside.html')).toBe(200);
+    } finally {
+      fs.rmSync(outside, { recursive: true, force: true });
+    }
   });
 
   test('listens on loopback only', async () => {
