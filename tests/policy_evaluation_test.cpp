@@ -85,17 +85,18 @@ TEST(PolicyEvaluation, AHelperThreadFliesHalfTheLanesWithTheSameNumbers) {
   EXPECT_EQ(shared.return_mean, alone.return_mean);
   EXPECT_EQ(shared.return_std, alone.return_std);
   EXPECT_GT(alone.length_std, 0.0);
-  // The hover test of a policy that survives it, where the error sums are long.
+  // The hover test of a policy that survives it, drifting from its start velocity: long
+  // error sums, not zero whatever the compiler contracts.
   const QuadrotorModel model = crazyflie_model();
   const double hover_rpm = std::sqrt(model.mass * -model.gravity.z() / (4 * model.thrust_curve[2]));
   MdpConfig calm = mdp;
-  calm.initial_linear_velocity = 0;
+  calm.initial_linear_velocity = 0.2f;
   calm.initial_angular_velocity = 0;
   calm.disturbances = false;
   calm.rotor_delay = false;
   const nn::Mlp<float> hover = constant_actor(calm, model, hover_rpm);
-  const HoverResult h1 = hover_test(hover, model, calm, 100, 4, 300, &none);
-  const HoverResult h2 = hover_test(hover, model, calm, 100, 4, 300, &helper);
+  const HoverResult h1 = hover_test(hover, model, calm, 100, 4, 100, &none);
+  const HoverResult h2 = hover_test(hover, model, calm, 100, 4, 100, &helper);
   EXPECT_GT(h1.survival, 0.0);
   EXPECT_GT(h1.position_error_m, 0.0);
   EXPECT_EQ(h2.survival, h1.survival);
