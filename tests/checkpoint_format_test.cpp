@@ -96,14 +96,15 @@ TEST(CheckpointFormat, AVersion2FileLoadsAndResumesBitForBit) {
   const auto resumed = checkpoint_from_bytes(version_2_bytes(saved, "run-abc"), &id);
   EXPECT_EQ(id, "run-abc");
   EXPECT_EQ(resumed->step(), 1700);
-  EXPECT_EQ(resumed->replay_buffer().size(), saved.replay_buffer().size());
+  const Td3& loaded = dynamic_cast<const Td3&>(*resumed);  // make_trainer's choice for TD3
+  EXPECT_EQ(loaded.replay_buffer().size(), saved.replay_buffer().size());
   resumed->run(2300);
-  EXPECT_EQ(parameters(resumed->actor()), parameters(straight.actor()));
-  EXPECT_EQ(parameters(resumed->actor_target()), parameters(straight.actor_target()));
+  EXPECT_EQ(parameters(loaded.actor()), parameters(straight.actor()));
+  EXPECT_EQ(parameters(loaded.actor_target()), parameters(straight.actor_target()));
   // And what it saves now is a version 3 file that loads the same run.
   const std::string again = checkpoint_bytes(*resumed);
   EXPECT_EQ(again.compare(20, 4, std::string("\x03\0\0\0", 4)), 0);
-  EXPECT_EQ(parameters(checkpoint_from_bytes(again)->actor()), parameters(straight.actor()));
+  EXPECT_EQ(parameters(dynamic_cast<const Td3&>(*checkpoint_from_bytes(again)).actor()), parameters(straight.actor()));
 }
 
 TEST(CheckpointFormat, ALayoutMismatchNamesTheSection) {

@@ -34,6 +34,9 @@ std::vector<float> parameters(const nn::Mlp<float>& net) {
   return out;
 }
 
+// A loaded checkpoint of a TD3 run is a Td3 (make_trainer's choice for the configuration).
+const Td3& as_td3(const Trainer& trainer) { return dynamic_cast<const Td3&>(trainer); }
+
 std::string error_loading(const std::string& bytes) {
   try {
     checkpoint_from_bytes(bytes);
@@ -68,7 +71,7 @@ TEST(Td3, CountsTheUpdatesItRanAndTheirArithmetic) {
     c.td3.shared_critic_batch = shared;
     Td3 td3(c);
     td3.run(6000);
-    const Td3Work& w = td3.work();
+    const TrainingWork& w = td3.work();
     EXPECT_EQ(w.actions, 6000);
     EXPECT_EQ(w.critic_updates, (6000 - 1000) / 10 + 1);
     EXPECT_EQ(w.actor_updates, (6000 - 2000) / 20 + 1);
@@ -125,8 +128,8 @@ TEST(Checkpoint, ResumesBitForBitWithTheEpisodesDrawnModel) {
   save_checkpoint(first, path);
   auto resumed = load_checkpoint(path);
   resumed->run(2500);
-  EXPECT_EQ(parameters(resumed->actor()), parameters(straight.actor()));
-  EXPECT_EQ(parameters(resumed->actor_target()), parameters(straight.actor_target()));
+  EXPECT_EQ(parameters(as_td3(*resumed).actor()), parameters(straight.actor()));
+  EXPECT_EQ(parameters(as_td3(*resumed).actor_target()), parameters(straight.actor_target()));
   std::remove(path.c_str());
 }
 
@@ -142,8 +145,8 @@ TEST(Checkpoint, ResumesBitForBit) {
   auto resumed = load_checkpoint(path);
   EXPECT_EQ(resumed->step(), 3500);
   resumed->run(2500);
-  EXPECT_EQ(parameters(resumed->actor()), parameters(straight.actor()));
-  EXPECT_EQ(parameters(resumed->actor_target()), parameters(straight.actor_target()));
+  EXPECT_EQ(parameters(as_td3(*resumed).actor()), parameters(straight.actor()));
+  EXPECT_EQ(parameters(as_td3(*resumed).actor_target()), parameters(straight.actor_target()));
   const auto e1 = evaluate_policy(straight.policy(), straight.model(), straight.mdp(), 32, 5);
   const auto e2 = evaluate_policy(resumed->policy(), resumed->model(), resumed->mdp(), 32, 5);
   EXPECT_EQ(e1.length_mean, e2.length_mean);
@@ -163,7 +166,7 @@ TEST(Checkpoint, KeepsConfiguration) {
   EXPECT_FALSE(loaded->mdp().rotor_delay);
   EXPECT_EQ(loaded->seed(), 11u);
   EXPECT_EQ(loaded->config().td3.total_steps, 3000);
-  EXPECT_EQ(parameters(loaded->actor()), parameters(td3.actor()));
+  EXPECT_EQ(parameters(as_td3(*loaded).actor()), parameters(td3.actor()));
   EXPECT_TRUE(loaded->config().td3.deploy_polyak_actor);
 }
 

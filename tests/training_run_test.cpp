@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/rl/td3.hpp"
 #include "core/rl/training_run.hpp"
 
 namespace rotorlab {

@@ -8,7 +8,7 @@
 //   rl_set_schedule(session, n, until_flying)  rl_train(session, n) -> 1 at an evaluation
 //   rl_run(session, n) -> steps taken          rl_step / rl_total_steps / rl_finished
 //   rl_kept_step(session) -> the step of the policy the header exports (TrainingRun::kept_step)
-//   rl_flops(session) -> matrix-product FLOPs trained so far (Td3::work), for GFLOP/s
+//   rl_flops(session) -> matrix-product FLOPs trained so far (Trainer::work), for GFLOP/s
 //   rl_config(session) -> JSON                 rl_timing(session) -> JSON
 //   rl_evaluate(session, episodes, seed) -> JSON, or in pieces:
 //   rl_eval_start(session, episodes, seed) -> job; rl_eval_advance(job, steps) -> done;

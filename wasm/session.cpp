@@ -38,34 +38,34 @@ bool finite_state(const QuadrotorState<float>& s) {
 }  // namespace
 
 TrainerSession::TrainerSession(const std::string& config_json, bool threads)
-    : TrainerSession(std::make_unique<Td3>(parse_config(config_json, threads))) {}
+    : TrainerSession(make_trainer(parse_config(config_json, threads))) {}
 
-TrainerSession::TrainerSession(std::unique_ptr<Td3> td3)
-    : td3_(std::move(td3)), run_(*td3_, kDefaultEvaluationInterval) {}
+TrainerSession::TrainerSession(std::unique_ptr<Trainer> trainer)
+    : trainer_(std::move(trainer)), run_(*trainer_, kDefaultEvaluationInterval) {}
 
 std::unique_ptr<TrainerSession> TrainerSession::from_checkpoint(const std::string& bytes) {
-  std::unique_ptr<Td3> td3 = checkpoint_from_bytes(bytes);
-  return std::unique_ptr<TrainerSession>(new TrainerSession(std::move(td3)));
+  std::unique_ptr<Trainer> trainer = checkpoint_from_bytes(bytes);
+  return std::unique_ptr<TrainerSession>(new TrainerSession(std::move(trainer)));
 }
 
-std::string TrainerSession::config_json() const { return training_config_to_json(td3_->config()).dump(); }
+std::string TrainerSession::config_json() const { return training_config_to_json(trainer_->config()).dump(); }
 
 Rollout TrainerSession::rollout_sampled(int drones, int steps, uint64_t seed) const {
   Rng rng(seed, 20);
   std::vector<EpisodeStart> starts;
-  for (int i = 0; i < drones; ++i) starts.push_back(sample_episode_start(td3_->model(), td3_->mdp(), rng));
+  for (int i = 0; i < drones; ++i) starts.push_back(sample_episode_start(trainer_->model(), trainer_->mdp(), rng));
   return rollout(starts, steps, seed);
 }
 
 Rollout TrainerSession::rollout(const std::vector<EpisodeStart>& starts, int steps, uint64_t seed) const {
-  const MdpConfig& mdp = td3_->mdp();
+  const MdpConfig& mdp = trainer_->mdp();
   const int n = static_cast<int>(starts.size()), dim = mdp.actor_observation_dim();
   Rollout r;
   r.drones = n;
   r.steps = steps;
   r.length.assign(static_cast<size_t>(n), 1);
   r.frames.resize(static_cast<size_t>(n) * (steps + 1) * kFrameValues);
-  std::vector<Environment> envs(static_cast<size_t>(n), Environment(td3_->model(), mdp));
+  std::vector<Environment> envs(static_cast<size_t>(n), Environment(trainer_->model(), mdp));
   std::vector<uint8_t> alive(static_cast<size_t>(n), 1);
   std::vector<float> observations(static_cast<size_t>(dim) * n), actions(4 * static_cast<size_t>(n));
   Rng noise(seed, 21);
@@ -77,7 +77,7 @@ Rollout TrainerSession::rollout(const std::vector<EpisodeStart>& starts, int ste
   for (int t = 1; t <= steps; ++t) {
     // One batched forward pass for every drone still flying (finished ones act too, unused).
     for (int i = 0; i < n; ++i) envs[i].observe(&observations[static_cast<size_t>(i) * dim], nullptr, noise);
-    td3_->act(observations.data(), n, actions.data());
+    trainer_->act(observations.data(), n, actions.data());
     for (int i = 0; i < n; ++i) {
       if (alive[i]) {
         const StepResult s = envs[i].step(&actions[4 * static_cast<size_t>(i)], mdp.reward_weights.target);
@@ -94,11 +94,11 @@ Rollout TrainerSession::rollout(const std::vector<EpisodeStart>& starts, int ste
 
 FigureEightFlight TrainerSession::figure_eight(const FigureEightOptions& o) const {
   const LissajousTrajectory trajectory(o.period, o.cycles, o.scale);
-  PolicyController policy(td3_->policy(), td3_->mdp().actor_observation_dim(), training_clip(td3_->mdp()),
-                          position_integral(td3_->mdp(), td3_->model().dt));
+  PolicyController policy(trainer_->policy(), trainer_->mdp().actor_observation_dim(), training_clip(trainer_->mdp()),
+                          position_integral(trainer_->mdp(), trainer_->model().dt));
   TrackingConditions conditions;
   conditions.seed = o.seed;
-  const TrackingResult flown = track(td3_->model(), td3_->mdp(), trajectory, policy, conditions);
+  const TrackingResult flown = track(trainer_->model(), trainer_->mdp(), trajectory, policy, conditions);
 
   FigureEightFlight r;
   r.rmse = flown.rmse_m;
@@ -122,9 +122,9 @@ FigureEightFlight TrainerSession::figure_eight(const FigureEightOptions& o) cons
 }
 
 std::string TrainerSession::export_header() const {
-  return write_policy_header(policy_header_info(*td3_, run_.kept_policy(), run_.kept_step()));
+  return write_policy_header(policy_header_info(*trainer_, run_.kept_policy(), run_.kept_step()));
 }
 
-std::string TrainerSession::checkpoint() { return checkpoint_bytes(*td3_); }
+std::string TrainerSession::checkpoint() { return checkpoint_bytes(*trainer_); }
 
 }  // namespace rotorlab::web

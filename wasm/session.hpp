@@ -1,6 +1,6 @@
 #pragma once
 // The browser trainer's C++ side: one training run and everything the page asks of it,
-// over the core (Td3, evaluation, checkpoints, policy export). Plain C++ with no
+// over the core (the trainer, evaluation, checkpoints, policy export). Plain C++ with no
 // Emscripten in it, so the same class runs natively for the comparison with the
 // WebAssembly build; wasm/exports.cpp puts a C interface over it for JavaScript.
 #include <cstdint>
@@ -10,7 +10,7 @@
 
 #include "core/mdp/initial_state.hpp"
 #include "core/rl/evaluation.hpp"
-#include "core/rl/td3.hpp"
+#include "core/rl/trainer.hpp"
 #include "core/rl/training_config.hpp"
 #include "core/rl/training_run.hpp"
 
@@ -63,14 +63,14 @@ class TrainerSession {
   // Continues a run from checkpoint bytes (checkpoint.hpp); throws CheckpointError.
   static std::unique_ptr<TrainerSession> from_checkpoint(const std::string& bytes);
 
-  int64_t run(int64_t steps) { return td3_->run(steps); }
+  int64_t run(int64_t steps) { return trainer_->run(steps); }
   // The train-and-evaluate loop (training_run.hpp): evaluations every `interval` steps
   // (kDefaultEvaluationInterval until set) and at the end, and whether the run ends once
   // it flies; train(n) stops at the next evaluation and says whether it is due.
-  void set_schedule(int64_t interval, bool until_flying) { run_ = TrainingRun(*td3_, interval, until_flying); }
+  void set_schedule(int64_t interval, bool until_flying) { run_ = TrainingRun(*trainer_, interval, until_flying); }
   bool train(int64_t steps) { return run_.train(steps); }
-  int64_t step() const { return td3_->step(); }
-  int64_t total_steps() const { return td3_->config().td3.total_steps; }
+  int64_t step() const { return trainer_->step(); }
+  int64_t total_steps() const { return trainer_->config().td3.total_steps; }
   // The budget is spent, or the run trains until it flies and has flown.
   bool finished() const { return run_.finished(); }
   // The flight check's part of the loop (TrainingRun::evaluated, start_flight_check, checked).
@@ -79,8 +79,8 @@ class TrainerSession {
   void checked(const FlightCheckResult& check, double seconds) { run_.checked(check, seconds); }
   const std::optional<FlightRecord>& flight() const { return run_.flight(); }
   int64_t kept_step() const { return run_.kept_step(); }
-  uint64_t seed() const { return td3_->seed(); }
-  const Td3& trainer() const { return *td3_; }
+  uint64_t seed() const { return trainer_->seed(); }
+  const Trainer& trainer() const { return *trainer_; }
   std::string config_json() const;
 
   // The current policy in the training model and MDP, whole or in pieces.
@@ -99,8 +99,8 @@ class TrainerSession {
   std::string checkpoint();
 
  private:
-  explicit TrainerSession(std::unique_ptr<Td3> td3);
-  std::unique_ptr<Td3> td3_;
+  explicit TrainerSession(std::unique_ptr<Trainer> trainer);
+  std::unique_ptr<Trainer> trainer_;
   TrainingRun run_;
 };
 

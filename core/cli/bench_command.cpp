@@ -14,7 +14,7 @@
 #include "core/mdp/environment.hpp"
 #include "core/nn/fma_peak.hpp"
 #include "core/rl/evaluation.hpp"
-#include "core/rl/td3.hpp"
+#include "core/rl/trainer.hpp"
 #include "core/rl/training_config.hpp"
 
 #include <sys/resource.h>
@@ -117,10 +117,10 @@ double peak_rss_mb() {
 // the run closest to the median.
 struct TrainBench {
   std::vector<double> seconds;
-  std::vector<Td3Timing> timings;
+  std::vector<TrainingTiming> timings;
   double flops = 0;  // matrix-product FLOPs of one run (the same every run)
   double median_seconds() const { return median(seconds); }
-  const Td3Timing& median_timing() const {
+  const TrainingTiming& median_timing() const {
     const double s = median_seconds();
     return timings[static_cast<size_t>(std::min_element(seconds.begin(), seconds.end(), [&](double a, double b) {
                                          return std::abs(a - s) < std::abs(b - s);
@@ -130,16 +130,16 @@ struct TrainBench {
     config.td3.total_steps = steps;
     config.td3.parallel_critics = !single_thread;
     config.seed = seed;
-    Td3 td3(config);
+    const std::unique_ptr<Trainer> trainer = make_trainer(config);
     const auto start = std::chrono::steady_clock::now();
-    td3.run(steps);
+    trainer->run(steps);
     seconds.push_back(seconds_since(start));
-    timings.push_back(td3.timing());
-    flops = td3.work().flops;
+    timings.push_back(trainer->timing());
+    flops = trainer->work().flops;
   }
   double gflops() const { return flops / median_seconds() * 1e-9; }
   nlohmann::json to_json(int64_t steps) const {
-    const Td3Timing& t = median_timing();
+    const TrainingTiming& t = median_timing();
     const double s = median_seconds();
     return {{"seconds", s},
             {"steps_per_s", steps / s},
@@ -186,7 +186,7 @@ void bench_train(const TrainingConfig& config, const char* label, int repeats, i
               static_cast<long long>(steps), repeats);
   std::printf("  %-18s %14s %14s\n", "", label, "paper preset");
   const auto row = [&](const char* name, double a, double b) { std::printf("  %-18s %12.2f s %12.2f s\n", name, a, b); };
-  const Td3Timing &a = recipe.median_timing(), &b = paper.median_timing();
+  const TrainingTiming &a = recipe.median_timing(), &b = paper.median_timing();
   row("wall clock", recipe.median_seconds(), paper.median_seconds());
   row("simulation", a.simulation, b.simulation);
   row("action inference", a.action_inference, b.action_inference);

@@ -23,7 +23,7 @@ namespace rotorlab::cli {
 namespace {
 
 // --checkpoint takes a run directory or the checkpoint file itself.
-std::unique_ptr<Td3> open_checkpoint(const std::string& where) {
+std::unique_ptr<Trainer> open_checkpoint(const std::string& where) {
   const std::filesystem::path p(where);
   return load_checkpoint(std::filesystem::is_directory(p) ? (p / "checkpoint").string() : where);
 }
@@ -59,8 +59,8 @@ struct EvaluatedPolicy {
 };
 
 EvaluatedPolicy from_checkpoint(const std::string& where) {
-  const auto td3 = open_checkpoint(where);
-  return {td3->policy(), td3->config(), td3->step()};
+  const auto trainer = open_checkpoint(where);
+  return {trainer->policy(), trainer->config(), trainer->step()};
 }
 
 // A firmware header (e.g. the page's download): its network, and the recipe's

@@ -124,9 +124,9 @@ void load_schedule(TrainOptions& o, const fs::path& dir) {
 }
 
 // The checkpoint first: run.json's metrics fingerprint must never be ahead of it.
-void save_outputs(Td3& td3, const TrainingRun& run, const fs::path& dir, TrainOptions& o) {
-  save_checkpoint(td3, (dir / "checkpoint").string(), o.run_id);
-  save_policy_header(policy_header_info(td3, run.kept_policy(), run.kept_step()), (dir / "policy.h").string());
+void save_outputs(Trainer& trainer, const TrainingRun& run, const fs::path& dir, TrainOptions& o) {
+  save_checkpoint(trainer, (dir / "checkpoint").string(), o.run_id);
+  save_policy_header(policy_header_info(trainer, run.kept_policy(), run.kept_step()), (dir / "policy.h").string());
   o.flight = run.flight();
   o.metrics = fingerprint(dir / "metrics.csv");
   save_schedule(o, dir);
@@ -140,10 +140,10 @@ std::string format_eta(double seconds) {
 }
 
 // train's last line: how long it trained, and when (or whether) it flew.
-std::string run_summary(const TrainingRun& run, const Td3& td3, double seconds) {
+std::string run_summary(const TrainingRun& run, const Trainer& trainer, double seconds) {
   char line[512];
   const auto& f = run.flight();
-  const int n = std::snprintf(line, sizeof line, "trained %lld steps in %.1f s", static_cast<long long>(td3.step()), seconds);
+  const int n = std::snprintf(line, sizeof line, "trained %lld steps in %.1f s", static_cast<long long>(trainer.step()), seconds);
   if (f)
     std::snprintf(line + n, sizeof line - n,
                   "; flew at step %lld after %.1f s (episode length %.1f, hover %.1f %% survive, %.3f m in xy)",
@@ -153,14 +153,14 @@ std::string run_summary(const TrainingRun& run, const Td3& td3, double seconds) 
     std::snprintf(line + n, sizeof line - n,
                   "; did NOT fly within its budget of %lld steps (no evaluation met the flight bar); policy.h holds "
                   "the best policy its learning curve saw, from step %lld",
-                  static_cast<long long>(td3.config().td3.total_steps), static_cast<long long>(run.kept_step()));
+                  static_cast<long long>(trainer.config().td3.total_steps), static_cast<long long>(run.kept_step()));
   else
     std::snprintf(line + n, sizeof line - n, "; did not fly in that time");
   return line;
 }
 
 void run_train(TrainOptions o) {
-  std::unique_ptr<Td3> td3;
+  std::unique_ptr<Trainer> trainer;
   std::unique_ptr<RunFolder> folder;
   fs::path dir;
   double wall_offset = 0;
@@ -177,21 +177,21 @@ void run_train(TrainOptions o) {
     folder->remove_stale_temporaries();
     folder->check_resumable();
     std::string checkpoint_run;
-    td3 = load_checkpoint((dir / "checkpoint").string(), &checkpoint_run);
+    trainer = load_checkpoint((dir / "checkpoint").string(), &checkpoint_run);
     load_schedule(o, dir);
     if (checkpoint_run != o.run_id)
       throw CommandError("cannot resume: " + (dir / "checkpoint").string() + " belongs to another run (run id \"" +
                          checkpoint_run + "\", this folder's run.json says \"" + o.run_id +
                          "\"); put back this run's checkpoint, or resume the other run in its own folder");
-    check_config_unchanged(dir / "config.json", td3->config());
+    check_config_unchanged(dir / "config.json", trainer->config());
     if (!starts_with_fingerprint(dir / "metrics.csv", o.metrics))
       throw CommandError("cannot resume: " + (dir / "metrics.csv").string() +
                          " is not this run's: its first " + std::to_string(o.metrics.bytes) +
                          " bytes differ from those run.json recorded at the last checkpoint");
     if (o.run_id.empty()) o.run_id = new_run_id();  // a run from before identities: it gets one now
-    wall_offset = trim_metrics(dir / "metrics.csv", td3->step());
-    std::fprintf(stderr, "resuming %s at step %lld of %lld\n", dir.c_str(), static_cast<long long>(td3->step()),
-                 static_cast<long long>(td3->config().td3.total_steps));
+    wall_offset = trim_metrics(dir / "metrics.csv", trainer->step());
+    std::fprintf(stderr, "resuming %s at step %lld of %lld\n", dir.c_str(), static_cast<long long>(trainer->step()),
+                 static_cast<long long>(trainer->config().td3.total_steps));
   } else {
     if (o.out.empty()) throw CommandError("--out DIR is required (or --resume DIR)");
     dir = o.out;
@@ -215,9 +215,9 @@ void run_train(TrainOptions o) {
     folder->check_unused();
     folder->remove_stale_temporaries();
     try {
-      td3 = std::make_unique<Td3>(config);
+      trainer = make_trainer(config);
     } catch (const std::bad_alloc&) {
-      throw CommandError("not enough memory for this run: its replay buffer holds td3.total_steps = " +
+      throw CommandError("not enough memory for this run: its replay buffer holds trainer.total_steps = " +
                          std::to_string(config.td3.total_steps) + " transitions (about 260 bytes each)");
     }
     o.run_id = new_run_id();
@@ -230,10 +230,10 @@ void run_train(TrainOptions o) {
   std::signal(SIGTERM, on_interrupt);
   const bool terminal = ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
-  const int64_t start_step = td3->step(), total = td3->config().td3.total_steps;
+  const int64_t start_step = trainer->step(), total = trainer->config().td3.total_steps;
   std::string last_eval = "-";
   std::ofstream metrics(dir / "metrics.csv", std::ios::app);
-  TrainingRun run(*td3, o.eval_interval, evaluation_setting(td3->config(), o.eval_overrides), o.until_flying);
+  TrainingRun run(*trainer, o.eval_interval, evaluation_setting(trainer->config(), o.eval_overrides), o.until_flying);
   if (o.flight) run.restore_flight(*o.flight);
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
@@ -247,9 +247,9 @@ void run_train(TrainOptions o) {
       throw CommandError(std::string(e.what()) + ". Stopped there; " + dir.string() +
                          " keeps its last checkpoint from before the divergence, if any");
     }
-    const int64_t step = td3->step();
+    const int64_t step = trainer->step();
     if (evaluation_due) {
-      const EvaluationResult e = run.evaluate(o.eval_episodes, td3->seed() * 1000003u + static_cast<uint64_t>(step));
+      const EvaluationResult e = run.evaluate(o.eval_episodes, trainer->seed() * 1000003u + static_cast<uint64_t>(step));
       std::string check_cells = ",,,-";
       if (run.evaluated(e)) {
         const FlightCheckResult c = run.check_flight();
@@ -262,7 +262,7 @@ void run_train(TrainOptions o) {
           std::snprintf(cells, sizeof cells, "%.2f,,,no", c.episodes.length_mean);
         check_cells = cells;
       }
-      const RewardWeights& w = td3->curriculum().weights();
+      const RewardWeights& w = trainer->curriculum().weights();
       char row[640];
       std::snprintf(row, sizeof row, "%lld,%.3f,%.2f,%.2f,%.3f,%.3f,%g,%g,%g,%g,%g,%s\n", static_cast<long long>(step),
                     wall_offset + elapsed(), e.length_mean, e.length_std, e.return_mean, e.return_std, w.position,
@@ -276,7 +276,7 @@ void run_train(TrainOptions o) {
       if (!terminal)
         std::fprintf(stderr, "step %lld  %.1fs  eval %s\n", static_cast<long long>(step), wall_offset + elapsed(), summary);
     }
-    if (step % o.checkpoint_interval == 0 || run.finished()) save_outputs(*td3, run, dir, o);
+    if (step % o.checkpoint_interval == 0 || run.finished()) save_outputs(*trainer, run, dir, o);
     if (terminal) {
       const double rate = (step - start_step) / std::max(elapsed(), 1e-9);
       const int width = 30, filled = static_cast<int>(width * step / total);
@@ -286,14 +286,14 @@ void run_train(TrainOptions o) {
                    format_eta((total - step) / std::max(rate, 1.0)).c_str(), last_eval.c_str());
     }
     if (interrupted) {
-      save_outputs(*td3, run, dir, o);
+      save_outputs(*trainer, run, dir, o);
       std::fprintf(stderr, "\ninterrupted at step %lld; checkpoint saved. Continue with: rotorlab train --resume %s\n",
                    static_cast<long long>(step), dir.c_str());
       std::exit(130);
     }
   }
   if (terminal) std::fprintf(stderr, "\n");
-  std::fprintf(stderr, "%s; wrote %s\n", run_summary(run, *td3, wall_offset + elapsed()).c_str(), dir.c_str());
+  std::fprintf(stderr, "%s; wrote %s\n", run_summary(run, *trainer, wall_offset + elapsed()).c_str(), dir.c_str());
 }
 
 }  // namespace
@@ -305,11 +305,11 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--steps", o.steps, "Train exactly this many environment steps (the paper: 300000); without it a run stops once it flies")
       ->check(whole_number(1, kMaxTotalSteps))
       ->each([](const std::string&) { o.steps_given = true; });
-  cmd->add_option("--max-steps", o.max_steps, "The budget of a run that stops once it flies (default: the configuration's td3.total_steps, 300001)")
+  cmd->add_option("--max-steps", o.max_steps, "The budget of a run that stops once it flies (default: the configuration's trainer.total_steps, 300001)")
       ->check(whole_number(1, kMaxTotalSteps))
       ->each([](const std::string&) { o.max_steps_given = true; });
   cmd->add_option("--out", o.out, "Run directory to create");
-  cmd->add_option("--config", o.config, "Training configuration JSON (model, mdp, td3, seed)");
+  cmd->add_option("--config", o.config, "Training configuration JSON (model, mdp, trainer, seed)");
   cmd->add_option("--model", o.model, "Airframe: a preset (rotorlab model list) or a model JSON file; over --config's");
   cmd->add_option("--resume", o.resume, "Continue the run in this directory from its checkpoint");
   const auto schedule = [](const std::string&) { o.schedule_given = true; };

@@ -52,9 +52,9 @@ struct Section {
   std::string name;
   uint64_t bytes;
 };
-std::vector<Section> state_sections(Td3& td3) {
+std::vector<Section> state_sections(Trainer& trainer) {
   std::vector<Section> out;
-  td3.for_each_state([&](const char* name, void*, size_t bytes) {
+  trainer.for_each_state([&](const char* name, void*, size_t bytes) {
     if (out.empty() || out.back().name != name) out.push_back({name, 0});
     out.back().bytes += bytes;
   });
@@ -78,13 +78,13 @@ uint32_t checkpoint_crc32(const void* data, size_t n) { return crc32_update(0, d
 // The checkpoint's bytes in order, each piece handed to `sink(data, bytes)` as it comes,
 // so a file gets the replay buffer without a copy of it in memory.
 template <class Sink>
-void write_checkpoint(Td3& td3, const std::string& run_id, Sink&& sink) {
+void write_checkpoint(Trainer& trainer, const std::string& run_id, Sink&& sink) {
   uint32_t crc = 0;
   const auto put = [&](const void* data, size_t bytes) {
     crc = crc32_update(crc, data, bytes);
     sink(data, bytes);
   };
-  const std::string config = training_config_to_json(td3.config()).dump();
+  const std::string config = training_config_to_json(trainer.config()).dump();
   std::string header;
   header.append(kMagic, kMagicSize);
   append_pod(header, kCheckpointVersion);
@@ -92,7 +92,7 @@ void write_checkpoint(Td3& td3, const std::string& run_id, Sink&& sink) {
   header += config;
   append_pod(header, static_cast<uint64_t>(run_id.size()));
   header += run_id;
-  const std::vector<Section> sections = state_sections(td3);
+  const std::vector<Section> sections = state_sections(trainer);
   append_pod(header, static_cast<uint32_t>(sections.size()));
   for (const Section& section : sections) {
     append_pod(header, static_cast<uint32_t>(section.name.size()));
@@ -100,16 +100,16 @@ void write_checkpoint(Td3& td3, const std::string& run_id, Sink&& sink) {
     append_pod(header, section.bytes);
   }
   put(header.data(), header.size());
-  td3.for_each_state([&](const char*, void* data, size_t bytes) { put(data, bytes); });
+  trainer.for_each_state([&](const char*, void* data, size_t bytes) { put(data, bytes); });
   sink(&crc, sizeof crc);
 }
 
-std::string checkpoint_bytes(Td3& td3, const std::string& run_id) {
+std::string checkpoint_bytes(Trainer& trainer, const std::string& run_id) {
   std::string out;
   size_t state = 0;
-  for (const Section& section : state_sections(td3)) state += section.bytes;
+  for (const Section& section : state_sections(trainer)) state += section.bytes;
   out.reserve(state + (1 << 14));
-  write_checkpoint(td3, run_id, [&](const void* data, size_t bytes) { out.append(static_cast<const char*>(data), bytes); });
+  write_checkpoint(trainer, run_id, [&](const void* data, size_t bytes) { out.append(static_cast<const char*>(data), bytes); });
   return out;
 }
 
@@ -124,24 +124,24 @@ TrainingConfig checkpoint_config(const std::string& text) {
 }
 
 // The run a checkpoint's configuration describes, built to be loaded into.
-std::unique_ptr<Td3> build_run(const TrainingConfig& config) {
+std::unique_ptr<Trainer> build_run(const TrainingConfig& config) {
   try {
-    return std::make_unique<Td3>(config);
+    return make_trainer(config);
   } catch (const std::bad_alloc&) {
-    throw CheckpointError("checkpoint configuration (td3.total_steps " + std::to_string(config.td3.total_steps) +
+    throw CheckpointError("checkpoint configuration (trainer.total_steps " + std::to_string(config.td3.total_steps) +
                           ") needs a larger replay buffer than this machine can allocate");
   }
 }
 
 // Versions 1 and 2: the state in one piece of `size` bytes at `data`, the whole ring in it.
-void load_whole_state(Td3& td3, const std::string& bytes, size_t data, uint64_t size) {
+void load_whole_state(Trainer& trainer, const std::string& bytes, size_t data, uint64_t size) {
   uint64_t expected = 0;
-  td3.for_each_state([&](const char*, void*, size_t n) { expected += n; }, ReplayBuffer::Layout::whole);
+  trainer.for_each_state([&](const char*, void*, size_t n) { expected += n; }, ReplayBuffer::Layout::whole);
   if (expected != size)
     throw CheckpointError("checkpoint state (" + std::to_string(size) + " bytes) does not match its configuration (" +
                           std::to_string(expected) + " bytes expected)");
   try {
-    td3.for_each_state(
+    trainer.for_each_state(
         [&](const char*, void* out, size_t n) {
           std::memcpy(out, bytes.data() + data, n);
           data += n;
@@ -155,7 +155,7 @@ void load_whole_state(Td3& td3, const std::string& bytes, size_t data, uint64_t 
 // Version 3: the state as named sections, each loaded into the part of the run of that
 // name; a section whose name, order or size differs from this build's layout is an
 // error naming it. `data` is where the sections' bytes start, `toc` their table.
-void load_sections(Td3& td3, const std::string& bytes, size_t data, const std::vector<Section>& toc) {
+void load_sections(Trainer& trainer, const std::string& bytes, size_t data, const std::vector<Section>& toc) {
   size_t index = 0, used = 0, offset = data;  // the current section, bytes of it loaded
   const char* current = nullptr;               // this build's current section
   const auto finish = [&] {
@@ -165,7 +165,7 @@ void load_sections(Td3& td3, const std::string& bytes, size_t data, const std::v
     offset += toc[index].bytes;
   };
   try {
-    td3.for_each_state([&](const char* name, void* out, size_t n) {
+    trainer.for_each_state([&](const char* name, void* out, size_t n) {
       if (!current || std::strcmp(current, name) != 0) {
         if (current) finish(), ++index;
         current = name;
@@ -192,7 +192,7 @@ void load_sections(Td3& td3, const std::string& bytes, size_t data, const std::v
 
 }  // namespace
 
-std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string* run_id) {
+std::unique_ptr<Trainer> checkpoint_from_bytes(const std::string& bytes, std::string* run_id) {
   size_t at = 0;
   const auto need = [&](size_t n, const char* what) {
     if (bytes.size() - at < n)
@@ -260,22 +260,22 @@ std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string
     if (static_cast<double>(state) < records * 23 * 4 + 12 * hidden * hidden * 4)
       throw CheckpointError("checkpoint state (" + std::to_string(state) + " bytes) is too small for its configuration");
   }
-  std::unique_ptr<Td3> td3 = build_run(config);
-  if (version >= 3) load_sections(*td3, bytes, at, toc);
-  else load_whole_state(*td3, bytes, at, state);
+  std::unique_ptr<Trainer> trainer = build_run(config);
+  if (version >= 3) load_sections(*trainer, bytes, at, toc);
+  else load_whole_state(*trainer, bytes, at, state);
   // A run that diverged must not come back as a policy that prints normal-looking numbers.
-  if (!all_finite(td3->actor()) || !all_finite(td3->actor_target())) throw CheckpointError("checkpoint holds non-finite network weights: the run diverged before it was saved");
+  if (!trainer->finite()) throw CheckpointError("checkpoint holds non-finite network weights: the run diverged before it was saved");
   if (run_id) *run_id = identity;
-  return td3;
+  return trainer;
 }
 
-void save_checkpoint(Td3& td3, const std::string& path, const std::string& run_id) {
+void save_checkpoint(Trainer& trainer, const std::string& path, const std::string& run_id) {
   AtomicFileWriter file(path);
-  write_checkpoint(td3, run_id, [&](const void* data, size_t bytes) { file.write(data, bytes); });
+  write_checkpoint(trainer, run_id, [&](const void* data, size_t bytes) { file.write(data, bytes); });
   file.commit();
 }
 
-std::unique_ptr<Td3> load_checkpoint(const std::string& path, std::string* run_id) {
+std::unique_ptr<Trainer> load_checkpoint(const std::string& path, std::string* run_id) {
   // A checkpoint is a file `train` wrote; a device or pipe (/dev/zero) would be read forever.
   std::error_code error;
   if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))

@@ -4,7 +4,7 @@
 // versioned binary format (version 3):
 //   "ROTORLAB-CHECKPOINT\n", u32 version, u64 n + n bytes of TrainingConfig JSON,
 //   u64 k + k bytes of run identity (see core/cli/run_folder.hpp),
-//   u32 s sections, each u32 l + l bytes of name and u64 its size (Td3::for_each_state's
+//   u32 s sections, each u32 l + l bytes of name and u64 its size (Trainer::for_each_state's
 //   sections: networks, optimisers, random streams, environment, acting, curriculum,
 //   replay buffer with only the records written), the sections' bytes in that order,
 //   u32 CRC-32 of all that precedes it.
@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/rl/td3.hpp"
+#include "core/rl/trainer.hpp"
 #include "core/rl/training_config.hpp"
 
 namespace rotorlab {
@@ -30,14 +30,14 @@ constexpr uint32_t kCheckpointVersion = 3;  // versions 1 and 2 are still read
 
 // `run_id` names the run the checkpoint belongs to (empty: none, as in version 1 files);
 // loading hands it back through `run_id` when given.
-void save_checkpoint(Td3& td3, const std::string& path, const std::string& run_id = {});
-std::unique_ptr<Td3> load_checkpoint(const std::string& path, std::string* run_id = nullptr);
+void save_checkpoint(Trainer& trainer, const std::string& path, const std::string& run_id = {});
+std::unique_ptr<Trainer> load_checkpoint(const std::string& path, std::string* run_id = nullptr);
 
 // The CRC-32 the file ends with, over `n` bytes (for tools that repair or build files).
 uint32_t checkpoint_crc32(const void* data, size_t n);
 
 // In-memory forms, for the browser (download and upload of a checkpoint file).
-std::string checkpoint_bytes(Td3& td3, const std::string& run_id = {});
-std::unique_ptr<Td3> checkpoint_from_bytes(const std::string& bytes, std::string* run_id = nullptr);
+std::string checkpoint_bytes(Trainer& trainer, const std::string& run_id = {});
+std::unique_ptr<Trainer> checkpoint_from_bytes(const std::string& bytes, std::string* run_id = nullptr);
 
 }  // namespace rotorlab

@@ -4,25 +4,25 @@
 
 namespace rotorlab {
 
-PolicyHeaderInfo policy_header_info(const Td3& td3) { return policy_header_info(td3, td3.policy(), td3.step()); }
+PolicyHeaderInfo policy_header_info(const Trainer& trainer) { return policy_header_info(trainer, trainer.policy(), trainer.step()); }
 
-PolicyHeaderInfo policy_header_info(const Td3& td3, const nn::Mlp<float>& actor, int64_t steps) {
+PolicyHeaderInfo policy_header_info(const Trainer& trainer, const nn::Mlp<float>& actor, int64_t steps) {
   PolicyHeaderInfo info;
-  const MdpConfig& mdp = td3.mdp();
+  const MdpConfig& mdp = trainer.mdp();
   info.observation_dim = mdp.actor_observation_dim();
   info.action_dim = MdpConfig::action_dim();
   info.action_history = mdp.action_history;
-  info.control_hz = static_cast<int>(std::lround(1.0 / td3.model().dt));
-  info.seed = td3.seed();
+  info.control_hz = static_cast<int>(std::lround(1.0 / trainer.model().dt));
+  info.seed = trainer.seed();
   info.steps = steps;
-  info.airframe = td3.model().name;
-  info.rpm_min = static_cast<float>(td3.model().rpm_min);
-  info.rpm_max = static_cast<float>(td3.model().rpm_max);
+  info.airframe = trainer.model().name;
+  info.rpm_min = static_cast<float>(trainer.model().rpm_min);
+  info.rpm_max = static_cast<float>(trainer.model().rpm_max);
   if (mdp.position_integral()) {
     info.position_integral_gain = mdp.position_integral_gain;
     info.position_integral_limit = mdp.position_integral_limit;
   }
-  info.activation = td3.config().td3.activation == nn::Activation::tanh ? PolicyActivation::tanh : PolicyActivation::fast_tanh;
+  info.activation = trainer.config().td3.activation == nn::Activation::tanh ? PolicyActivation::tanh : PolicyActivation::fast_tanh;
   for (int l = 0; l < actor.layer_count(); ++l) {
     const auto& layer = actor.layer(l);
     PolicyHeaderLayer out;
@@ -34,7 +34,7 @@ PolicyHeaderInfo policy_header_info(const Td3& td3, const nn::Mlp<float>& actor,
     out.bias.assign(layer.bias.data(), layer.bias.data() + out.outputs);
     info.layers.push_back(std::move(out));
   }
-  info.test_observation = td3.observation();
+  info.test_observation = trainer.observation();
   info.test_action.resize(4);
   nn::MlpWorkspace<float> workspace(actor, 1);
   const Eigen::Map<const Eigen::MatrixXf> input(info.test_observation.data(), mdp.actor_observation_dim(), 1);
@@ -42,7 +42,7 @@ PolicyHeaderInfo policy_header_info(const Td3& td3, const nn::Mlp<float>& actor,
   return info;
 }
 
-std::string export_policy_header(const Td3& td3) { return write_policy_header(policy_header_info(td3)); }
+std::string export_policy_header(const Trainer& trainer) { return write_policy_header(policy_header_info(trainer)); }
 
 nn::Mlp<float> actor_from_header(const PolicyHeaderInfo& info) {
   std::vector<int> sizes = {info.layers.front().inputs};

@@ -239,9 +239,10 @@ Td3::Td3(const TrainingConfig& config)
 
 Td3::~Td3() = default;
 
-bool all_finite(const nn::Mlp<float>& net) {
+bool Td3::finite() const {
   bool finite = true;
-  net.for_each_parameter([&](const auto& values, nn::ParameterKind) { finite = finite && values.allFinite(); });
+  for (const nn::Mlp<float>* net : {&actor_, &actor_target_, &critics_[0], &critics_[1], &critic_targets_[0], &critic_targets_[1]})
+    finite = finite && all_finite(*net);
   return finite;
 }
 
@@ -375,7 +376,7 @@ void Td3::update_actor() {
   timing_.actor_updates += since(t);
 }
 
-void Td3::for_each_state(const StateVisitor& visit, ReplayBuffer::Layout layout) {
+void Td3::visit_state(const StateVisitor& visit, ReplayBuffer::Layout layout) {
   const auto in = [&](const char* section) {
     return [&visit, section](void* data, size_t bytes) { visit(section, data, bytes); };
   };

@@ -19,73 +19,40 @@
 #include "core/nn/adam.hpp"
 #include "core/nn/mlp.hpp"
 #include "core/rl/replay_buffer.hpp"
+#include "core/rl/trainer.hpp"
 #include "core/rl/training_config.hpp"
 #include "core/rl/worker_thread.hpp"
 
 namespace rotorlab {
 
-// Thrown by Td3::run at the update where a loss or the actor's weights stop being finite:
-// training cannot recover from there, and the message names the setting to look at.
-struct TrainingDiverged : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-// Whether every weight and bias of `net` is a finite number.
-bool all_finite(const nn::Mlp<float>& net);
-
-// Where the time of run() went, in seconds (curriculum: advancing it and recalculating
-// the stored rewards).
-struct Td3Timing {
-  double simulation = 0, action_inference = 0, critic_updates = 0, actor_updates = 0, curriculum = 0;
-};
-
-// What run() computed in this process (not carried by checkpoints, like Td3Timing): the
-// exploring actor's actions, the critic updates (both critics) and actor updates, and
-// their matrix-product FLOPs (nn/flop_count.hpp), for the run's achieved GFLOP/s.
-struct Td3Work {
-  int64_t actions = 0, critic_updates = 0, actor_updates = 0;
-  double flops = 0;
-};
-
-class Td3 {
+class Td3 final : public Trainer {
  public:
   explicit Td3(const TrainingConfig& config);
-  ~Td3();
+  ~Td3() override;
 
-  // Takes up to n environment steps (stops at total_steps); returns steps taken. Throws
-  // TrainingDiverged (then and on every later call) once training has diverged.
-  int64_t run(int64_t n);
-  bool finished() const { return step_ >= config_.td3.total_steps; }
-  int64_t step() const { return step_; }
+  int64_t run(int64_t n) override;
+  int64_t step() const override { return step_; }
+  const TrainingConfig& config() const override { return config_; }
+  const QuadrotorModel& model() const override { return env_.model(); }
+  const Curriculum& curriculum() const override { return curriculum_; }
+  // The deployed policy: the actor's Polyak average, or the actor itself
+  // (Td3Config::deploy_polyak_actor).
+  const nn::Mlp<float>& policy() const override { return config_.td3.deploy_polyak_actor ? actor_target_ : actor_; }
+  void act(const float* observations, int n, float* actions) const override;
+  const std::vector<float>& observation() const override { return observation_; }
+  bool finite() const override;
+  const TrainingTiming& timing() const override { return timing_; }
+  const TrainingWork& work() const override { return work_; }
+  WorkerThread& helper() override { return worker_; }
 
-  // The trained policy (see Td3Config::deploy_polyak_actor) and the networks behind it.
-  const nn::Mlp<float>& policy() const { return config_.td3.deploy_polyak_actor ? actor_target_ : actor_; }
+  // TD3's own: the networks behind the policy, the exploration noise, the buffer.
   const nn::Mlp<float>& actor() const { return actor_; }
   const nn::Mlp<float>& actor_target() const { return actor_target_; }
-  // What this run was built from (model, MDP, hyperparameters, seed), and parts of it.
-  const TrainingConfig& config() const { return config_; }
-  const MdpConfig& mdp() const { return config_.mdp; }
-  const QuadrotorModel& model() const { return env_.model(); }
-  uint64_t seed() const { return config_.seed; }
-  const Curriculum& curriculum() const { return curriculum_; }
   float exploration_noise() const { return exploration_sigma_; }
   const ReplayBuffer& replay_buffer() const { return buffer_; }
-  const Td3Timing& timing() const { return timing_; }
-  const Td3Work& work() const { return work_; }
-  // The actor's current observation (e.g. as the exported header's test input).
-  const std::vector<float>& observation() const { return observation_; }
-  // The trained policy, deterministic, on a batch of observations (actor dim x n, column-major).
-  void act(const float* observations, int n, float* actions) const;
-  // The helper thread of the updates (enabled with parallel_critics), idle between calls
-  // to run(): evaluations of the run may borrow it.
-  WorkerThread& helper() { return worker_; }
 
-  // Every piece of mutable state, for checkpoints: visit(section, data, bytes) is called in
-  // a fixed order, the same for saving and loading, so a loaded run continues bit for bit.
-  // Consecutive pieces under one section name make one named section of the file (the
-  // networks, each optimiser, the random streams, ...). `layout`: the replay buffer's.
-  using StateVisitor = std::function<void(const char* section, void* data, size_t bytes)>;
-  void for_each_state(const StateVisitor& visit, ReplayBuffer::Layout layout = ReplayBuffer::Layout::written);
+ protected:
+  void visit_state(const StateVisitor& visit, ReplayBuffer::Layout layout) override;
 
  private:
   struct CriticBatch;
@@ -123,8 +90,8 @@ class Td3 {
   int64_t step_ = 0;
   float exploration_sigma_;
   std::string divergence_;  // why training diverged; empty while it is sound
-  Td3Timing timing_;
-  Td3Work work_;
+  TrainingTiming timing_;
+  TrainingWork work_;
 };
 
 }  // namespace rotorlab

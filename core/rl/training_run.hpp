@@ -13,7 +13,7 @@
 
 #include "core/rl/evaluation.hpp"
 #include "core/rl/flight_check.hpp"
-#include "core/rl/td3.hpp"
+#include "core/rl/trainer.hpp"
 #include "core/rl/training_config.hpp"
 
 namespace rotorlab {
@@ -36,9 +36,9 @@ FlightRecord flight_record_from_json(const nlohmann::json& j);
 class TrainingRun {
  public:
   // Evaluates in `setting` (evaluation_setting: the training configuration with overrides).
-  TrainingRun(Td3& td3, int64_t evaluation_interval, EvaluationSetting setting, bool until_flying = false);
+  TrainingRun(Trainer& trainer, int64_t evaluation_interval, EvaluationSetting setting, bool until_flying = false);
   // Evaluates in the training model and MDP.
-  TrainingRun(Td3& td3, int64_t evaluation_interval, bool until_flying = false);
+  TrainingRun(Trainer& trainer, int64_t evaluation_interval, bool until_flying = false);
 
   // The step of the next evaluation: the next multiple of the interval, or the last step.
   int64_t next_evaluation() const;
@@ -73,7 +73,7 @@ class TrainingRun {
 
  private:
   bool keeps_best() const { return until_flying_ && !flight_ && best_step_ >= 0; }
-  Td3* td3_;
+  Trainer* trainer_;
   int64_t interval_;
   EvaluationSetting setting_, paper_setting_;
   bool until_flying_;

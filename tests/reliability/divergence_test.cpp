@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/rl/checkpoint.hpp"
+#include "core/rl/td3.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
 using namespace reliability;
@@ -61,7 +62,7 @@ TEST(Divergence, TrainCommandFailsThereAndKeepsTheLastSoundCheckpoint) {
   EXPECT_TRUE(contains(out, "training diverged at step")) << out;
   EXPECT_TRUE(contains(out, "td3.critic_optimizer.learning_rate")) << out;
   // The checkpoint at step 1000 came before the first update and is sound.
-  std::unique_ptr<rotorlab::Td3> kept;
+  std::unique_ptr<rotorlab::Trainer> kept;
   ASSERT_NO_THROW(kept = rotorlab::load_checkpoint((dir / "checkpoint").string())) << out;
   EXPECT_LT(kept->step(), 6000);
   EXPECT_TRUE(rotorlab::all_finite(kept->policy()));

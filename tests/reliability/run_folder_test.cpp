@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "core/rl/checkpoint.hpp"
+#include "core/rl/td3.hpp"
 #include "core/sweep/run_lock.hpp"
 #include "tests/reliability/reliability_support.hpp"
 

@@ -1,0 +1,15 @@
+#include "core/rl/trainer.hpp"
+
+#include "core/rl/td3.hpp"
+
+namespace rotorlab {
+
+bool all_finite(const nn::Mlp<float>& net) {
+  bool finite = true;
+  net.for_each_parameter([&](const auto& values, nn::ParameterKind) { finite = finite && values.allFinite(); });
+  return finite;
+}
+
+std::unique_ptr<Trainer> make_trainer(const TrainingConfig& config) { return std::make_unique<Td3>(config); }
+
+}  // namespace rotorlab
