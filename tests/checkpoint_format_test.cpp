@@ -1,6 +1,7 @@
 // The checkpoint file format (core/rl/checkpoint.hpp): named sections holding only the
 // replay records written, version 2 files (the whole ring in one piece) still loading and
-// resuming bit for bit, and a layout mismatch named by its section.
+// resuming bit for bit, and a truncated, corrupted, foreign or mismatched file refused
+// saying which (a layout mismatch naming its section).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -165,5 +166,29 @@ TEST(CheckpointFormat, ADeviceIsNotReadAsACheckpoint) {
     FAIL() << "read /dev/zero";
   } catch (const CheckpointError& e) {
     EXPECT_NE(std::string(e.what()).find("/dev/zero is not a regular file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CheckpointFormat, TruncatedCorruptedAndForeignFilesAreRefused) {
+  TrainingConfig c = small_config();
+  c.td3.total_steps = 2000;
+  Td3 td3(c);
+  td3.run(500);
+  const std::string bytes = checkpoint_bytes(td3);
+  EXPECT_NE(error_loading(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
+  EXPECT_NE(error_loading(bytes.substr(0, 30)).find("truncated"), std::string::npos);
+  std::string corrupted = bytes;
+  corrupted[bytes.size() / 2] ^= 0x40;
+  EXPECT_NE(error_loading(corrupted).find("corrupted"), std::string::npos);
+  EXPECT_NE(error_loading("hello world").find("not a rotorlab checkpoint"), std::string::npos);
+  std::string future = bytes;
+  future[20] = 9;  // version field
+  EXPECT_NE(error_loading(future).find("version 9 is not supported"), std::string::npos) << error_loading(future);
+  EXPECT_NE(error_loading(bytes + "x").find("unexpected bytes"), std::string::npos);
+  try {
+    load_checkpoint("/nonexistent/checkpoint");
+    FAIL();
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open checkpoint"), std::string::npos);
   }
 }

@@ -1,5 +1,5 @@
-// TD3 as a whole: determinism, checkpoints that resume bit for bit, clear errors on bad
-// checkpoint files, the exported header, and a short run that must learn.
+// TD3 as a whole: determinism, checkpoints that resume bit for bit, the exported header,
+// and a short run that must learn (bad checkpoint files: checkpoint_format_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -36,15 +36,6 @@ std::vector<float> parameters(const nn::Mlp<float>& net) {
 
 // A loaded checkpoint of a TD3 run is a Td3 (make_trainer's choice for the configuration).
 const Td3& as_td3(const Trainer& trainer) { return dynamic_cast<const Td3&>(trainer); }
-
-std::string error_loading(const std::string& bytes) {
-  try {
-    checkpoint_from_bytes(bytes);
-  } catch (const CheckpointError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 
@@ -191,30 +182,6 @@ TEST(Td3, DeploysThePolyakAverageOfTheActorUnlessToldNot) {
   nn::MlpWorkspace<float> ws(polyak.policy(), 1);
   const auto direct = polyak.policy().forward(Eigen::Map<const Eigen::MatrixXf>(polyak.observation().data(), dim, 1), ws);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(from_act[i], direct(i, 0));
-}
-
-TEST(Checkpoint, RejectsTruncatedCorruptedAndForeignFiles) {
-  TrainingConfig c = small_config(1);
-  c.td3.total_steps = 2000;
-  Td3 td3(c);
-  td3.run(500);
-  const std::string bytes = checkpoint_bytes(td3);
-  EXPECT_NE(error_loading(bytes.substr(0, bytes.size() / 2)).find("truncated"), std::string::npos);
-  EXPECT_NE(error_loading(bytes.substr(0, 30)).find("truncated"), std::string::npos);
-  std::string corrupted = bytes;
-  corrupted[bytes.size() / 2] ^= 0x40;
-  EXPECT_NE(error_loading(corrupted).find("corrupted"), std::string::npos);
-  EXPECT_NE(error_loading("hello world").find("not a rotorlab checkpoint"), std::string::npos);
-  std::string future = bytes;
-  future[20] = 9;  // version field
-  EXPECT_NE(error_loading(future).find("version 9 is not supported"), std::string::npos) << error_loading(future);
-  EXPECT_NE(error_loading(bytes + "x").find("unexpected bytes"), std::string::npos);
-  try {
-    load_checkpoint("/nonexistent/checkpoint");
-    FAIL();
-  } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot open checkpoint"), std::string::npos);
-  }
 }
 
 TEST(PolicyExport, HeaderCompilesAsC99AndReproducesTheTrainer) {
