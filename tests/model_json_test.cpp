@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <utility>
+#include <vector>
 
 #include "core/sim/quadrotor_model_json.hpp"
 
@@ -73,7 +76,28 @@ TEST(ModelJson, RejectsInertiaThatIsNotPositiveDefinite) {
 TEST(ModelJson, RejectsEmptyRpmRange) {
   json j = crazyflie_json();
   j["rpm_range"] = {20000, 20000};
-  EXPECT_EQ(error_of(j), "model field \"rpm_range\": must be [min, max] with 0 <= min < max, got [20000,20000]");
+  EXPECT_EQ(error_of(j), "model field \"rpm_range\": must be [min, max] with 0 <= min < max <= 200000, got [20000,20000]");
+}
+
+TEST(ModelJson, ValuesOutsideAMultirotorsPhysicsAreRefusedNamingTheRange) {
+  // Each passed the checks once and failed later (an infinity in the float simulation, an
+  // unstable rotor lag, a drone that cannot lift), with training blaming the learning rate.
+  const std::vector<std::pair<std::function<void(json&)>, std::string>> cases = {
+      {[](json& j) { j["mass"] = 1e39; }, "\"mass\": must be within float range (|x| <= 3.4e38), got 1e+39"},
+      {[](json& j) { j["mass"] = 500; }, "\"mass\": must be from 0 to 100 kg, got 500"},
+      {[](json& j) { j["motor_time_constant"] = 1e-6; }, "\"motor_time_constant\": must be from 0.005 to 10 s (at least dt / 2), got 1e-06"},
+      {[](json& j) { j["dt"] = 0.5; }, "\"dt\": must be from 0 to 0.1 s, got 0.5"},
+      {[](json& j) { j["rpm_range"] = {0, 1e30}; }, "\"rpm_range\": must be [min, max] with 0 <= min < max <= 200000"},
+      {[](json& j) { j["rotors"][2]["thrust_direction"] = {0, 0, -1}; },
+       "\"rotors[2].thrust_direction\": must point upwards in the body frame (z > 0)"},
+      {[](json& j) { j["gravity"] = {0, 0, -981}; }, "\"gravity\": must be from 0 to 100 m/s^2 in magnitude"},
+  };
+  for (const auto& [edit, message] : cases) {
+    json j = crazyflie_json();
+    edit(j);
+    EXPECT_NE(error_of(j).find(message), std::string::npos) << error_of(j);
+  }
+  EXPECT_EQ(error_of(crazyflie_json()), "");  // the preset itself is inside every range
 }
 
 TEST(ModelJson, RejectsNonPositiveTimeConstantAndDt) {

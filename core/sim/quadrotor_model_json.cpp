@@ -3,7 +3,9 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -12,6 +14,15 @@
 
 namespace rotorlab {
 namespace {
+
+// The physical ranges a model is held to: far beyond any multirotor rotorlab flies (the
+// Crazyflies: 27-43 g, 21,700 RPM, a 0.06-0.15 s rotor lag, 10 ms steps), short of the
+// values that break the simulation instead of describing a vehicle.
+constexpr double kMaxMass = 100;               // kg
+constexpr double kMaxDt = 0.1;                 // s
+constexpr double kMaxMotorTimeConstant = 10;   // s
+constexpr double kMaxRpm = 200000;
+constexpr double kMaxGravity = 100;            // m/s^2
 
 using nlohmann::json;
 
@@ -41,20 +52,31 @@ void check_name(const json& value) {
   if (!allowed) fail("name", "must be 1 to 64 letters, digits, '_', '-' or '.', got " + show(value));
 }
 
-double number(const json& object, const std::string& key, const std::string& field) {
-  const json& v = object.at(key);
+// A number the simulator can hold: it steps in float, so a finite double beyond float's
+// range (1e39) would turn into an infinity there.
+double checked_number(const json& v, const std::string& field) {
   if (!v.is_number()) fail(field, "must be a number, got " + show(v));
   const double x = v.get<double>();
   if (!std::isfinite(x)) fail(field, "must be finite, got " + show(v));
+  if (std::abs(x) > std::numeric_limits<float>::max())
+    fail(field, "must be within float range (|x| <= 3.4e38), got " + show(v));
   return x;
 }
 
-double element(const json& array, int i, const std::string& field) {
-  const json& v = array[i];
-  if (!v.is_number()) fail(field, "must be a number, got " + show(v));
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) fail(field, "must be finite, got " + show(v));
-  return x;
+double number(const json& object, const std::string& key, const std::string& field) {
+  return checked_number(object.at(key), field);
+}
+
+double element(const json& array, int i, const std::string& field) { return checked_number(array[i], field); }
+
+// Where the physics stays a multirotor's the simulator steps well: a value outside its
+// range fails here, naming it, and not as a diverged training later.
+void within(double x, double lo, double hi, const char* field, const char* unit, const json& shown) {
+  if (!(x >= lo && x <= hi)) {
+    char range[96];
+    std::snprintf(range, sizeof range, "must be from %g to %g%s, got ", lo, hi, unit);
+    fail(field, range + show(shown));
+  }
 }
 
 template <int N>
@@ -112,6 +134,12 @@ QuadrotorModel model_from_json(const json& j) {
   m.mass = positive("mass");
   m.motor_time_constant = positive("motor_time_constant");
   m.dt = positive("dt");
+  within(m.mass, 0, kMaxMass, "mass", " kg", j.at("mass"));
+  within(m.dt, 0, kMaxDt, "dt", " s", j.at("dt"));
+  // The rotor lag is integrated with the RK4 step: stable for a time constant down to
+  // dt / 2.78, so at least half a step.
+  within(m.motor_time_constant, m.dt / 2, kMaxMotorTimeConstant, "motor_time_constant", " s (at least dt / 2)",
+         j.at("motor_time_constant"));
   m.torque_constant = number(j, "torque_constant", "torque_constant");
 
   const json& inertia = j.at("inertia");
@@ -125,6 +153,7 @@ QuadrotorModel model_from_json(const json& j) {
     fail("inertia", "must be positive definite, got " + show(inertia));
 
   m.gravity = vector_of<3>(j.at("gravity"), "gravity");
+  within(m.gravity.norm(), 0, kMaxGravity, "gravity", " m/s^2 in magnitude", j.at("gravity"));
 
   const json& rotors = j.at("rotors");
   if (!rotors.is_array() || rotors.size() != kRotors)
@@ -138,6 +167,9 @@ QuadrotorModel model_from_json(const json& j) {
     r.torque_direction = vector_of<3>(rotors[i].at("torque_direction"), where + ".torque_direction");
     if (std::abs(r.thrust_direction.norm() - 1) > 1e-6)
       fail(where + ".thrust_direction", "must be a unit vector, got " + show(rotors[i].at("thrust_direction")));
+    if (!(r.thrust_direction.z() > 0))
+      fail(where + ".thrust_direction", "must point upwards in the body frame (z > 0), got " +
+                                            show(rotors[i].at("thrust_direction")));
   }
 
   const Eigen::Vector3d k = vector_of<3>(j.at("thrust_curve"), "thrust_curve");
@@ -145,8 +177,9 @@ QuadrotorModel model_from_json(const json& j) {
   const Eigen::Vector2d range = vector_of<2>(j.at("rpm_range"), "rpm_range");
   m.rpm_min = range[0];
   m.rpm_max = range[1];
-  if (m.rpm_min < 0 || !(m.rpm_max > m.rpm_min))
-    fail("rpm_range", "must be [min, max] with 0 <= min < max, got " + show(j.at("rpm_range")));
+  if (m.rpm_min < 0 || !(m.rpm_max > m.rpm_min) || m.rpm_max > kMaxRpm)
+    fail("rpm_range", "must be [min, max] with 0 <= min < max <= " + std::to_string(static_cast<int>(kMaxRpm)) +
+                          ", got " + show(j.at("rpm_range")));
   if (!(m.thrust(m.rpm_max) > m.thrust(m.rpm_min)))
     fail("thrust_curve", "must give more thrust at the top of the RPM range than at the bottom, got " +
                              show(j.at("thrust_curve")));
