@@ -76,6 +76,13 @@ std::string simulate_line(const std::string& line, const DynamicsConstants<float
     throw InputError("field state.orientation must be a unit quaternion (w, x, y, z), its norm is " +
                      std::to_string(norm));
   for (int i = 0; i < 4; ++i) s.orientation()[i] /= norm;
+  // The dynamics clamp rotor speeds to the model's range after each step; a start outside
+  // it is not a state the model can be in.
+  for (int i = 0; i < 4; ++i)
+    if (!(s.rpm()[i] >= constants.rpm_min && s.rpm()[i] <= constants.rpm_max))
+      throw InputError("field state.rpm[" + std::to_string(i) + "] must be within the model's RPM range [" +
+                       std::to_string(static_cast<int>(constants.rpm_min)) + ", " +
+                       std::to_string(static_cast<int>(constants.rpm_max)) + "], got " + std::to_string(s.rpm()[i]));
 
   if (!rollout.contains("actions")) throw InputError("field actions is missing");
   const json& actions = rollout.at("actions");

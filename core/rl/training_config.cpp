@@ -15,6 +15,9 @@ namespace {
 
 using nlohmann::json;
 
+// The largest reward scale or constant (in magnitude) a configuration may give.
+constexpr double kMaxRewardTerm = 1e6;
+
 // One list of (name, member) per struct serves writing and reading.
 template <class V>
 void visit(RewardWeights& w, V&& v) {
@@ -292,6 +295,15 @@ void validate(const TrainingConfig& c) {
   };
   if (c.mdp.action_history < 0 || c.mdp.action_history > 1000)
     fail("mdp.action_history", "must be in [0, 1000], got " + std::to_string(c.mdp.action_history));
+  // The returns and critic targets sum rewards in float over ~1 / (1 - gamma) steps: a
+  // scale or constant beyond this overflows them and the training then blames the learning rate.
+  const auto reward_term = [](const char* field, double x, double lo) {
+    if (!(x >= lo && x <= kMaxRewardTerm))
+      fail(field, "must be from " + std::to_string(static_cast<int64_t>(lo)) + " to " +
+                      std::to_string(static_cast<int64_t>(kMaxRewardTerm)) + ", got " + std::to_string(x));
+  };
+  reward_term("mdp.reward_scale", c.mdp.reward_scale, 0);
+  reward_term("mdp.reward_constant", c.mdp.reward_constant, -kMaxRewardTerm);
   positive("mdp.episode_steps", c.mdp.episode_steps);
   non_negative("mdp.short_episode_steps", c.mdp.short_episode_steps);
   unit_interval("mdp.full_episode_fraction", c.mdp.full_episode_fraction);

@@ -109,3 +109,23 @@ TEST(InputLimits, SweepFileThatIsNotAnObjectIsNamed) {
     EXPECT_TRUE(contains(out, "scalar.json:1: the sweep must be an object")) << out;
   }
 }
+
+TEST(InputLimits, RewardTermsAndSimulatedRotorSpeedsStayInRange) {
+  // A reward scale of 3e38 passed and overflowed the float returns; a negative one turns
+  // the cost into a bonus.
+  EXPECT_TRUE(contains(config_error(R"({"mdp": {"reward_scale": 3e38}})"), "\"mdp.reward_scale\": must be from 0 to 1000000"));
+  EXPECT_TRUE(contains(config_error(R"({"mdp": {"reward_scale": -1}})"), "\"mdp.reward_scale\": must be from 0 to 1000000"));
+  EXPECT_TRUE(contains(config_error(R"({"mdp": {"reward_constant": -1e9}})"), "\"mdp.reward_constant\": must be from -1000000"));
+  EXPECT_EQ(config_error(R"({"mdp": {"reward_scale": 0.5, "reward_constant": 2}})"), "(accepted)");
+  // simulate's start state: rotor speeds outside the model's range (the dynamics clamp to
+  // it after each step, so such a start is no state of the model).
+  const std::string start =
+      R"({"state":{"position":[0,0,0],"orientation":[1,0,0,0],"linear_velocity":[0,0,0],"angular_velocity":[0,0,0],"rpm":[)";
+  for (const char* rpm : {"-5,0,0,0", "0,0,30000,0"}) {
+    std::string out;
+    const fs::path input = fresh_dir("input_limits_rpm") / "rollout.jsonl";
+    write_file(input, start + rpm + R"(]},"actions":[[0,0,0,0]]})" + "\n");
+    EXPECT_NE(run("simulate " + input.string(), &out), 0) << out;
+    EXPECT_TRUE(contains(out, "must be within the model's RPM range [0, 21702]")) << out;
+  }
+}
