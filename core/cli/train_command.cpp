@@ -217,7 +217,7 @@ void run_train(TrainOptions o) {
     try {
       trainer = make_trainer(config);
     } catch (const std::bad_alloc&) {
-      throw CommandError("not enough memory for this run: its replay buffer holds trainer.total_steps = " +
+      throw CommandError("not enough memory for this run: its replay buffer holds td3.total_steps = " +
                          std::to_string(config.td3.total_steps) + " transitions (about 260 bytes each)");
     }
     o.run_id = new_run_id();
@@ -305,11 +305,11 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--steps", o.steps, "Train exactly this many environment steps (the paper: 300000); without it a run stops once it flies")
       ->check(whole_number(1, kMaxTotalSteps))
       ->each([](const std::string&) { o.steps_given = true; });
-  cmd->add_option("--max-steps", o.max_steps, "The budget of a run that stops once it flies (default: the configuration's trainer.total_steps, 300001)")
+  cmd->add_option("--max-steps", o.max_steps, "The budget of a run that stops once it flies (default: the configuration's td3.total_steps, 300001)")
       ->check(whole_number(1, kMaxTotalSteps))
       ->each([](const std::string&) { o.max_steps_given = true; });
   cmd->add_option("--out", o.out, "Run directory to create");
-  cmd->add_option("--config", o.config, "Training configuration JSON (model, mdp, trainer, seed)");
+  cmd->add_option("--config", o.config, "Training configuration JSON (model, mdp, td3, seed)");
   cmd->add_option("--model", o.model, "Airframe: a preset (rotorlab model list) or a model JSON file; over --config's");
   cmd->add_option("--resume", o.resume, "Continue the run in this directory from its checkpoint");
   const auto schedule = [](const std::string&) { o.schedule_given = true; };

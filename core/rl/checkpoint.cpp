@@ -128,7 +128,7 @@ std::unique_ptr<Trainer> build_run(const TrainingConfig& config) {
   try {
     return make_trainer(config);
   } catch (const std::bad_alloc&) {
-    throw CheckpointError("checkpoint configuration (trainer.total_steps " + std::to_string(config.td3.total_steps) +
+    throw CheckpointError("checkpoint configuration (td3.total_steps " + std::to_string(config.td3.total_steps) +
                           ") needs a larger replay buffer than this machine can allocate");
   }
 }
