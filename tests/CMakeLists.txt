@@ -74,3 +74,10 @@ rotorlab_filtered_test(rotorlab_reliability_tests reliability_divergence "Diverg
 rotorlab_filtered_test(rotorlab_reliability_tests reliability_truthful_reports "TruthfulReports.*")
 rotorlab_filtered_test(rotorlab_reliability_tests reliability_hostile_input "HostileInput.*")
 rotorlab_filtered_test(rotorlab_reliability_tests reliability_user_files "UserFiles.*")
+# The crash points: rotorlab killed before its k-th file change, for every k, by a
+# preloaded library.
+add_library(rotorlab_crash_at_write SHARED reliability/crash_at_write.c)
+target_link_libraries(rotorlab_crash_at_write PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(rotorlab_reliability_tests rotorlab_crash_at_write)
+target_compile_definitions(rotorlab_reliability_tests PRIVATE ROTORLAB_CRASH_AT_WRITE="$<TARGET_FILE:rotorlab_crash_at_write>")
+rotorlab_filtered_test(rotorlab_reliability_tests reliability_crash_points "CrashPoints.*")

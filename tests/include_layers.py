@@ -4,8 +4,9 @@
 Every `#include "core/..."`, `"wasm/..."` or `"firmware/..."` in core/, wasm/ and firmware/
 must point to a file that exists and to a layer at or below the including file's own:
 
-    6  core/cli, firmware      the programs
-    5  wasm, core/sweep        the browser's module, many runs as processes
+    7  core/cli, firmware      the programs
+    6  wasm, core/sweep        the browser's module, many runs as processes
+    5  core/run                one run in a folder: its files, their order, their checks
     4  core/rl, core/control   training and evaluation, flying trajectories
     3  core/mdp                the paper's MDP around the simulator
     2  core/sim                the quadrotor
@@ -21,7 +22,7 @@ import re
 import sys
 import tempfile
 
-LAYERS = [("core/cli", 6), ("firmware", 6), ("wasm", 5), ("core/sweep", 5), ("core/rl", 4),
+LAYERS = [("core/cli", 7), ("firmware", 7), ("wasm", 6), ("core/sweep", 6), ("core/run", 5), ("core/rl", 4),
           ("core/control", 4), ("core/mdp", 3), ("core/sim", 2), ("core/nn", 1)]
 OTHER_CORE = 1
 SCANNED = ("core", "wasm", "firmware")

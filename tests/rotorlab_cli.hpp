@@ -10,11 +10,14 @@ namespace rotorlab_cli_test {
 
 const std::string kRotorlab = std::string(ROTORLAB_BINARY_DIR) + "/rotorlab";
 
-// `stdout_to`, when given, is where standard output goes instead ("/dev/full", "&-"); the
-// output returned is then standard error alone.
-inline int run(const std::string& args, std::string* output = nullptr, const std::string& stdout_to = "") {
-  const std::string command = stdout_to.empty() ? kRotorlab + " " + args + " 2>&1"
-                                                : "{ " + kRotorlab + " " + args + " >" + stdout_to + "; } 2>&1";
+// `environment`: assignments for rotorlab alone ("NAME=VALUE ..."). `stdout_to`, when
+// given, is where standard output goes instead ("/dev/full", "&-"); the output returned is
+// then standard error alone.
+inline int run_env(const std::string& environment, const std::string& args, std::string* output = nullptr,
+                   const std::string& stdout_to = "") {
+  const std::string program = environment.empty() ? kRotorlab : environment + " " + kRotorlab;
+  const std::string command = stdout_to.empty() ? program + " " + args + " 2>&1"
+                                                : "{ " + program + " " + args + " >" + stdout_to + "; } 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   char buffer[4096];
@@ -23,6 +26,10 @@ inline int run(const std::string& args, std::string* output = nullptr, const std
   if (output) *output = out;
   const int status = pclose(pipe);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+inline int run(const std::string& args, std::string* output = nullptr, const std::string& stdout_to = "") {
+  return run_env("", args, output, stdout_to);
 }
 
 }  // namespace rotorlab_cli_test

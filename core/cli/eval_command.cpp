@@ -16,6 +16,7 @@
 #include "core/rl/training_run.hpp"
 #include "core/rl/perturbed_evaluation.hpp"
 #include "core/rl/policy_export.hpp"
+#include "core/run/run_record.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/json_limits.hpp"
 
@@ -23,9 +24,9 @@ namespace rotorlab::cli {
 namespace {
 
 // --checkpoint takes a run directory or the checkpoint file itself.
-std::unique_ptr<Trainer> open_checkpoint(const std::string& where) {
+std::filesystem::path checkpoint_file(const std::string& where) {
   const std::filesystem::path p(where);
-  return load_checkpoint(std::filesystem::is_directory(p) ? (p / "checkpoint").string() : where);
+  return std::filesystem::is_directory(p) ? p / "checkpoint" : p;
 }
 
 struct EvalOptions {
@@ -37,30 +38,20 @@ struct EvalOptions {
   int perturb_models = 32, perturb_episodes = 16;
 };
 
-// When the run in this folder first flew, as `train` recorded it in run.json.
-std::optional<FlightRecord> recorded_flight(const std::string& where) {
-  const std::filesystem::path run = std::filesystem::path(where) / "run.json";
-  if (!std::filesystem::is_directory(where) || !std::filesystem::is_regular_file(run)) return std::nullopt;
-  try {
-    const nlohmann::json j = read_json_file(run.string());
-    if (!j.contains("flew")) return std::nullopt;
-    return flight_record_from_json(j.at("flew"));
-  } catch (const std::exception&) {
-    return std::nullopt;  // the checkpoint is what eval flies; a damaged run.json only loses this note
-  }
-}
-
 // What eval flies: a policy, the configuration it trained in (the observation it expects),
 // and how many steps it trained.
 struct EvaluatedPolicy {
   nn::Mlp<float> actor;
   TrainingConfig config;
   int64_t step = 0;
+  std::optional<FlightRecord> flew;  // when its run first flew, as train recorded it
 };
 
 EvaluatedPolicy from_checkpoint(const std::string& where) {
-  const auto trainer = open_checkpoint(where);
-  return {trainer->policy(), trainer->config(), trainer->step()};
+  const std::filesystem::path file = checkpoint_file(where);
+  std::string record;
+  const auto trainer = load_checkpoint(file.string(), &record);
+  return {trainer->policy(), trainer->config(), trainer->step(), recorded_flight(record, file.parent_path() / "run.json")};
 }
 
 // A firmware header (e.g. the page's download): its network, and the recipe's
@@ -79,7 +70,7 @@ EvaluatedPolicy from_header(const std::string& path, const std::string& model) {
   } catch (const std::invalid_argument& e) {
     throw CommandError(path + ": " + e.what());
   }
-  EvaluatedPolicy p{{}, TrainingConfig{}, h.steps};
+  EvaluatedPolicy p{{}, TrainingConfig{}, h.steps, std::nullopt};
   p.config.model = model_option(model.empty() ? h.airframe : model);
   if (p.config.model.name != h.airframe)
     throw CommandError(path + " flies airframe "" + h.airframe + "", --model gives "" + p.config.model.name + """);
@@ -107,7 +98,7 @@ void run_eval(const EvalOptions& o) {
   const EvaluationResult e = evaluate_policy(actor, s.model, s.mdp, o.episodes, o.seed, &helper);
   const HoverResult h = hover_test(actor, s.model, s.mdp, o.episodes, o.seed + 1, kHoverTestSteps, &helper);
   const bool flies = meets_flight_bar(e, h);
-  const std::optional<FlightRecord> flew = recorded_flight(o.checkpoint);
+  const std::optional<FlightRecord>& flew = policy.flew;
   std::vector<PerturbedEvaluation> perturbed;
   for (double spread : o.perturb)
     perturbed.push_back(evaluate_perturbed(actor, s.model, s.mdp, spread, o.perturb_models,
@@ -182,7 +173,7 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--out", out, "Header file to write")->required();
   cmd->callback([] {
     check_replaceable(out, "--out", "policy header", kPolicyHeaderStart);
-    write_file_atomically(out, export_policy_header(*open_checkpoint(checkpoint)));
+    write_file_atomically(out, export_policy_header(*load_checkpoint(checkpoint_file(checkpoint).string())));
   });
 }
 

@@ -22,6 +22,7 @@ namespace {
 // summation order, maybe another tanh kernel) differs by ~1e-6, a wrong layer order or
 // activation by far more.
 constexpr float kTestPairTolerance = 1e-4f;
+constexpr int kMaxControlHz = 1000000;
 
 [[noreturn]] void fail(const std::string& what) {
   throw std::invalid_argument("write_policy_header: " + what);
@@ -65,7 +66,9 @@ float activate(PolicyActivation activation, float x) {
 void validate(const PolicyHeaderInfo& info) {
   if (info.action_dim <= 0) fail("action_dim must be positive (got " + std::to_string(info.action_dim) + ")");
   if (info.action_history < 0) fail("action_history must not be negative (got " + std::to_string(info.action_history) + ")");
-  if (info.control_hz <= 0) fail("control_hz must be positive (got " + std::to_string(info.control_hz) + ")");
+  // The reader's range too (read_policy_header): the firmware's control loop runs at most at 1 MHz.
+  if (info.control_hz <= 0 || info.control_hz > kMaxControlHz)
+    fail("control_hz must be 1 to " + std::to_string(kMaxControlHz) + " (got " + std::to_string(info.control_hz) + ")");
   if (info.steps < 0) fail("steps must not be negative (got " + std::to_string(info.steps) + ")");
   // The header documents the actor layout 18 + N_H * action_dim; a different size means the
   // comment block (and the firmware's observation builder) would lie.
@@ -472,7 +475,7 @@ PolicyHeaderInfo read_policy_header(const std::string& text) {
   info.observation_dim = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_OBS_DIM", 1, kMaxDim));
   info.action_dim = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_ACTION_DIM", 1, 64));
   info.action_history = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_ACTION_HISTORY", 0, kMaxDim));
-  info.control_hz = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_CONTROL_HZ", 1, 1000000));
+  info.control_hz = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_CONTROL_HZ", 1, kMaxControlHz));
   const int layers = static_cast<int>(define_integer(text, "ROTORLAB_POLICY_NUM_LAYERS", 1, 64));
   info.activation = define_integer(text, "ROTORLAB_POLICY_FAST_TANH", 0, 1) ? PolicyActivation::fast_tanh : PolicyActivation::tanh;
   const std::string seed = define_value(text, "ROTORLAB_POLICY_SEED");

@@ -78,7 +78,7 @@ uint32_t checkpoint_crc32(const void* data, size_t n) { return crc32_update(0, d
 // The checkpoint's bytes in order, each piece handed to `sink(data, bytes)` as it comes,
 // so a file gets the replay buffer without a copy of it in memory.
 template <class Sink>
-void write_checkpoint(Trainer& trainer, const std::string& run_id, Sink&& sink) {
+void write_checkpoint(Trainer& trainer, const std::string& run_record, Sink&& sink) {
   uint32_t crc = 0;
   const auto put = [&](const void* data, size_t bytes) {
     crc = crc32_update(crc, data, bytes);
@@ -90,8 +90,8 @@ void write_checkpoint(Trainer& trainer, const std::string& run_id, Sink&& sink) 
   append_pod(header, kCheckpointVersion);
   append_pod(header, static_cast<uint64_t>(config.size()));
   header += config;
-  append_pod(header, static_cast<uint64_t>(run_id.size()));
-  header += run_id;
+  append_pod(header, static_cast<uint64_t>(run_record.size()));
+  header += run_record;
   const std::vector<Section> sections = state_sections(trainer);
   append_pod(header, static_cast<uint32_t>(sections.size()));
   for (const Section& section : sections) {
@@ -104,12 +104,12 @@ void write_checkpoint(Trainer& trainer, const std::string& run_id, Sink&& sink) 
   sink(&crc, sizeof crc);
 }
 
-std::string checkpoint_bytes(Trainer& trainer, const std::string& run_id) {
+std::string checkpoint_bytes(Trainer& trainer, const std::string& run_record) {
   std::string out;
   size_t state = 0;
   for (const Section& section : state_sections(trainer)) state += section.bytes;
   out.reserve(state + (1 << 14));
-  write_checkpoint(trainer, run_id, [&](const void* data, size_t bytes) { out.append(static_cast<const char*>(data), bytes); });
+  write_checkpoint(trainer, run_record, [&](const void* data, size_t bytes) { out.append(static_cast<const char*>(data), bytes); });
   return out;
 }
 
@@ -192,7 +192,7 @@ void load_sections(Trainer& trainer, const std::string& bytes, size_t data, cons
 
 }  // namespace
 
-std::unique_ptr<Trainer> checkpoint_from_bytes(const std::string& bytes, std::string* run_id) {
+std::unique_ptr<Trainer> checkpoint_from_bytes(const std::string& bytes, std::string* run_record) {
   size_t at = 0;
   const auto need = [&](size_t n, const char* what) {
     if (bytes.size() - at < n)
@@ -219,7 +219,7 @@ std::unique_ptr<Trainer> checkpoint_from_bytes(const std::string& bytes, std::st
     throw CheckpointError("checkpoint format version " + std::to_string(version) + " is not supported (this build reads " +
                           "1 to " + std::to_string(kCheckpointVersion) + ")");
   const std::string config_text = read_text(read_pod(uint64_t{}, "configuration size"), "configuration");
-  const std::string identity = version >= 2 ? read_text(read_pod(uint64_t{}, "run identity size"), "run identity") : "";
+  const std::string record = version >= 2 ? read_text(read_pod(uint64_t{}, "run record size"), "run record") : "";
   // Versions 1 and 2: the state in one piece, its size first.
   uint64_t state = version < 3 ? read_pod(uint64_t{}, "state size") : 0;
   std::vector<Section> toc;
@@ -265,17 +265,17 @@ std::unique_ptr<Trainer> checkpoint_from_bytes(const std::string& bytes, std::st
   else load_whole_state(*trainer, bytes, at, state);
   // A run that diverged must not come back as a policy that prints normal-looking numbers.
   if (!trainer->finite()) throw CheckpointError("checkpoint holds non-finite network weights: the run diverged before it was saved");
-  if (run_id) *run_id = identity;
+  if (run_record) *run_record = record;
   return trainer;
 }
 
-void save_checkpoint(Trainer& trainer, const std::string& path, const std::string& run_id) {
+void save_checkpoint(Trainer& trainer, const std::string& path, const std::string& run_record) {
   AtomicFileWriter file(path);
-  write_checkpoint(trainer, run_id, [&](const void* data, size_t bytes) { file.write(data, bytes); });
+  write_checkpoint(trainer, run_record, [&](const void* data, size_t bytes) { file.write(data, bytes); });
   file.commit();
 }
 
-std::unique_ptr<Trainer> load_checkpoint(const std::string& path, std::string* run_id) {
+std::unique_ptr<Trainer> load_checkpoint(const std::string& path, std::string* run_record) {
   // A checkpoint is a file `train` wrote; a device or pipe (/dev/zero) would be read forever.
   std::error_code error;
   if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
@@ -290,7 +290,7 @@ std::unique_ptr<Trainer> load_checkpoint(const std::string& path, std::string* r
   in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   bytes.resize(static_cast<size_t>(in.gcount()));
   try {
-    return checkpoint_from_bytes(bytes, run_id);
+    return checkpoint_from_bytes(bytes, run_record);
   } catch (const CheckpointError& e) {
     throw CheckpointError(path + ": " + e.what());
   }

@@ -1,5 +1,6 @@
 #include "core/rl/policy_export.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rotorlab {
@@ -12,7 +13,8 @@ PolicyHeaderInfo policy_header_info(const Trainer& trainer, const nn::Mlp<float>
   info.observation_dim = mdp.actor_observation_dim();
   info.action_dim = MdpConfig::action_dim();
   info.action_history = mdp.action_history;
-  info.control_hz = static_cast<int>(std::lround(1.0 / trainer.model().dt));
+  // Bounded before the cast, so a tiny step gives a rate the header refuses, not overflow.
+  info.control_hz = static_cast<int>(std::lround(std::min(1.0 / trainer.model().dt, 1e9)));
   info.seed = trainer.seed();
   info.steps = steps;
   info.airframe = trainer.model().name;

@@ -131,47 +131,4 @@ std::optional<RunFailure> read_failure(const fs::path& path) {
   return RunFailure{j->value("interrupted", false), j->value("reason", std::string("unknown"))};
 }
 
-std::vector<MetricsRow> read_metrics(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line)) return {};
-  std::vector<std::string> header;
-  std::istringstream names(line);
-  for (std::string name; std::getline(names, name, ',');) header.push_back(name);
-  const auto column = [&](const char* name) {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    throw std::runtime_error(path.string() + " has no column " + name);
-  };
-  const int step = column("step"), length_mean = column("eval_length_mean"), length_std = column("eval_length_std"),
-            return_mean = column("eval_return_mean"), return_std = column("eval_return_std");
-  std::vector<MetricsRow> rows;
-  while (std::getline(in, line)) {
-    std::vector<double> values;
-    std::istringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) values.push_back(std::strtod(cell.c_str(), nullptr));
-    if (values.size() != header.size()) continue;  // a row cut short by a crash
-    rows.push_back({static_cast<int64_t>(values[step]), values[length_mean], values[length_std], values[return_mean],
-                    values[return_std]});
-  }
-  return rows;
-}
-
-int64_t last_metrics_step(const fs::path& path) {
-  std::ifstream in(path, std::ios::ate);
-  if (!in) return 0;
-  const std::streamoff size = in.tellg();
-  const std::streamoff start = std::max<std::streamoff>(0, size - 512);
-  in.seekg(start);
-  std::string tail(static_cast<size_t>(size - start), '\0');
-  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
-  // The last complete line (rows end with '\n'); a header has no leading digit.
-  const size_t end = tail.find_last_of('\n');
-  if (end == std::string::npos || end == 0) return 0;
-  const size_t begin = tail.find_last_of('\n', end - 1);
-  const size_t first = begin == std::string::npos ? 0 : begin + 1;
-  const std::string row = tail.substr(first, end - first);
-  return !row.empty() && std::isdigit(static_cast<unsigned char>(row[0])) ? std::strtoll(row.c_str(), nullptr, 10) : 0;
-}
-
 }  // namespace rotorlab

@@ -16,13 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "core/run/run_folder.hpp"
+#include "core/run/run_metrics.hpp"
 #include "core/sweep/sweep_definition.hpp"
 
 namespace rotorlab {
-
-// The files `rotorlab train` writes into its folder (core/cli/run_folder.hpp says how
-// they identify the run); nothing else in a run folder is train's.
-inline const char* const kTrainRunFiles[] = {"config.json", "run.json", "metrics.csv", "checkpoint", "policy.h"};
 
 struct RunFiles {
   std::filesystem::path dir, result, failure, lock, log, metrics, checkpoint;
@@ -62,14 +60,5 @@ struct RunFailure {
 };
 void write_failure(const std::filesystem::path& path, const RunFailure& failure);
 std::optional<RunFailure> read_failure(const std::filesystem::path& path);
-
-// metrics.csv as `rotorlab train` writes it (columns found by their header names).
-struct MetricsRow {
-  int64_t step = 0;
-  double length_mean = 0, length_std = 0, return_mean = 0, return_std = 0;
-};
-std::vector<MetricsRow> read_metrics(const std::filesystem::path& path);
-// The step of the last evaluation, 0 when there is none yet (cheap: reads the tail).
-int64_t last_metrics_step(const std::filesystem::path& path);
 
 }  // namespace rotorlab

@@ -14,7 +14,7 @@
 #include "core/rl/evaluation.hpp"
 #include "core/sweep/child_process.hpp"
 #include "core/sweep/run_files.hpp"
-#include "core/sweep/run_lock.hpp"
+#include "core/run/run_lock.hpp"
 #include "core/util/atomic_file.hpp"
 
 namespace rotorlab {

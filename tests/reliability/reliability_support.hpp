@@ -13,6 +13,7 @@ namespace reliability {
 namespace fs = std::filesystem;
 
 using rotorlab_cli_test::run;
+using rotorlab_cli_test::run_env;
 
 inline fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::path(ROTORLAB_BINARY_DIR) / "reliability_tests" / name;

@@ -6,7 +6,7 @@
 
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/td3.hpp"
-#include "core/sweep/run_lock.hpp"
+#include "core/run/run_lock.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
 using namespace reliability;

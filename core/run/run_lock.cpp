@@ -1,4 +1,4 @@
-#include "core/sweep/run_lock.hpp"
+#include "core/run/run_lock.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,15 +1,14 @@
-#include "core/cli/run_folder.hpp"
+#include "core/run/run_folder.hpp"
 
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <vector>
 
-#include "core/cli/commands.hpp"
-#include "core/sweep/run_files.hpp"
+#include "core/run/run_record.hpp"
 #include "core/util/json_limits.hpp"
 
-namespace rotorlab::cli {
+namespace rotorlab {
 
 namespace fs = std::filesystem;
 
@@ -27,23 +26,42 @@ uint64_t fnv1a(uint64_t hash, const char* data, size_t n) {
 RunFolder::RunFolder(const fs::path& dir) : dir_(dir) {
   std::error_code error;
   if (fs::exists(dir_, error) && !fs::is_directory(dir_, error))
-    throw CommandError(dir_.string() + " exists and is not a folder; a run needs a folder of its own");
+    throw RunFolderError(dir_.string() + " exists and is not a folder; a run needs a folder of its own");
   fs::create_directories(dir_);
   if (!lock_.try_acquire(dir_ / "train.lock"))
-    throw CommandError(dir_.string() + " is in use: another rotorlab train is writing into it (it holds " +
+    throw RunFolderError(dir_.string() + " is in use: another rotorlab train is writing into it (it holds " +
                        (dir_ / "train.lock").string() + "); wait for it to end or choose another folder");
 }
 
-void RunFolder::check_unused() const {
+bool RunFolder::clear_for_new_run() const {
+  std::error_code error;
+  if (fs::symlink_status(file("checkpoint"), error).type() != fs::file_type::not_found)
+    throw RunFolderError(dir_.string() + " already holds a run; continue it with --resume " + dir_.string() +
+                         " or choose another --out");
+  // A start stopped before its first checkpoint: run.json (written first) is valid, and no
+  // policy.h (written after checkpoints only) can be a user's. Its files are the run's own.
+  bool stopped_start = false;
+  if (fs::is_regular_file(fs::symlink_status(file("run.json"), error)) &&
+      !fs::exists(fs::symlink_status(file("policy.h"), error))) {
+    try {
+      read_run_json(file("run.json"));
+      stopped_start = true;
+    } catch (const RunFolderError&) {
+    }
+  }
   std::string present;
   for (const char* name : kTrainRunFiles) {
-    std::error_code error;
-    if (fs::symlink_status(dir_ / name, error).type() != fs::file_type::not_found)
-      present += (present.empty() ? "" : ", ") + std::string(name);
+    const fs::file_status status = fs::symlink_status(file(name), error);
+    if (status.type() == fs::file_type::not_found) continue;
+    if (stopped_start && fs::is_regular_file(status)) continue;
+    present += (present.empty() ? "" : ", ") + std::string(name);
   }
   if (!present.empty())
-    throw CommandError(dir_.string() + " already holds " + present +
-                       ", which a new run would overwrite; choose another --out, or move those files away");
+    throw RunFolderError(dir_.string() + " already holds " + present +
+                         ", which a new run would overwrite; choose another --out, or move those files away");
+  if (stopped_start)
+    for (const char* name : kTrainRunFiles) fs::remove(file(name));
+  return stopped_start;
 }
 
 void RunFolder::check_resumable() const {
@@ -54,15 +72,15 @@ void RunFolder::check_resumable() const {
     const bool optional = std::string(name) == "policy.h";
     if (status.type() == fs::file_type::not_found) {
       if (optional) continue;
-      throw CommandError("cannot resume: " + path.string() + " is missing; the folder does not hold a whole run");
+      throw RunFolderError("cannot resume: " + path.string() + " is missing; the folder does not hold a whole run");
     }
     if (!fs::is_regular_file(status))
-      throw CommandError("cannot resume: " + path.string() +
+      throw RunFolderError("cannot resume: " + path.string() +
                          " is not a regular file (a link, device or folder), which the run would replace");
   }
 }
 
-void RunFolder::remove_stale_temporaries() const {
+std::vector<fs::path> RunFolder::remove_stale_temporaries() const {
   // Under the lock no other train writes here, so every NAME.tmp.* of a run file is
   // what a process killed inside an atomic write left behind.
   std::vector<fs::path> stale;
@@ -71,10 +89,8 @@ void RunFolder::remove_stale_temporaries() const {
     for (const char* output : kTrainRunFiles)
       if (name.rfind(std::string(output) + ".tmp.", 0) == 0) stale.push_back(entry.path());
   }
-  for (const fs::path& path : stale) {
-    fs::remove(path);
-    std::fprintf(stderr, "removed %s, left by an interrupted write\n", path.c_str());
-  }
+  for (const fs::path& path : stale) fs::remove(path);
+  return stale;
 }
 
 std::string new_run_id() {
@@ -93,7 +109,7 @@ FileFingerprint fingerprint(const fs::path& file) {
     f.hash = fnv1a(f.hash, buffer, static_cast<size_t>(in.gcount()));
     f.bytes += static_cast<uint64_t>(in.gcount());
   }
-  if (in.bad()) throw CommandError("cannot read " + file.string());
+  if (in.bad()) throw RunFolderError("cannot read " + file.string());
   return f;
 }
 
@@ -118,7 +134,7 @@ void check_config_unchanged(const fs::path& config_file, const TrainingConfig& t
     std::ifstream in(config_file);
     held = training_config_to_json(saved_training_config_from_json(parse_json(in)));
   } catch (const std::exception& e) {
-    throw CommandError(refuse + " no longer holds this run's configuration (" + e.what() + ")" + advice);
+    throw RunFolderError(refuse + " no longer holds this run's configuration (" + e.what() + ")" + advice);
   }
   if (held == expected) return;
   const nlohmann::json difference = nlohmann::json::diff(expected, held);
@@ -126,8 +142,8 @@ void check_config_unchanged(const fs::path& config_file, const TrainingConfig& t
   const nlohmann::json::json_pointer pointer(where);
   const std::string was = expected.contains(pointer) ? expected[pointer].dump() : "absent";
   const std::string now = held.contains(pointer) ? held[pointer].dump() : "absent";
-  throw CommandError(refuse + " differs from the run's checkpoint: " + where + " is " + now + " in the file but " + was +
+  throw RunFolderError(refuse + " differs from the run's checkpoint: " + where + " is " + now + " in the file but " + was +
                      " in the checkpoint" + advice);
 }
 
-}  // namespace rotorlab::cli
+}  // namespace rotorlab
