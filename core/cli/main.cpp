@@ -7,6 +7,21 @@
 
 #include "core/cli/commands.hpp"
 
+namespace {
+
+// Output is complete or the command fails: a full disk or a closed pipe on standard
+// output must not end in exit code 0 (std::cout shares stdout's buffer).
+bool output_complete() {
+  std::cout.flush();
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+    std::cerr << "rotorlab: cannot write the output: " << std::strerror(errno ? errno : EIO) << "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"rotorlab: learning to fly a Crazyflie in seconds"};
   app.require_subcommand(1);
@@ -21,17 +36,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // --help's text goes to standard output, which must take it too
+    return output_complete() ? code : 1;
   } catch (const std::exception& e) {
     std::cerr << "rotorlab: " << e.what() << "\n";
     return 1;
   }
-  // Output is complete or the command fails: a full disk or a closed pipe on standard
-  // output must not end in exit code 0 (std::cout shares stdout's buffer).
-  std::cout.flush();
-  if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
-    std::cerr << "rotorlab: cannot write the output: " << std::strerror(errno ? errno : EIO) << "\n";
-    return 1;
-  }
-  return 0;
+  return output_complete() ? 0 : 1;
 }

@@ -192,7 +192,7 @@ QuadrotorModel load_model_file(const std::string& path) {
   json j;
   try {
     j = parse_json(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw ModelError("model file " + path + " is not valid JSON: " + e.what());
   }
   return model_from_json(j);

@@ -1,7 +1,7 @@
 #include "core/sweep/run_status.hpp"
 
 #include "core/sweep/run_files.hpp"
-#include "core/sweep/run_lock.hpp"
+#include "core/run/run_lock.hpp"
 
 namespace rotorlab {
 
@@ -23,8 +23,14 @@ RunStatus run_status(const fs::path& sweep_dir, const SweepDefinition& sweep, si
   std::string problem;
   const auto result = read_result(f.result, &problem);
   if (result && result->steps == sweep.steps) {
-    s.state = RunState::done;
+    // Its learning curve must be whole too: the report reads it.
+    const int64_t last = last_metrics_step(f.metrics);
+    s.state = last == sweep.steps ? RunState::done : RunState::failed;
     s.step = sweep.steps;
+    if (last != sweep.steps)
+      s.detail = "its result.json says it is complete, but " + f.metrics.string() +
+                 (last == 0 ? " holds no evaluation" : " ends at step " + std::to_string(last)) +
+                 " (edited or emptied?); remove result.json to run this seed again";
     return s;
   }
   s.step = last_metrics_step(f.metrics);

@@ -64,6 +64,17 @@ ConfigurationSummary summarise(const SweepConfiguration& c, const std::vector<Se
   return s;
 }
 
+// A label as a Markdown table cell: a '|' would end the cell, a line break the row.
+std::string table_cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n' || c == '\r') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
 std::string format(const char* pattern, double v) {
   if (!std::isfinite(v)) return "–";
   char buffer[48];
@@ -102,7 +113,18 @@ SweepReport build_report(const fs::path& sweep_dir, const SweepDefinition& sweep
       const auto result = read_result(f.result, &problem);
       if (!problem.empty()) throw SweepError("cannot report: " + problem);
       if (!result || result->steps != sweep.steps) continue;
-      runs.push_back({read_metrics(f.metrics), *result});
+      std::vector<MetricsRow> metrics;
+      try {
+        metrics = read_metrics(f.metrics);
+      } catch (const std::runtime_error& e) {
+        throw SweepError(std::string("cannot report: ") + e.what());
+      }
+      if (metrics.empty() || metrics.back().step != sweep.steps)
+        throw SweepError("cannot report: " + f.metrics.string() +
+                         (metrics.empty() ? " holds no evaluation" : " ends at step " + std::to_string(metrics.back().step)) +
+                         ", though " + f.result.string() + " says the run completed " + std::to_string(sweep.steps) +
+                         " steps");
+      runs.push_back({std::move(metrics), *result});
     }
     report.configurations.push_back(summarise(sweep.configurations[c], runs, sweep.checkpoints));
   }
@@ -120,7 +142,7 @@ std::string report_markdown(const SweepReport& r) {
   rule += "---:|---:|---:|\n";
   std::string table = header + rule;
   for (const auto& c : r.configurations) {
-    std::string row = "| " + c.label + " | " + std::to_string(c.seeds_complete) + "/" + std::to_string(r.seeds) + " |";
+    std::string row = "| " + table_cell(c.label) + " | " + std::to_string(c.seeds_complete) + "/" + std::to_string(r.seeds) + " |";
     for (size_t i = 0; i < r.checkpoints.size(); ++i)
       row += " " + format("%.1f", c.length_at[i]) + " | " + format("%.1f", c.return_at[i]) + " |";
     const auto& h = c.hover_survival;

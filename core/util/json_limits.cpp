@@ -18,15 +18,28 @@ json parse_json(const std::string& text) {
   if (text.size() > kMaxJsonBytes)
     over_limit(kMaxJsonBytes, "the text is longer than " + std::to_string(kMaxJsonBytes >> 20) +
                                   " MiB, rotorlab's limit for JSON input");
-  // The callback sees each value's depth as it is parsed, before anything deeper is built.
-  const json::parser_callback_t depth_guard = [](int depth, json::parse_event_t event, json&) {
+  // The callback sees each value's depth as it is parsed, before anything deeper is built,
+  // and each key, so that a number too large for a double names its field.
+  std::string field;
+  const json::parser_callback_t guard = [&field](int depth, json::parse_event_t event, json& parsed) {
     if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
         depth >= kMaxJsonDepth)
       over_limit(0, "values are nested deeper than " + std::to_string(kMaxJsonDepth) +
                         " levels, rotorlab's limit for JSON input");
+    if (event == json::parse_event_t::key) field = parsed.get<std::string>();
     return true;
   };
-  return json::parse(text, depth_guard);
+  try {
+    return json::parse(text, guard);
+  } catch (const json::out_of_range& e) {
+    if (e.id != 406) throw;
+    // A parse error like any other, for every reader: "number overflow parsing '1e400'".
+    const std::string what = e.what();
+    const size_t at = what.find("number overflow");
+    over_limit(0, (at == std::string::npos ? what : what.substr(at)) +
+                      (field.empty() ? std::string() : " (the value of field \"" + field + "\")") +
+                      ": beyond the range of a double");
+  }
 }
 
 json parse_json(std::istream& in) { return parse_json(read_at_most(in)); }  // refuses a text over the limit

@@ -79,6 +79,25 @@ TEST(InputLimits, ConfigFileOverflowsAreRefusedBeforeTraining) {
   EXPECT_FALSE(fs::exists(dir / "run"));
 }
 
+TEST(InputLimits, ANumberBeyondADoubleNamesTheFileAndTheField) {
+  // nlohmann's own message named neither ("number overflow parsing '1e400'").
+  const fs::path dir = fresh_dir("input_limits_overflow");
+  std::string model = read_file(fs::path(ROTORLAB_SOURCE_DIR) / "models" / "crazyflie.json");
+  const size_t at = model.find("\"mass\": ");
+  ASSERT_NE(at, std::string::npos);
+  model.insert(at + 8, "1e400, \"was\": ");
+  write_file(dir / "model.json", model);
+  write_file(dir / "config.json", R"({"td3": {"batch_size": 1e400}})");
+  std::string out;
+  EXPECT_NE(run("model show " + (dir / "model.json").string(), &out), 0);
+  EXPECT_TRUE(contains(out, "model.json is not valid JSON")) << out;
+  EXPECT_TRUE(contains(out, "the value of field \"mass\"")) << out;
+  EXPECT_NE(run("train --config " + (dir / "config.json").string() + " --out " + (dir / "run").string(), &out), 0);
+  EXPECT_TRUE(contains(out, "config.json is not valid JSON")) << out;
+  EXPECT_TRUE(contains(out, "the value of field \"batch_size\"")) << out;
+  EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
 TEST(InputLimits, SweepSizesAreBounded) {
   const fs::path dir = fresh_dir("input_limits_sweep");
   const fs::path file = dir / "huge.json";

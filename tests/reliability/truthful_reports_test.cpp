@@ -15,9 +15,9 @@ namespace {
 const char* kSweep = R"({"steps": 2000, "seeds": [1], "eval_interval": 1000, "configurations": [{"name": "base"}]})";
 
 // A sweep folder whose one run is complete (files as a finished task leaves them).
-fs::path finished_sweep(const std::string& name, rotorlab::SweepDefinition& sweep) {
+fs::path finished_sweep(const std::string& name, rotorlab::SweepDefinition& sweep, const char* definition = kSweep) {
   const fs::path dir = fresh_dir(name);
-  sweep = rotorlab::parse_sweep(kSweep, "sweep.json");
+  sweep = rotorlab::parse_sweep(definition, "sweep.json");
   rotorlab::init_sweep_dir(dir, sweep);
   const rotorlab::RunFiles f = rotorlab::run_files(dir, sweep, 0);
   fs::create_directories(f.dir);
@@ -83,4 +83,57 @@ TEST(TruthfulReports, AFlightShorterThanOneStepHasNoError) {
   }
   EXPECT_NE(run("track --controller pid --trajectory lissajous:1e300", &out), 0);
   EXPECT_TRUE(contains(out, "longer than the limit")) << out;
+}
+
+TEST(TruthfulReports, ReportRefusesMetricsNoRunWrites) {
+  rotorlab::SweepDefinition sweep;
+  const fs::path dir = finished_sweep("reports_metrics", sweep);
+  const rotorlab::RunFiles f = rotorlab::run_files(dir, sweep, 0);
+  const std::string header = "step,wall_seconds,eval_length_mean,eval_length_std,eval_return_mean,eval_return_std\n";
+  const auto report_error = [&] {
+    try {
+      return "no error: " + rotorlab::report_markdown(rotorlab::build_report(dir, sweep));
+    } catch (const rotorlab::SweepError& e) {
+      return std::string(e.what());
+    }
+  };
+  write_file(f.metrics, header + "1000,1.0,-5,1,5,1\n2000,2.0,20,1,9,1\n");
+  EXPECT_TRUE(contains(report_error(), "line 2: eval_length_mean -5 is negative")) << report_error();
+  // A duplicate row would have blanked the step's column.
+  write_file(f.metrics, header + "1000,1.0,10,1,5,1\n1000,1.0,10,1,5,1\n2000,2.0,20,1,9,1\n");
+  EXPECT_TRUE(contains(report_error(), "line 3: step 1000 does not follow step 1000")) << report_error();
+  write_file(f.metrics, header + "1000,1.0,ten,1,5,1\n2000,2.0,20,1,9,1\n");
+  EXPECT_TRUE(contains(report_error(), "eval_length_mean \"ten\" is not a finite number")) << report_error();
+  // Emptied: the report and the status both say so (they showed dashes and "done").
+  write_file(f.metrics, "");
+  EXPECT_TRUE(contains(report_error(), "metrics.csv holds no evaluation")) << report_error();
+  const rotorlab::RunStatus s = rotorlab::run_status(dir, sweep, 0, {});
+  EXPECT_EQ(s.state, rotorlab::RunState::failed);
+  EXPECT_TRUE(contains(s.detail, "holds no evaluation")) << s.detail;
+}
+
+TEST(TruthfulReports, ALabelWithAPipeStaysOneCell) {
+  rotorlab::SweepDefinition sweep;
+  const fs::path dir = finished_sweep("reports_label", sweep,
+                                      R"({"steps": 2000, "seeds": [1], "eval_interval": 1000,
+                                          "configurations": [{"name": "base", "label": "TD3 | 64 units"}]})");
+  const std::string table = rotorlab::report_markdown(rotorlab::build_report(dir, sweep));
+  std::istringstream lines(table);
+  std::string header, rule, row;
+  std::getline(lines, header), std::getline(lines, rule), std::getline(lines, row);
+  const auto cells = [](const std::string& line) {
+    int n = 0;
+    for (size_t i = 0; i < line.size(); ++i) n += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
+    return n;
+  };
+  EXPECT_TRUE(contains(row, "TD3 \\| 64 units")) << row;
+  EXPECT_EQ(cells(row), cells(header)) << table;
+}
+
+TEST(TruthfulReports, HelpIntoAFullDiskFails) {
+  std::string out;
+  EXPECT_EQ(run("--help", &out, "/dev/null"), 0) << out;
+  EXPECT_NE(run("--help", &out, "/dev/full"), 0) << out;
+  EXPECT_TRUE(contains(out, "cannot write the output")) << out;
+  EXPECT_NE(run("train --help", &out, "/dev/full"), 0) << out;
 }
