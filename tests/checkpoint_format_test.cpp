@@ -11,13 +11,15 @@
 #include "core/rl/checkpoint.hpp"
 #include "core/rl/td3.hpp"
 
+#include "tests/nn_test_support.hpp"
+
 using namespace rotorlab;
 
 namespace {
 
 TrainingConfig small_config() {
   TrainingConfig c;
-  c.td3.total_steps = 4000;
+  c.total_steps = 4000;
   c.td3.critic_warmup = 500;
   c.td3.actor_warmup = 1000;
   c.td3.batch_size = 32;
@@ -25,11 +27,7 @@ TrainingConfig small_config() {
   return c;
 }
 
-std::vector<float> parameters(const nn::Mlp<float>& net) {
-  std::vector<float> out;
-  net.for_each_parameter([&](auto values, nn::ParameterKind) { out.insert(out.end(), values.data(), values.data() + values.size()); });
-  return out;
-}
+using nn::test::parameters;
 
 template <class T>
 void append(std::string& out, const T& value) {
@@ -171,7 +169,7 @@ TEST(CheckpointFormat, ADeviceIsNotReadAsACheckpoint) {
 
 TEST(CheckpointFormat, TruncatedCorruptedAndForeignFilesAreRefused) {
   TrainingConfig c = small_config();
-  c.td3.total_steps = 2000;
+  c.total_steps = 2000;
   Td3 td3(c);
   td3.run(500);
   const std::string bytes = checkpoint_bytes(td3);

@@ -1,7 +1,11 @@
 #pragma once
-// What the network tests share: random matrices with entries uniform in [-scale, scale].
+// What the network and trainer tests share: random matrices with entries uniform in
+// [-scale, scale], and a network's parameters as one list (to compare two runs).
 #include <Eigen/Core>
 #include <random>
+#include <vector>
+
+#include "core/nn/mlp.hpp"
 
 namespace rotorlab::nn::test {
 
@@ -12,6 +16,12 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> random_matrix(Eigen::Index
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> m(rows, cols);
   for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = Scalar(u(rng));
   return m;
+}
+
+inline std::vector<float> parameters(const Mlp<float>& net) {
+  std::vector<float> out;
+  net.for_each_parameter([&](auto values, ParameterKind) { out.insert(out.end(), values.data(), values.data() + values.size()); });
+  return out;
 }
 
 }  // namespace rotorlab::nn::test

@@ -1,7 +1,8 @@
 // The training configurations the project ships: configs/paper.json is the paper's training
 // configuration (reference §2-3, the values of the parameter reference); the built-in
 // defaults are rotorlab's recipe and differ from it only where MdpConfig::paper() and
-// Td3Config::paper() say; configs/tracking.json changes only what the README says.
+// Td3Config::paper() say; configs/tracking.json changes only what the README says;
+// configs/sac.json trains the recipe's MDP with SAC.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -48,7 +49,7 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_TRUE(m.reward_weights.factor == (rotorlab::RewardWeights{1.2f, 1, 1.4f, 1, 1.4f}));
   EXPECT_EQ(m.reward_weights.interval, 100000);
   const auto& t = c.td3;
-  EXPECT_EQ(t.hidden_units, 64);
+  EXPECT_EQ(c.hidden_units, 64);
   EXPECT_EQ(t.batch_size, 256);
   EXPECT_EQ(t.critic_interval, 10);
   EXPECT_EQ(t.actor_interval, 20);
@@ -61,7 +62,7 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_FLOAT_EQ(t.critic_optimizer.learning_rate, 1e-3f);
   EXPECT_EQ(t.critic_warmup, 15000);
   EXPECT_EQ(t.actor_warmup, 30000);
-  EXPECT_EQ(t.total_steps, 300001);
+  EXPECT_EQ(c.total_steps, 300001);
   EXPECT_FALSE(t.shared_critic_batch);  // the paper's code: a batch per critic
 }
 
@@ -91,6 +92,14 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
 // (docs/results.md, "Tracking at 3.5 s: wider velocity starts"); it keeps the learning
 // rates, Polyak factor and warm-up it was measured with, the recipe's before "Time to a
 // flying policy".
+TEST(ShippedConfigs, SacIsTheRecipesMdpTrainedBySac) {
+  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "sac.json");
+  std::set<std::string> changed;
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
+  EXPECT_EQ(changed, (std::set<std::string>{"algorithm", "activation"}));
+  EXPECT_EQ(c.algorithm, rotorlab::Algorithm::sac);
+}
+
 TEST(ShippedConfigs, TrackingIsTheRecipeForFasterFlight) {
   const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "tracking.json");
   std::set<std::string> changed;

@@ -13,6 +13,8 @@
 #include "core/rl/td3.hpp"
 #include "core/sim/model_presets.hpp"
 
+#include "tests/nn_test_support.hpp"
+
 using namespace rotorlab;
 
 namespace {
@@ -20,7 +22,7 @@ namespace {
 // A small, fast configuration: the whole algorithm, shorter schedules.
 TrainingConfig small_config(uint64_t seed) {
   TrainingConfig c;
-  c.td3.total_steps = 6000;
+  c.total_steps = 6000;
   c.td3.critic_warmup = 1000;
   c.td3.actor_warmup = 2000;
   c.td3.batch_size = 64;
@@ -28,11 +30,7 @@ TrainingConfig small_config(uint64_t seed) {
   return c;
 }
 
-std::vector<float> parameters(const nn::Mlp<float>& net) {
-  std::vector<float> out;
-  net.for_each_parameter([&](auto values, nn::ParameterKind) { out.insert(out.end(), values.data(), values.data() + values.size()); });
-  return out;
-}
+using nn::test::parameters;
 
 // A loaded checkpoint of a TD3 run is a Td3 (make_trainer's choice for the configuration).
 const Td3& as_td3(const Trainer& trainer) { return dynamic_cast<const Td3&>(trainer); }
@@ -42,7 +40,7 @@ const Td3& as_td3(const Trainer& trainer) { return dynamic_cast<const Td3&>(trai
 TEST(Td3, SameSeedSameRunParallelOrNot) {
   TrainingConfig c = small_config(7);
   Td3 a(c), b(c);
-  c.td3.parallel_critics = false;
+  c.threads = 1;
   Td3 serial(c);
   a.run(6000);
   b.run(6000);
@@ -67,7 +65,7 @@ TEST(Td3, CountsTheUpdatesItRanAndTheirArithmetic) {
     EXPECT_EQ(w.critic_updates, (6000 - 1000) / 10 + 1);
     EXPECT_EQ(w.actor_updates, (6000 - 2000) / 20 + 1);
 
-    const double h = c.td3.hidden_units, b = c.td3.batch_size;
+    const double h = c.hidden_units, b = c.td3.batch_size;
     const double actor_in = c.mdp.actor_observation_dim();
     const double critic_in = c.mdp.critic_observation_dim() + 4;
     const auto forward = [&](double in, double out, double n) { return 2 * n * (in * h + h * h + h * out); };
@@ -147,7 +145,7 @@ TEST(Checkpoint, ResumesBitForBit) {
 
 TEST(Checkpoint, KeepsConfiguration) {
   TrainingConfig c = small_config(11);
-  c.td3.total_steps = 3000;
+  c.total_steps = 3000;
   c.mdp.action_history = 8;
   c.mdp.rotor_delay = false;
   Td3 td3(c);
@@ -156,7 +154,7 @@ TEST(Checkpoint, KeepsConfiguration) {
   EXPECT_EQ(loaded->mdp().action_history, 8);
   EXPECT_FALSE(loaded->mdp().rotor_delay);
   EXPECT_EQ(loaded->seed(), 11u);
-  EXPECT_EQ(loaded->config().td3.total_steps, 3000);
+  EXPECT_EQ(loaded->config().total_steps, 3000);
   EXPECT_EQ(parameters(as_td3(*loaded).actor()), parameters(td3.actor()));
   EXPECT_TRUE(loaded->config().td3.deploy_polyak_actor);
 }
@@ -165,7 +163,7 @@ TEST(Td3, DeploysThePolyakAverageOfTheActorUnlessToldNot) {
   // The deployed policy is the target actor (Polyak average); the online actor is what
   // explores and trains. The choice changes what is flown, not how training goes.
   TrainingConfig c = small_config(6);
-  c.td3.total_steps = 3000;
+  c.total_steps = 3000;
   Td3 polyak(c);
   c.td3.deploy_polyak_actor = false;
   Td3 online(c);
@@ -229,7 +227,7 @@ TEST(Td3, ShortRunLearnsToStayUpLonger) {
   // for a given build but not across compilers and vector units (71-121 steps seen at
   // 150k), hence the margin; a broken gradient, target or buffer stays near 40.
   TrainingConfig c;
-  c.td3.total_steps = 150000;
+  c.total_steps = 150000;
   const MdpConfig& mdp = c.mdp;
   Td3 td3(c);
   const double before = evaluate_policy(td3.policy(), td3.model(), mdp, 128, 3).length_mean;

@@ -55,9 +55,31 @@ namespace {
   X(position_integral_gain, 0.75f)                                                  \
   X(position_integral_limit, 0.2f)
 
-#define ROTORLAB_TD3_FIELDS(X)                     \
+#define ROTORLAB_RUN_FIELDS(X)                     \
+  X(algorithm, Algorithm::sac)                     \
+  X(total_steps, 98765)                            \
   X(hidden_units, 48)                              \
   X(activation, nn::Activation::tanh)              \
+  X(threads, 1)
+
+#define ROTORLAB_SAC_FIELDS(X)                     \
+  X(actor_optimizer.learning_rate, 4e-4)           \
+  X(critic_optimizer.beta1, 0.7)                   \
+  X(temperature_optimizer.learning_rate, 2e-4)     \
+  X(batch_size, 96)                                \
+  X(gamma, 0.95f)                                  \
+  X(polyak, 0.9f)                                  \
+  X(critic_interval, 3)                            \
+  X(actor_interval, 7)                             \
+  X(critic_warmup, 321)                            \
+  X(actor_warmup, 654)                             \
+  X(initial_temperature, 0.3f)                     \
+  X(learn_temperature, false)                      \
+  X(target_entropy, -2.0f)                         \
+  X(log_std_min, -4.0f)                            \
+  X(log_std_max, 1.0f)
+
+#define ROTORLAB_TD3_FIELDS(X)                     \
   X(actor_optimizer.learning_rate, 3e-4)           \
   X(actor_optimizer.beta1, 0.8)                    \
   X(actor_optimizer.beta2, 0.99)                   \
@@ -81,8 +103,6 @@ namespace {
   X(exploration_decay_interval, 7890)              \
   X(critic_warmup, 1111)                           \
   X(actor_warmup, 2222)                            \
-  X(total_steps, 98765)                            \
-  X(parallel_critics, false)                       \
   X(shared_critic_batch, false)                    \
   X(deploy_polyak_actor, false)
 
@@ -91,12 +111,18 @@ TrainingConfig every_field_changed() {
   c.seed = 424242;
   c.model.mass = 0.031;
   c.model.name = "heavier";
-#define ROTORLAB_SET(field, value) c.mdp.field = value;
-  ROTORLAB_MDP_FIELDS(ROTORLAB_SET)
-#undef ROTORLAB_SET
-#define ROTORLAB_SET(field, value) c.td3.field = value;
-  ROTORLAB_TD3_FIELDS(ROTORLAB_SET)
-#undef ROTORLAB_SET
+#define ROTORLAB_SET_MDP(field, value) c.mdp.field = value;
+#define ROTORLAB_SET_TD3(field, value) c.td3.field = value;
+#define ROTORLAB_SET_SAC(field, value) c.sac.field = value;
+#define ROTORLAB_SET_RUN(field, value) c.field = value;
+  ROTORLAB_MDP_FIELDS(ROTORLAB_SET_MDP)
+  ROTORLAB_TD3_FIELDS(ROTORLAB_SET_TD3)
+  ROTORLAB_SAC_FIELDS(ROTORLAB_SET_SAC)
+  ROTORLAB_RUN_FIELDS(ROTORLAB_SET_RUN)
+#undef ROTORLAB_SET_RUN
+#undef ROTORLAB_SET_SAC
+#undef ROTORLAB_SET_TD3
+#undef ROTORLAB_SET_MDP
   return c;
 }
 
@@ -106,16 +132,50 @@ TEST(TrainingConfig, EveryFieldSurvivesJson) {
   EXPECT_EQ(back.seed, c.seed);
   EXPECT_EQ(back.model.mass, c.model.mass);
   EXPECT_EQ(back.model.name, c.model.name);
-#define ROTORLAB_CHECK(field, value)                                    \
-  EXPECT_FALSE(defaults.mdp.field == c.mdp.field) << "mdp." #field " is its default here"; \
-  EXPECT_TRUE(back.mdp.field == c.mdp.field) << "mdp." #field " did not survive JSON";
-  ROTORLAB_MDP_FIELDS(ROTORLAB_CHECK)
+  // Each field differs from its default in c and comes back from JSON as it was.
+#define ROTORLAB_CHECK(member, name)                                  \
+  EXPECT_FALSE(defaults.member == c.member) << name " is its default here"; \
+  EXPECT_TRUE(back.member == c.member) << name " did not survive JSON";
+#define ROTORLAB_CHECK_MDP(field, value) ROTORLAB_CHECK(mdp.field, "mdp." #field)
+#define ROTORLAB_CHECK_TD3(field, value) ROTORLAB_CHECK(td3.field, "td3." #field)
+#define ROTORLAB_CHECK_SAC(field, value) ROTORLAB_CHECK(sac.field, "sac." #field)
+#define ROTORLAB_CHECK_RUN(field, value) ROTORLAB_CHECK(field, #field)
+  ROTORLAB_MDP_FIELDS(ROTORLAB_CHECK_MDP)
+  ROTORLAB_TD3_FIELDS(ROTORLAB_CHECK_TD3)
+  ROTORLAB_SAC_FIELDS(ROTORLAB_CHECK_SAC)
+  ROTORLAB_RUN_FIELDS(ROTORLAB_CHECK_RUN)
+#undef ROTORLAB_CHECK_RUN
+#undef ROTORLAB_CHECK_SAC
+#undef ROTORLAB_CHECK_TD3
+#undef ROTORLAB_CHECK_MDP
 #undef ROTORLAB_CHECK
-#define ROTORLAB_CHECK(field, value)                                    \
-  EXPECT_FALSE(defaults.td3.field == c.td3.field) << "td3." #field " is its default here"; \
-  EXPECT_TRUE(back.td3.field == c.td3.field) << "td3." #field " did not survive JSON";
-  ROTORLAB_TD3_FIELDS(ROTORLAB_CHECK)
-#undef ROTORLAB_CHECK
+}
+
+TEST(TrainingConfig, FilesOfTheEarlierLayoutKeepRunSettingsInTd3) {
+  // Before the run-wide settings moved to the top level, "td3" held them; such config
+  // files, sweep overrides and checkpoints' configurations read as they meant.
+  nlohmann::json old = training_config_to_json(every_field_changed());
+  for (const char* key : {"total_steps", "hidden_units", "activation"}) {
+    old["td3"][key] = old[key];
+    old.erase(key);
+  }
+  old.erase("threads");
+  old["td3"]["parallel_critics"] = false;
+  EXPECT_EQ(training_config_to_json(training_config_from_json(old)), training_config_to_json(every_field_changed()));
+  old["td3"]["parallel_critics"] = true;
+  EXPECT_EQ(training_config_from_json(old).threads, 2);
+  // As overrides on top of a configuration.
+  const TrainingConfig c = with_overrides(TrainingConfig{}, {{"td3", {{"total_steps", 1234}, {"batch_size", 64}}}});
+  EXPECT_EQ(c.total_steps, 1234);
+  EXPECT_EQ(c.td3.batch_size, 64);
+  // Both places at once is ambiguous, and refused naming the old one.
+  old["hidden_units"] = 32;
+  try {
+    training_config_from_json(old);
+    FAIL() << "hidden_units given twice was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field, "td3.hidden_units") << e.what();
+  }
 }
 
 TEST(TrainingConfig, SavedRunsWithoutLaterFieldsReadAsTheyTrained) {

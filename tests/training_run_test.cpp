@@ -13,11 +13,11 @@ namespace {
 
 TrainingConfig short_run(int64_t steps) {
   TrainingConfig c;
-  c.td3.total_steps = steps;
+  c.total_steps = steps;
   c.td3.critic_warmup = 400;
   c.td3.actor_warmup = 800;
   c.td3.batch_size = 32;
-  c.td3.parallel_critics = false;
+  c.threads = 1;
   return c;
 }
 

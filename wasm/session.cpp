@@ -18,7 +18,7 @@ namespace {
 
 TrainingConfig parse_config(const std::string& text, bool threads) {
   TrainingConfig config = training_config_from_json(parse_json(text));
-  if (!threads) config.td3.parallel_critics = false;
+  if (!threads) config.threads = 1;
   validate(config);
   return config;
 }

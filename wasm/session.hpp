@@ -70,7 +70,7 @@ class TrainerSession {
   void set_schedule(int64_t interval, bool until_flying) { run_ = TrainingRun(*trainer_, interval, until_flying); }
   bool train(int64_t steps) { return run_.train(steps); }
   int64_t step() const { return trainer_->step(); }
-  int64_t total_steps() const { return trainer_->config().td3.total_steps; }
+  int64_t total_steps() const { return trainer_->config().total_steps; }
   // The budget is spent, or the run trains until it flies and has flown.
   bool finished() const { return run_.finished(); }
   // The flight check's part of the loop (TrainingRun::evaluated, start_flight_check, checked).

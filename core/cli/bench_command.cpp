@@ -127,8 +127,8 @@ struct TrainBench {
                                        }) - seconds.begin())];
   }
   void run(TrainingConfig config, int64_t steps, bool single_thread, uint64_t seed) {
-    config.td3.total_steps = steps;
-    config.td3.parallel_critics = !single_thread;
+    config.total_steps = steps;
+    config.threads = single_thread ? 1 : 2;
     config.seed = seed;
     const std::unique_ptr<Trainer> trainer = make_trainer(config);
     const auto start = std::chrono::steady_clock::now();
@@ -218,7 +218,7 @@ void add_bench_command(CLI::App& app) {
 
   auto* train = bench->add_subcommand("train", "Training runs of the recipe and the paper preset (no evaluation): time, memory, breakdown");
   static int train_repeats = 3;
-  static int64_t train_steps = Td3Config{}.total_steps;
+  static int64_t train_steps = TrainingConfig{}.total_steps;
   static bool train_json = false;
   static int train_threads = 2;
   static std::string train_config;

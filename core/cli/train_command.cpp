@@ -22,7 +22,7 @@ void on_interrupt(int) { interrupted = true; }
 
 struct TrainOptions {
   uint64_t seed = 1;
-  int64_t steps = Td3Config{}.total_steps;
+  int64_t steps = TrainingConfig{}.total_steps;
   int64_t max_steps = 0;  // --max-steps, the budget; 0: the configuration's total_steps
   std::string out, config, resume, eval_overrides_file, model;
   RunSchedule schedule;  // until_flying: without --steps a run trains until it flies, within the budget
@@ -46,7 +46,7 @@ std::unique_ptr<FolderRun> resume_run(const TrainOptions& o) {
         "--threads and --out cannot change it");
   std::unique_ptr<FolderRun> run = FolderRun::resume(o.resume);
   std::fprintf(stderr, "resuming %s at step %lld of %lld\n", o.resume.c_str(), static_cast<long long>(run->trainer().step()),
-               static_cast<long long>(run->trainer().config().td3.total_steps));
+               static_cast<long long>(run->trainer().config().total_steps));
   return run;
 }
 
@@ -58,9 +58,9 @@ std::unique_ptr<FolderRun> start_run(TrainOptions o) {
     throw CommandError("--steps trains exactly that many steps and --max-steps bounds a run that stops once it flies; "
                        "give one of them");
   o.schedule.until_flying = !o.steps_given;
-  if (o.steps_given || o.config.empty()) config.td3.total_steps = o.steps;
-  if (o.max_steps_given) config.td3.total_steps = o.max_steps;
-  config.td3.parallel_critics = o.threads == 2;
+  if (o.steps_given || o.config.empty()) config.total_steps = o.steps;
+  if (o.max_steps_given) config.total_steps = o.max_steps;
+  config.threads = o.threads;
   if (!o.model.empty()) config.model = model_option(o.model);  // over the config file's
   validate(config);
   if (!o.eval_overrides_file.empty()) o.schedule.eval_overrides = read_json_file(o.eval_overrides_file);
@@ -73,7 +73,7 @@ void run_train(const TrainOptions& o) {
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const bool terminal = ::isatty(STDERR_FILENO);
-  const int64_t start_step = run->trainer().step(), total = run->trainer().config().td3.total_steps;
+  const int64_t start_step = run->trainer().step(), total = run->trainer().config().total_steps;
   const double start_seconds = run->seconds();
   std::string last_eval = "-";
   while (!run->finished()) {
@@ -116,7 +116,7 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--steps", o.steps, "Train exactly this many environment steps (the paper: 300000); without it a run stops once it flies")
       ->check(whole_number(1, kMaxTotalSteps))
       ->each([](const std::string&) { o.steps_given = true; });
-  cmd->add_option("--max-steps", o.max_steps, "The budget of a run that stops once it flies (default: the configuration's td3.total_steps, 300001)")
+  cmd->add_option("--max-steps", o.max_steps, "The budget of a run that stops once it flies (default: the configuration's total_steps, 300001)")
       ->check(whole_number(1, kMaxTotalSteps))
       ->each([](const std::string&) { o.max_steps_given = true; });
   cmd->add_option("--out", o.out, "Run directory to create");

@@ -128,7 +128,7 @@ std::unique_ptr<Trainer> build_run(const TrainingConfig& config) {
   try {
     return make_trainer(config);
   } catch (const std::bad_alloc&) {
-    throw CheckpointError("checkpoint configuration (td3.total_steps " + std::to_string(config.td3.total_steps) +
+    throw CheckpointError("checkpoint configuration (total_steps " + std::to_string(config.total_steps) +
                           ") needs a larger replay buffer than this machine can allocate");
   }
 }
@@ -255,8 +255,8 @@ std::unique_ptr<Trainer> checkpoint_from_bytes(const std::string& bytes, std::st
     // The whole ring was stored (at least 23 floats a record) with the networks and their
     // optimiser moments: a state smaller than that cannot match, and the run it describes
     // is not built (a crafted header could ask for gigabytes).
-    const double records = static_cast<double>(config.td3.total_steps) * 1.25;
-    const double hidden = config.td3.hidden_units;
+    const double records = static_cast<double>(config.total_steps) * 1.25;
+    const double hidden = config.hidden_units;
     if (static_cast<double>(state) < records * 23 * 4 + 12 * hidden * hidden * 4)
       throw CheckpointError("checkpoint state (" + std::to_string(state) + " bytes) is too small for its configuration");
   }

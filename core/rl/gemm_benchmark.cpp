@@ -98,11 +98,11 @@ struct Kernel {
 class KernelSet {
  public:
   explicit KernelSet(const TrainingConfig& config) {
-    const int h = config.td3.hidden_units, b = config.td3.batch_size, half = b / 2;
+    const int h = config.hidden_units, b = config.td3.batch_size, half = b / 2;
     const int actor_in = config.mdp.actor_observation_dim(), action = MdpConfig::action_dim();
     const int critic_in = config.mdp.critic_observation_dim() + action;
-    const nn::Mlp<float> actor({actor_in, h, h, action}, config.td3.activation, config.td3.activation);
-    const nn::Mlp<float> critic({critic_in, h, h, 1}, config.td3.activation, nn::Activation::identity);
+    const nn::Mlp<float> actor({actor_in, h, h, action}, config.activation, config.activation);
+    const nn::Mlp<float> critic({critic_in, h, h, 1}, config.activation, nn::Activation::identity);
     // Per critic update: the targets (the target action and both target critics), of one
     // shared batch in two halves or of each critic's own batch; then for each critic its
     // forward and its backward with parameters.

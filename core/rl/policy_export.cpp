@@ -24,7 +24,7 @@ PolicyHeaderInfo policy_header_info(const Trainer& trainer, const nn::Mlp<float>
     info.position_integral_gain = mdp.position_integral_gain;
     info.position_integral_limit = mdp.position_integral_limit;
   }
-  info.activation = trainer.config().td3.activation == nn::Activation::tanh ? PolicyActivation::tanh : PolicyActivation::fast_tanh;
+  info.activation = trainer.config().activation == nn::Activation::tanh ? PolicyActivation::tanh : PolicyActivation::fast_tanh;
   for (int l = 0; l < actor.layer_count(); ++l) {
     const auto& layer = actor.layer(l);
     PolicyHeaderLayer out;

@@ -79,7 +79,7 @@ struct Td3::CriticWorker {
   // Per-critic batches: sample, target and learn from a batch of its own.
   static void run_own_batch(void* self) {
     CriticWorker& w = *static_cast<CriticWorker*>(self);
-    for (int64_t& j : w.own.indices) j = w.td3->buffer_.sample(w.rng);
+    for (int64_t& j : w.own.indices) j = w.td3->experience_.buffer().sample(w.rng);
     w.targets(w.own, 0, static_cast<int>(w.own.indices.size()));
     w.learn(w.own);
   }
@@ -98,7 +98,7 @@ struct Td3::CriticWorker {
   // targets y = r + gamma (1 - terminated) min(Q1', Q2')(s', a').
   void targets(CriticBatch& batch, int first, int count) {
     const Td3Config& c = td3->config_.td3;
-    const ReplayBuffer& buffer = td3->buffer_;
+    const ReplayBuffer& buffer = td3->experience_.buffer();
     const int obs_dim = td3->config_.mdp.critic_observation_dim();
     // Each record's memory is asked for a few samples before it is read.
     for (int k = first; k < first + kPrefetchAhead && k < first + count; ++k) buffer.prefetch_transition(batch.indices[k]);
@@ -172,7 +172,7 @@ struct Td3::ActorHalf {
   static void run(void* self) { static_cast<ActorHalf*>(self)->compute(); }
 
   void compute() {
-    const ReplayBuffer& buffer = td3->buffer_;
+    const ReplayBuffer& buffer = td3->experience_.buffer();
     const MdpConfig& mdp = td3->config_.mdp;
     const int obs_dim = mdp.critic_observation_dim();
     for (int k = 0; k < kPrefetchAhead && k < count; ++k) buffer.prefetch_transition(td3->actor_indices_[first + k]);
@@ -201,25 +201,18 @@ struct Td3::ActorHalf {
 };
 
 Td3::Td3(const TrainingConfig& config)
-    : config_(config),
+    : OffPolicyTrainer(config),
       critic_input_dim_(config.mdp.critic_observation_dim() + MdpConfig::action_dim()),
-      env_(config.model, config.mdp),
-      curriculum_(config.mdp),
-      // Room for every transition plus one final state per episode (episodes of at least
-      // four steps on average); beyond that the ring overwrites the oldest records.
-      buffer_(env_.config(), config.td3.total_steps + config.td3.total_steps / 4 + 2),
-      env_rng_(config.seed, 0),
       exploration_rng_(config.seed, 1),
       actor_batch_rng_(config.seed, 2),
-      worker_(config.td3.parallel_critics),
       exploration_sigma_(config.td3.exploration_noise) {
   const MdpConfig& mdp = config.mdp;
   const Td3Config& hyper = config.td3;
   Rng init_rng(config.seed, 3);
-  const int h = hyper.hidden_units;
-  actor_ = make_network(mdp.actor_observation_dim(), h, 4, hyper.activation, hyper.activation, init_rng);
+  const int h = config.hidden_units;
+  actor_ = make_network(mdp.actor_observation_dim(), h, 4, config.activation, config.activation, init_rng);
   for (int i = 0; i < 2; ++i)
-    critics_[i] = make_network(critic_input_dim_, h, 1, hyper.activation, nn::Activation::identity, init_rng);
+    critics_[i] = make_network(critic_input_dim_, h, 1, config.activation, nn::Activation::identity, init_rng);
   actor_target_ = actor_;
   critic_targets_[0] = critics_[0];
   critic_targets_[1] = critics_[1];
@@ -233,8 +226,6 @@ Td3::Td3(const TrainingConfig& config)
   actor_halves_[0] = std::make_unique<ActorHalf>(this, 0, b / 2);
   actor_halves_[1] = std::make_unique<ActorHalf>(this, b / 2, b - b / 2);
   actor_indices_.resize(static_cast<size_t>(b));
-  observation_.resize(static_cast<size_t>(mdp.actor_observation_dim()));
-  privileged_.resize(static_cast<size_t>(mdp.privileged_observation_dim()));
 }
 
 Td3::~Td3() = default;
@@ -246,88 +237,49 @@ bool Td3::finite() const {
   return finite;
 }
 
-void Td3::diverged(const std::string& what, const char* setting, double value) {
-  char likely[160];
-  std::snprintf(likely, sizeof likely, "; the likely cause is %s = %g being too high", setting, value);
-  divergence_ = "training diverged at step " + std::to_string(step_) + ": " + what + likely;
-  throw TrainingDiverged(divergence_);
-}
-
-void Td3::observe() {
-  // The actor's noisy observation, and the privileged values of the same instant.
-  env_.observe(observation_.data(), nullptr, env_rng_);
-  env_.write_privileged(privileged_.data());
-}
-
-void Td3::reset_episode() {
-  env_.reset(env_rng_);
-  observe();
-  episode_over_ = false;
-}
-
 void Td3::act(const float* observations, int n, float* actions) const {
   const Eigen::Map<const Eigen::MatrixXf> input(observations, config_.mdp.actor_observation_dim(), n);
   Eigen::Map<Eigen::MatrixXf>(actions, 4, n) = policy().forward(input, act_workspace_);
 }
 
 int64_t Td3::run(int64_t n) {
-  if (!divergence_.empty()) throw TrainingDiverged(divergence_);
-  const int64_t end = std::min(step_ + n, config_.td3.total_steps);
-  const int64_t start = step_;
-  while (step_ < end) {
-    auto t0 = Clock::now();
-    if (episode_over_) reset_episode();
-    const int episode_step = env_.steps();
-
+  experience_.check();
+  const int64_t start = experience_.step(), end = std::min(start + n, config_.total_steps);
+  while (experience_.step() < end) {
     // Explore with the online actor: a = clamp(pi(s) + N(0, sigma), -1, 1).
+    const auto t0 = Clock::now();
+    const std::vector<float>& observation = experience_.observation_to_act_on();
     float action[4];
-    const Eigen::Map<const Eigen::MatrixXf> input(observation_.data(), config_.mdp.actor_observation_dim(), 1);
+    const Eigen::Map<const Eigen::MatrixXf> input(observation.data(), config_.mdp.actor_observation_dim(), 1);
     Eigen::Map<Eigen::Vector4f> explored(action);
     explored = actor_.forward(input, act_workspace_).col(0);
     for (float& a : action) a = std::clamp(a + exploration_sigma_ * exploration_rng_.normal(), -1.0f, 1.0f);
     ++work_.actions;
     work_.flops += nn::forward_flops(actor_, 1);
-    auto t1 = Clock::now();
-    timing_.action_inference += std::chrono::duration<double>(t1 - t0).count();
+    timing_.action_inference += since(t0);
+    experience_.take(action, timing_);
 
-    const StepResult r = env_.step(action, curriculum_.weights());
-    buffer_.add_transition(observation_.data(), privileged_.data(), action, r.reward, episode_step);
-    observe();
-    if (r.terminated || r.truncated) {
-      buffer_.add_final(observation_.data(), privileged_.data(),
-                        r.terminated ? RecordKind::terminated : RecordKind::truncated, env_.steps());
-      episode_over_ = true;
-    }
-    ++step_;
-    timing_.simulation += since(t1);
-
-    // Curriculum at 100k, 200k, ...: harsher weights, and the stored rewards follow.
-    if (curriculum_.due(step_)) {
-      auto t = Clock::now();
-      curriculum_.advance();
-      if (config_.mdp.reward_recalculation) buffer_.recalculate_rewards(curriculum_.weights());
-      timing_.curriculum += since(t);
-    }
-    if (config_.mdp.exploration_noise_decay && step_ >= config_.td3.exploration_decay_start &&
-        (step_ - config_.td3.exploration_decay_start) % config_.td3.exploration_decay_interval == 0)
+    const int64_t step = experience_.step();
+    if (config_.mdp.exploration_noise_decay && step >= config_.td3.exploration_decay_start &&
+        (step - config_.td3.exploration_decay_start) % config_.td3.exploration_decay_interval == 0)
       exploration_sigma_ *= config_.td3.exploration_decay;
 
     // Checked once per update, on values the update computed anyway.
-    if (step_ >= config_.td3.critic_warmup && step_ % config_.td3.critic_interval == 0) {
+    if (step >= config_.td3.critic_warmup && step % config_.td3.critic_interval == 0) {
       update_critics();
       for (int i = 0; i < 2; ++i)
         if (!critic_workers_[i]->loss_finite)
-          diverged("critic " + std::to_string(i + 1) + "'s loss is not finite", "td3.critic_optimizer.learning_rate",
-                   config_.td3.critic_optimizer.learning_rate);
+          experience_.diverged("critic " + std::to_string(i + 1) + "'s loss is not finite",
+                               "td3.critic_optimizer.learning_rate", config_.td3.critic_optimizer.learning_rate);
     }
-    if (step_ >= config_.td3.actor_warmup && step_ % config_.td3.actor_interval == 0) {
+    if (step >= config_.td3.actor_warmup && step % config_.td3.actor_interval == 0) {
       update_actor();
       if (!all_finite(actor_))
-        diverged("the actor's weights are not finite", "td3.actor_optimizer.learning_rate",
-                 config_.td3.actor_optimizer.learning_rate);
+        experience_.diverged("the actor's weights are not finite", "td3.actor_optimizer.learning_rate",
+                             config_.td3.actor_optimizer.learning_rate);
     }
   }
-  return step_ - start;
+  return experience_.step() - start;
 }
 
 void Td3::update_critics() {
@@ -338,7 +290,7 @@ void Td3::update_critics() {
   if (config_.td3.shared_critic_batch) {
     // One batch for both critics: its records drawn here, the targets in two halves, one
     // per thread, then each critic's step on the whole batch.
-    for (int64_t& j : shared_batch_->indices) j = buffer_.sample(first.rng);
+    for (int64_t& j : shared_batch_->indices) j = experience_.buffer().sample(first.rng);
     worker_.start(&CriticWorker::run_shared_targets, &second);
     CriticWorker::run_shared_targets(&first);
     worker_.wait();
@@ -360,7 +312,7 @@ void Td3::update_critics() {
 
 void Td3::update_actor() {
   auto t = Clock::now();
-  for (int64_t& j : actor_indices_) j = buffer_.sample(actor_batch_rng_);
+  for (int64_t& j : actor_indices_) j = experience_.buffer().sample(actor_batch_rng_);
   worker_.start(&ActorHalf::run, actor_halves_[1].get());
   actor_halves_[0]->compute();
   worker_.wait();
@@ -377,42 +329,25 @@ void Td3::update_actor() {
 }
 
 void Td3::visit_state(const StateVisitor& visit, ReplayBuffer::Layout layout) {
-  const auto in = [&](const char* section) {
-    return [&visit, section](void* data, size_t bytes) { visit(section, data, bytes); };
-  };
-  const auto tensors = [&](auto& net, const char* section) {
-    net.for_each_parameter([&](auto values, nn::ParameterKind) { visit(section, values.data(), values.size() * sizeof(float)); });
-  };
-  const auto optimizer = [&](nn::Adam<float>& adam, const char* section) {
-    adam.state().for_each_tensor([&](auto values, nn::ParameterKind) { visit(section, values.data(), values.size() * sizeof(float)); });
-    visit(section, &adam.state().step, sizeof adam.state().step);
-  };
   static constexpr const char* kCritic[2] = {"critic_1", "critic_2"};
   static constexpr const char* kCriticTarget[2] = {"critic_target_1", "critic_target_2"};
   static constexpr const char* kCriticOptimizer[2] = {"critic_optimizer_1", "critic_optimizer_2"};
   static constexpr const char* kCriticSampler[2] = {"critic_sampler_1", "critic_sampler_2"};
-  tensors(actor_, "actor");
-  tensors(actor_target_, "actor_target");
+  visit_network(visit, actor_, "actor");
+  visit_network(visit, actor_target_, "actor_target");
   for (int i = 0; i < 2; ++i) {
-    tensors(critics_[i], kCritic[i]);
-    tensors(critic_targets_[i], kCriticTarget[i]);
-    optimizer(critic_optimizers_[i], kCriticOptimizer[i]);
+    visit_network(visit, critics_[i], kCritic[i]);
+    visit_network(visit, critic_targets_[i], kCriticTarget[i]);
+    visit_optimizer(visit, critic_optimizers_[i], kCriticOptimizer[i]);
     visit(kCriticSampler[i], &critic_workers_[i]->rng, sizeof(Rng));
   }
-  optimizer(actor_optimizer_, "actor_optimizer");
-  visit("random_streams", &env_rng_, sizeof(Rng));
+  visit_optimizer(visit, actor_optimizer_, "actor_optimizer");
+  experience_.visit_random_stream(visit);
   visit("random_streams", &exploration_rng_, sizeof(Rng));
   visit("random_streams", &actor_batch_rng_, sizeof(Rng));
-  env_.for_each_state(in("environment"));
-  visit("acting", observation_.data(), observation_.size() * sizeof(float));
-  visit("acting", privileged_.data(), privileged_.size() * sizeof(float));
-  visit("acting", &episode_over_, sizeof episode_over_);
-  visit("acting", &step_, sizeof step_);
+  experience_.visit_environment_and_acting(visit);
   visit("acting", &exploration_sigma_, sizeof exploration_sigma_);
-  RewardWeights weights = curriculum_.weights();
-  visit("curriculum", &weights, sizeof weights);
-  curriculum_.set_weights(weights);
-  buffer_.for_each_array(in("replay_buffer"), layout);
+  experience_.visit_curriculum_and_buffer(visit, layout);
 }
 
 }  // namespace rotorlab

@@ -1,7 +1,7 @@
 #pragma once
 // TD3 for the paper's Crazyflie MDP (reference §3), readable top to bottom: networks,
-// optimisers, replay buffer, environment and the loop; run(n) takes n environment
-// steps, training as it goes. Built from a TrainingConfig (its hyperparameters:
+// optimisers and the loop, on the experience every algorithm shares (environment, replay
+// buffer, curriculum: experience.hpp); run(n) takes n environment steps, training as it goes. Built from a TrainingConfig (its hyperparameters:
 // Td3Config, td3_config.hpp).
 // Twin critics see the privileged observation (asymmetric actor-critic); they learn from
 // one batch and one target (Td3Config::shared_critic_batch) or each from its own, as the
@@ -14,42 +14,30 @@
 #include <string>
 #include <vector>
 
-#include "core/mdp/curriculum.hpp"
-#include "core/mdp/environment.hpp"
 #include "core/nn/adam.hpp"
 #include "core/nn/mlp.hpp"
-#include "core/rl/replay_buffer.hpp"
-#include "core/rl/trainer.hpp"
+#include "core/rl/off_policy_trainer.hpp"
 #include "core/rl/training_config.hpp"
-#include "core/rl/worker_thread.hpp"
 
 namespace rotorlab {
 
-class Td3 final : public Trainer {
+class Td3 final : public OffPolicyTrainer {
  public:
   explicit Td3(const TrainingConfig& config);
   ~Td3() override;
 
   int64_t run(int64_t n) override;
-  int64_t step() const override { return step_; }
-  const TrainingConfig& config() const override { return config_; }
-  const QuadrotorModel& model() const override { return env_.model(); }
-  const Curriculum& curriculum() const override { return curriculum_; }
   // The deployed policy: the actor's Polyak average, or the actor itself
   // (Td3Config::deploy_polyak_actor).
   const nn::Mlp<float>& policy() const override { return config_.td3.deploy_polyak_actor ? actor_target_ : actor_; }
   void act(const float* observations, int n, float* actions) const override;
-  const std::vector<float>& observation() const override { return observation_; }
   bool finite() const override;
-  const TrainingTiming& timing() const override { return timing_; }
-  const TrainingWork& work() const override { return work_; }
-  WorkerThread& helper() override { return worker_; }
 
   // TD3's own: the networks behind the policy, the exploration noise, the buffer.
   const nn::Mlp<float>& actor() const { return actor_; }
   const nn::Mlp<float>& actor_target() const { return actor_target_; }
   float exploration_noise() const { return exploration_sigma_; }
-  const ReplayBuffer& replay_buffer() const { return buffer_; }
+  const ReplayBuffer& replay_buffer() const { return experience_.buffer(); }
 
  protected:
   void visit_state(const StateVisitor& visit, ReplayBuffer::Layout layout) override;
@@ -58,40 +46,25 @@ class Td3 final : public Trainer {
   struct CriticBatch;
   struct CriticWorker;
   struct ActorHalf;
-  void reset_episode();
   void update_critics();
   void update_actor();
-  void observe();
-  [[noreturn]] void diverged(const std::string& what, const char* setting, double value);
 
-  TrainingConfig config_;
   int critic_input_dim_;
-  Environment env_;
-  Curriculum curriculum_;
-  ReplayBuffer buffer_;
 
   nn::Mlp<float> actor_, actor_target_;
   nn::Mlp<float> critics_[2], critic_targets_[2];
   nn::Adam<float> actor_optimizer_, critic_optimizers_[2];
 
-  Rng env_rng_, exploration_rng_, actor_batch_rng_;
+  Rng exploration_rng_, actor_batch_rng_;
   std::unique_ptr<CriticWorker> critic_workers_[2];
-  WorkerThread worker_;
   std::unique_ptr<CriticBatch> shared_batch_;  // the critics' batch when they share one
 
-  // Acting.
   mutable nn::MlpWorkspace<float> act_workspace_;
-  std::vector<float> observation_, privileged_;
-  bool episode_over_ = true;
   // Actor update: the batch in two halves, one per thread, gradients summed.
   std::unique_ptr<ActorHalf> actor_halves_[2];
   std::vector<int64_t> actor_indices_;
 
-  int64_t step_ = 0;
   float exploration_sigma_;
-  std::string divergence_;  // why training diverged; empty while it is sound
-  TrainingTiming timing_;
-  TrainingWork work_;
 };
 
 }  // namespace rotorlab

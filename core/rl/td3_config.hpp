@@ -2,9 +2,9 @@
 // Every TD3 hyperparameter in one struct (reference §3); defaults are rotorlab's recipe,
 // Td3Config::paper() the reference training configuration and parameter_sheet() the
 // supplementary sheet's values where they differ from it. Plain data: the trainer is td3.hpp.
+// What every algorithm shares (steps, network shape, threads) is TrainingConfig's.
 #include <cstdint>
 
-#include "core/nn/activation.hpp"
 #include "core/nn/adam.hpp"
 
 namespace rotorlab {
@@ -16,8 +16,6 @@ struct Td3Config {
     return c;
   }
 
-  int hidden_units = 64;  // two hidden layers for actor and critics
-  nn::Activation activation = nn::Activation::fast_tanh;  // or exact tanh
   // Learning rates 3e-3 (the reference: 1e-3) and Polyak 0.98 (0.995): the recipe learns
   // to fly in fewer updates (docs/results.md, "Time to a flying policy").
   nn::AdamConfig actor_optimizer = recipe_optimizer();  // betas 0.9/0.999, eps 1e-8, wd 1e-4
@@ -37,11 +35,6 @@ struct Td3Config {
   // third of the reference's, which flies sooner (docs/results.md, "Time to a flying policy").
   int64_t critic_warmup = 5000;
   int64_t actor_warmup = 10000;
-  // The reference training configuration's step count (reference §3, "total": 300001,
-  // one past the paper's 300k), also the replay capacity in transitions. The paper's
-  // numbers and the README's are for 300000 (`rotorlab train --steps 300000`).
-  int64_t total_steps = 300001;
-  bool parallel_critics = true;  // update the twin critics on two threads
   // Both critics regress on one batch towards one target (TD3 as published): the target
   // action and both target critics are computed once per update, not once per critic,
   // which is 30% of a critic update's arithmetic. false: each critic samples a batch of

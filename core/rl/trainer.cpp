@@ -1,5 +1,6 @@
 #include "core/rl/trainer.hpp"
 
+#include "core/rl/sac.hpp"
 #include "core/rl/td3.hpp"
 
 namespace rotorlab {
@@ -10,6 +11,12 @@ bool all_finite(const nn::Mlp<float>& net) {
   return finite;
 }
 
-std::unique_ptr<Trainer> make_trainer(const TrainingConfig& config) { return std::make_unique<Td3>(config); }
+std::unique_ptr<Trainer> make_trainer(const TrainingConfig& config) {
+  switch (config.algorithm) {
+    case Algorithm::sac: return std::make_unique<Sac>(config);
+    case Algorithm::td3: break;
+  }
+  return std::make_unique<Td3>(config);
+}
 
 }  // namespace rotorlab

@@ -52,7 +52,7 @@ class Trainer {
   // has diverged.
   virtual int64_t run(int64_t n) = 0;
   virtual int64_t step() const = 0;
-  bool finished() const { return step() >= config().td3.total_steps; }
+  bool finished() const { return step() >= config().total_steps; }
 
   // What this run was built from (model, MDP, hyperparameters, seed), and parts of it.
   virtual const TrainingConfig& config() const = 0;
@@ -72,7 +72,7 @@ class Trainer {
 
   virtual const TrainingTiming& timing() const = 0;
   virtual const TrainingWork& work() const = 0;
-  // The helper thread of the updates (enabled with td3.parallel_critics), idle between
+  // The helper thread of the updates (enabled with threads = 2), idle between
   // calls to run(): evaluations of the run may borrow it.
   virtual WorkerThread& helper() = 0;
 
@@ -89,7 +89,7 @@ class Trainer {
   virtual void visit_state(const StateVisitor& visit, ReplayBuffer::Layout layout) = 0;
 };
 
-// The trainer of the configuration's algorithm (TD3, td3.hpp), ready to run.
+// The trainer of the configuration's algorithm (TD3, td3.hpp; SAC, sac.hpp), ready to run.
 std::unique_ptr<Trainer> make_trainer(const TrainingConfig& config);
 
 }  // namespace rotorlab

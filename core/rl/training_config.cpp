@@ -94,10 +94,37 @@ void visit(nn::AdamConfig& c, V&& v) {
   v("weight_decay", c.weight_decay);
 }
 
+// The run-wide settings, every algorithm's, at the top level of the JSON.
 template <class V>
-void visit(Td3Config& c, V&& v) {
+void visit_run_settings(TrainingConfig& c, V&& v) {
+  v("algorithm", c.algorithm);
+  v("total_steps", c.total_steps);
   v("hidden_units", c.hidden_units);
   v("activation", c.activation);
+  v("threads", c.threads);
+}
+
+template <class V>
+void visit(SacConfig& c, V&& v) {
+  v("actor_optimizer", c.actor_optimizer);
+  v("critic_optimizer", c.critic_optimizer);
+  v("temperature_optimizer", c.temperature_optimizer);
+  v("batch_size", c.batch_size);
+  v("gamma", c.gamma);
+  v("polyak", c.polyak);
+  v("critic_interval", c.critic_interval);
+  v("actor_interval", c.actor_interval);
+  v("critic_warmup", c.critic_warmup);
+  v("actor_warmup", c.actor_warmup);
+  v("initial_temperature", c.initial_temperature);
+  v("learn_temperature", c.learn_temperature);
+  v("target_entropy", c.target_entropy);
+  v("log_std_min", c.log_std_min);
+  v("log_std_max", c.log_std_max);
+}
+
+template <class V>
+void visit(Td3Config& c, V&& v) {
   v("actor_optimizer", c.actor_optimizer);
   v("critic_optimizer", c.critic_optimizer);
   v("batch_size", c.batch_size);
@@ -113,8 +140,6 @@ void visit(Td3Config& c, V&& v) {
   v("exploration_decay_interval", c.exploration_decay_interval);
   v("critic_warmup", c.critic_warmup);
   v("actor_warmup", c.actor_warmup);
-  v("total_steps", c.total_steps);
-  v("parallel_critics", c.parallel_critics);
   v("shared_critic_batch", c.shared_critic_batch);
   v("deploy_polyak_actor", c.deploy_polyak_actor);
 }
@@ -124,8 +149,9 @@ template <class T>
 struct is_struct
     : std::bool_constant<std::is_same_v<T, RewardWeights> || std::is_same_v<T, CurriculumConfig> ||
                          std::is_same_v<T, MdpConfig> || std::is_same_v<T, RandomisationConfig> || std::is_same_v<T, nn::AdamConfig> ||
-                         std::is_same_v<T, Td3Config>> {};
+                         std::is_same_v<T, Td3Config> || std::is_same_v<T, SacConfig>> {};
 
+const char* name_of(Algorithm a) { return a == Algorithm::sac ? "sac" : "td3"; }
 const char* name_of(DisturbanceDistribution d) { return d == DisturbanceDistribution::normal ? "normal" : "uniform"; }
 const char* name_of(nn::Activation a) {
   return a == nn::Activation::fast_tanh ? "fast_tanh" : a == nn::Activation::tanh ? "tanh" : "identity";
@@ -193,6 +219,10 @@ struct Reader {
       if (v == "normal") value = DisturbanceDistribution::normal;
       else if (v == "uniform") value = DisturbanceDistribution::uniform;
       else fail(field, "must be \"normal\" or \"uniform\", got " + v.dump());
+    } else if constexpr (std::is_same_v<T, Algorithm>) {
+      if (v == "td3") value = Algorithm::td3;
+      else if (v == "sac") value = Algorithm::sac;
+      else fail(field, "must be \"td3\" or \"sac\", got " + v.dump());
     } else if constexpr (std::is_same_v<T, nn::Activation>) {
       if (v == "fast_tanh") value = nn::Activation::fast_tanh;
       else if (v == "tanh") value = nn::Activation::tanh;
@@ -217,6 +247,29 @@ struct Reader {
   }
 };
 
+const char* const kRunSettings[] = {"algorithm", "total_steps", "hidden_units", "activation", "threads"};
+
+// Files of the earlier layout kept the run-wide settings in "td3" (the threads as
+// "parallel_critics", true for two): they move to the top level, where they are read.
+json with_run_settings_on_top(json j) {
+  if (!j.is_object() || !j.contains("td3") || !j["td3"].is_object()) return j;
+  json& td3 = j["td3"];
+  for (const std::string key : {"total_steps", "hidden_units", "activation", "parallel_critics"}) {
+    if (!td3.contains(key)) continue;
+    const std::string top = key == "parallel_critics" ? "threads" : key;
+    if (j.contains(top))
+      fail("td3." + key, "is \"" + top + "\" at the top level now, which the file gives too; keep that one");
+    json value = td3[key];
+    if (key == "parallel_critics") {
+      if (!value.is_boolean()) fail("td3.parallel_critics", "must be true or false, got " + value.dump());
+      value = value.get<bool>() ? 2 : 1;
+    }
+    j[top] = value;
+    td3.erase(key);
+  }
+  return j;
+}
+
 }  // namespace
 
 TrainingConfig saved_training_config_from_json(const json& j) {
@@ -229,15 +282,26 @@ TrainingConfig saved_training_config_from_json(const json& j) {
 
 json training_config_to_json(const TrainingConfig& config) {
   TrainingConfig c = config;
-  json mdp = json::object(), td3 = json::object();
+  json out = json::object(), mdp = json::object(), td3 = json::object(), sac = json::object();
+  visit_run_settings(c, Writer{out});
   visit(c.mdp, Writer{mdp});
   visit(c.td3, Writer{td3});
-  return {{"seed", c.seed}, {"model", model_to_json(c.model)}, {"mdp", mdp}, {"td3", td3}};
+  visit(c.sac, Writer{sac});
+  out["seed"] = c.seed;
+  out["model"] = model_to_json(c.model);
+  out["mdp"] = mdp;
+  out["td3"] = td3;
+  out["sac"] = sac;
+  return out;
 }
 
-TrainingConfig training_config_from_json(const json& j) {
+TrainingConfig training_config_from_json(const json& file) {
   TrainingConfig c;
-  Reader::check_known(j, "", {"seed", "model", "mdp", "td3"});
+  std::set<std::string> known = {"seed", "model", "mdp", "td3", "sac"};
+  known.insert(std::begin(kRunSettings), std::end(kRunSettings));
+  Reader::check_known(file, "", known);
+  const json j = with_run_settings_on_top(file);
+  visit_run_settings(c, Reader{j, ""});
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) fail("seed", "must be a non-negative integer, got " + j["seed"].dump());
     c.seed = j["seed"].get<uint64_t>();
@@ -252,6 +316,7 @@ TrainingConfig training_config_from_json(const json& j) {
   }
   if (j.contains("mdp")) Reader::read(j["mdp"], "mdp", c.mdp);
   if (j.contains("td3")) Reader::read(j["td3"], "td3", c.td3);
+  if (j.contains("sac")) Reader::read(j["sac"], "sac", c.sac);
   validate(c);
   return c;
 }
@@ -259,7 +324,7 @@ TrainingConfig training_config_from_json(const json& j) {
 TrainingConfig with_overrides(const TrainingConfig& config, const json& overrides) {
   if (!overrides.is_object()) throw ConfigError("overrides must be an object, got " + overrides.dump());
   json merged = training_config_to_json(config);
-  merged.merge_patch(overrides);
+  merged.merge_patch(with_run_settings_on_top(overrides));
   return training_config_from_json(merged);
 }
 
@@ -334,21 +399,25 @@ void validate(const TrainingConfig& c) {
                                       {"mdp.randomisation.motor_time_constant", r.motor_time_constant},
                                       {"mdp.randomisation.rotor_position", r.rotor_position}})
     if (!(spread >= 0 && spread < 1)) fail(field, "must be a relative spread in [0, 1), got " + std::to_string(spread));
-  positive("td3.hidden_units", c.td3.hidden_units);
-  at_most("td3.hidden_units", c.td3.hidden_units, kMaxHiddenUnits);
+  positive("hidden_units", c.hidden_units);
+  at_most("hidden_units", c.hidden_units, kMaxHiddenUnits);
+  if (c.threads != 1 && c.threads != 2) fail("threads", "must be 1 or 2, got " + std::to_string(c.threads));
   positive("td3.batch_size", c.td3.batch_size);
   at_most("td3.batch_size", c.td3.batch_size, kMaxBatchSize);
   positive("td3.critic_interval", c.td3.critic_interval);
   positive("td3.actor_interval", c.td3.actor_interval);
-  positive("td3.total_steps", static_cast<double>(c.td3.total_steps));
-  at_most("td3.total_steps", static_cast<double>(c.td3.total_steps), static_cast<double>(kMaxTotalSteps));
+  positive("total_steps", static_cast<double>(c.total_steps));
+  at_most("total_steps", static_cast<double>(c.total_steps), static_cast<double>(kMaxTotalSteps));
   positive("td3.exploration_decay_interval", static_cast<double>(c.td3.exploration_decay_interval));
   non_negative("td3.target_noise", c.td3.target_noise);
   non_negative("td3.target_noise_clip", c.td3.target_noise_clip);
   non_negative("td3.exploration_noise", c.td3.exploration_noise);
   unit_interval("td3.exploration_decay", c.td3.exploration_decay);
   for (const auto& [name, o] : {std::pair<std::string, const nn::AdamConfig&>{"td3.actor_optimizer", c.td3.actor_optimizer},
-                                {"td3.critic_optimizer", c.td3.critic_optimizer}}) {
+                                {"td3.critic_optimizer", c.td3.critic_optimizer},
+                                {"sac.actor_optimizer", c.sac.actor_optimizer},
+                                {"sac.critic_optimizer", c.sac.critic_optimizer},
+                                {"sac.temperature_optimizer", c.sac.temperature_optimizer}}) {
     positive((name + ".learning_rate").c_str(), o.learning_rate);
     positive((name + ".epsilon").c_str(), o.epsilon);
     if (!(o.beta1 >= 0 && o.beta1 < 1)) fail(name + ".beta1", "must be in [0, 1), got " + std::to_string(o.beta1));
@@ -359,6 +428,23 @@ void validate(const TrainingConfig& c) {
   unit_interval("td3.polyak", c.td3.polyak);
   if (c.td3.critic_warmup < 0) fail("td3.critic_warmup", "must not be negative");
   if (c.td3.actor_warmup < 0) fail("td3.actor_warmup", "must not be negative");
+  positive("sac.batch_size", c.sac.batch_size);
+  at_most("sac.batch_size", c.sac.batch_size, kMaxBatchSize);
+  positive("sac.critic_interval", c.sac.critic_interval);
+  positive("sac.actor_interval", c.sac.actor_interval);
+  unit_interval("sac.gamma", c.sac.gamma);
+  unit_interval("sac.polyak", c.sac.polyak);
+  if (c.sac.critic_warmup < 0) fail("sac.critic_warmup", "must not be negative");
+  if (c.sac.actor_warmup < 0) fail("sac.actor_warmup", "must not be negative");
+  positive("sac.initial_temperature", c.sac.initial_temperature);
+  if (!(c.sac.log_std_min < c.sac.log_std_max) || c.sac.log_std_min < -20 || c.sac.log_std_max > 5)
+    fail("sac.log_std_min", "with sac.log_std_max must make -20 <= min < max <= 5, got " + std::to_string(c.sac.log_std_min) +
+                                " and " + std::to_string(c.sac.log_std_max));
+  // The header applies one activation to every layer, and SAC's actions are squashed by
+  // tanh: its deployed mean is exact only with tanh in the hidden layers too.
+  if (c.algorithm == Algorithm::sac && c.activation != nn::Activation::tanh)
+    fail("activation", "must be \"tanh\" for SAC, whose actions are tanh-squashed: the firmware header applies one "
+                       "activation to every layer");
 }
 
 TrainingConfig load_training_config_file(const std::string& path) {

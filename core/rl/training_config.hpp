@@ -1,7 +1,9 @@
 #pragma once
-// Everything that defines a training run, as plain data: the airframe, the MDP (with the
-// ablation switches), the TD3 hyperparameters and the seed. Loaded from JSON for
-// `rotorlab train --config` and the browser's settings; stored in every checkpoint.
+// Everything that defines a training run, as plain data: the algorithm and what every
+// algorithm shares (steps, network shape, threads), the airframe, the MDP (with the
+// ablation switches), each algorithm's hyperparameters in its own section, and the seed.
+// Loaded from JSON for `rotorlab train --config` and the browser's settings; stored in
+// every checkpoint.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -9,20 +11,38 @@
 #include <utility>
 
 #include "core/mdp/mdp_config.hpp"
+#include "core/nn/activation.hpp"
+#include "core/rl/sac_config.hpp"
 #include "core/rl/td3_config.hpp"
 #include "core/sim/quadrotor_model.hpp"
 
 namespace rotorlab {
 
+enum class Algorithm { td3, sac };
+
 struct TrainingConfig {
+  Algorithm algorithm = Algorithm::td3;
+  // The reference training configuration's step count (reference §3, "total": 300001,
+  // one past the paper's 300k), also the replay capacity in transitions. The paper's
+  // numbers and the README's are for 300000 (`rotorlab train --steps 300000`).
+  int64_t total_steps = 300001;
+  int hidden_units = 64;  // two hidden layers for the actor and the critics
+  nn::Activation activation = nn::Activation::fast_tanh;  // or exact tanh
+  int threads = 2;  // 1 or 2: the updates' work (the twin critics, the actor's batch halves) split two ways
   QuadrotorModel model = crazyflie_model();
   MdpConfig mdp;
   Td3Config td3;
+  SacConfig sac;
   uint64_t seed = 1;
 };
 
 // The paper's training configuration (reference §2-3; configs/paper.json holds the same).
-inline TrainingConfig paper_training_config() { return {crazyflie_model(), MdpConfig::paper(), Td3Config::paper(), 1}; }
+inline TrainingConfig paper_training_config() {
+  TrainingConfig c;
+  c.mdp = MdpConfig::paper();
+  c.td3 = Td3Config::paper();
+  return c;
+}
 
 struct ConfigError : std::runtime_error {
   explicit ConfigError(const std::string& what, std::string field = {})
@@ -33,7 +53,9 @@ struct ConfigError : std::runtime_error {
 };
 
 // Every field is written. Reading starts from the defaults and overrides what the JSON
-// names: {"seed": 3, "mdp": {"action_history": 0}, "td3": {"total_steps": 100000}};
+// names: {"seed": 3, "total_steps": 100000, "mdp": {"action_history": 0}, "td3": {...}};
+// files of the earlier layout (total_steps, hidden_units, activation and parallel_critics
+// inside "td3") read as their run-wide fields;
 // "model" is a preset's name ("crazyflie_brushless", model_presets.hpp) or a complete
 // model (quadrotor_model_json.hpp); it is written as the complete model. Unknown fields, wrong
 // types and invalid values throw ConfigError naming the field.

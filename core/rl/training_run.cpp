@@ -23,7 +23,7 @@ TrainingRun::TrainingRun(Trainer& trainer, int64_t evaluation_interval, bool unt
     : TrainingRun(trainer, evaluation_interval, EvaluationSetting{trainer.model(), trainer.mdp()}, until_flying) {}
 
 int64_t TrainingRun::next_evaluation() const {
-  return std::min((trainer_->step() / interval_ + 1) * interval_, trainer_->config().td3.total_steps);
+  return std::min((trainer_->step() / interval_ + 1) * interval_, trainer_->config().total_steps);
 }
 
 bool TrainingRun::train(int64_t steps) {

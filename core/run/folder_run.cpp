@@ -44,8 +44,8 @@ std::unique_ptr<FolderRun> FolderRun::start(const fs::path& dir, const TrainingC
   try {
     trainer = make_trainer(config);
   } catch (const std::bad_alloc&) {
-    throw RunFolderError("not enough memory for this run: its replay buffer holds td3.total_steps = " +
-                         std::to_string(config.td3.total_steps) + " transitions (about 260 bytes each)");
+    throw RunFolderError("not enough memory for this run: its replay buffer holds total_steps = " +
+                         std::to_string(config.total_steps) + " transitions (about 260 bytes each)");
   }
   // What would fail only when the trained policy is written, fails now.
   try {
@@ -169,7 +169,7 @@ std::string FolderRun::summary() const {
     std::snprintf(line + n, sizeof line - n,
                   "; did NOT fly within its budget of %lld steps (no evaluation met the flight bar); policy.h holds "
                   "the best policy its learning curve saw, from step %lld",
-                  static_cast<long long>(trainer_->config().td3.total_steps), static_cast<long long>(run_.kept_step()));
+                  static_cast<long long>(trainer_->config().total_steps), static_cast<long long>(run_.kept_step()));
   else
     std::snprintf(line + n, sizeof line - n, "; did not fly in that time");
   return line;

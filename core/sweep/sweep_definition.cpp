@@ -143,12 +143,14 @@ TrainingConfig resolve(const Reader& r, const SweepDefinition& sweep, const json
                        const std::string& name) {
   for (const auto& [where, object] : {std::pair<std::string, const json*>{pointer, &overrides}, {"/base", &sweep.base}}) {
     if (object->contains("seed")) r.fail(json_pointer_child(where, "seed"), "\"seed\" is set per run from the sweep's seeds");
+    if (object->contains("total_steps")) r.fail(json_pointer_child(where, "total_steps"), "\"total_steps\" is set by the sweep's \"steps\"");
+    // The earlier layout's place of it.
     if (object->contains("td3") && (*object)["td3"].is_object() && (*object)["td3"].contains("total_steps"))
       r.fail(where + "/td3/total_steps", "\"td3.total_steps\" is set by the sweep's \"steps\"");
   }
   json merged = sweep.base;
   merged.merge_patch(overrides);
-  if (!merged.contains("td3") || merged["td3"].is_object()) merged["td3"]["total_steps"] = sweep.steps;
+  if (merged.is_object()) merged["total_steps"] = sweep.steps;
   try {
     return training_config_from_json(merged);
   } catch (const ConfigError& e) {

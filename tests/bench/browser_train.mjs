@@ -202,7 +202,7 @@ if (native && defaultRun) {
 } else if (native) {
   const seed = seedOption;
   const exe = buildNativeReference();
-  const config = JSON.stringify({ seed, td3: { total_steps: steps } });
+  const config = JSON.stringify({ seed, total_steps: steps });
   const times = [];
   for (let i = 0; i < runs; ++i) {
     const p = spawnSync(exe, ['train', config, String(evalInterval), '32', '12345'], { encoding: 'utf8' });

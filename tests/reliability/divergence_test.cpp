@@ -15,11 +15,11 @@ namespace {
 
 rotorlab::TrainingConfig small() {
   rotorlab::TrainingConfig c;
-  c.td3.hidden_units = 16;
+  c.hidden_units = 16;
   c.td3.batch_size = 32;
   c.td3.critic_warmup = 200;
   c.td3.actor_warmup = 400;
-  c.td3.total_steps = 5000;
+  c.total_steps = 5000;
   return c;
 }
 

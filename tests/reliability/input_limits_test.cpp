@@ -36,8 +36,8 @@ TEST(InputLimits, ConfigurationValuesNameTheFieldAndLimit) {
     EXPECT_TRUE(contains(e, std::string("\"td3.") + noise + "\": must not be negative")) << e;
   }
   EXPECT_TRUE(contains(config_error(R"({"td3": {"batch_size": 1000000000}})"), "\"td3.batch_size\": must be at most 65536"));
-  EXPECT_TRUE(contains(config_error(R"({"td3": {"hidden_units": 100000}})"), "\"td3.hidden_units\": must be at most 4096"));
-  EXPECT_TRUE(contains(config_error(R"({"td3": {"total_steps": 2147483648}})"), "\"td3.total_steps\": must be at most 100000000"));
+  EXPECT_TRUE(contains(config_error(R"({"hidden_units": 100000})"), "\"hidden_units\": must be at most 4096"));
+  EXPECT_TRUE(contains(config_error(R"({"total_steps": 2147483648})"), "\"total_steps\": must be at most 100000000"));
   // Integers beyond the field's type are refused, not wrapped.
   EXPECT_TRUE(contains(config_error(R"({"td3": {"batch_size": 4294967297}})"), "\"td3.batch_size\": must be an integer from"));
   EXPECT_TRUE(contains(config_error(R"({"mdp": {"episode_steps": -4294967295}})"), "\"mdp.episode_steps\""));

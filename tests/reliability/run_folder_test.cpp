@@ -175,8 +175,8 @@ TEST_F(RunFolder, TrackOutNeverReplacesAnotherFile) {
 
 TEST(RunIdentity, TheCheckpointCarriesIt) {
   rotorlab::TrainingConfig c;
-  c.td3.hidden_units = 16;
-  c.td3.total_steps = 1000;
+  c.hidden_units = 16;
+  c.total_steps = 1000;
   rotorlab::Td3 td3(c);
   td3.run(10);
   std::string id;

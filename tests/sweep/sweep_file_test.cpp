@@ -45,7 +45,7 @@ TEST(SweepFile, ResolvesConfigurationsSeedsAndRuns) {
   EXPECT_EQ(s.configurations[0].config.td3.batch_size, 64);  // from the base
   EXPECT_EQ(s.configurations[1].config.mdp.action_history, 0);
   EXPECT_EQ(s.configurations[1].config.td3.batch_size, 32);  // overrides win over the base
-  EXPECT_EQ(s.configurations[1].config.td3.total_steps, 5000);  // the sweep's steps
+  EXPECT_EQ(s.configurations[1].config.total_steps, 5000);  // the sweep's steps
   ASSERT_EQ(s.run_count(), 4u);
   EXPECT_EQ(s.configuration_of(3).name, "no_history");
   EXPECT_EQ(s.seed_of(3), 4u);
@@ -140,9 +140,9 @@ TEST(SweepFile, TheShippedSweepsAreValid) {
   ASSERT_EQ(recipe.configurations.size(), 2u);
   EXPECT_EQ(recipe.seeds.size(), 20u);
   const auto sections = [](const rotorlab::TrainingConfig& c) {
-    nlohmann::json j = rotorlab::training_config_to_json(c);
-    j["td3"].erase("total_steps");  // the sweep's own step count
-    return nlohmann::json{{"mdp", j["mdp"]}, {"td3", j["td3"]}};
+    const nlohmann::json j = rotorlab::training_config_to_json(c);
+    // Not total_steps: the sweep's own step count.
+    return nlohmann::json{{"mdp", j["mdp"]}, {"td3", j["td3"]}, {"hidden_units", j["hidden_units"]}, {"activation", j["activation"]}};
   };
   EXPECT_EQ(sections(recipe.configurations[0].config), sections(rotorlab::TrainingConfig{}));
   EXPECT_EQ(sections(recipe.configurations[1].config), sections(rotorlab::paper_training_config()));

@@ -1,7 +1,7 @@
 // The settings form and the buttons: reads the form into settings, enables what makes
 // sense in each state, and shows status and errors in words.
 import { airframeFacts } from './airframe.js';
-import { ABLATIONS, RECIPES, parseSettings, recipeOf } from './settings.js';
+import { ABLATIONS, ALGORITHMS, RECIPES, algorithmOf, parseSettings, recipeOf } from './settings.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -78,6 +78,18 @@ function showRecipe() {
   $('recipe-about').textContent = r ? `${r.label}: ${r.about}.` : '';
 }
 
+// The algorithm picker, with the line under it that says what the chosen one does.
+export function buildAlgorithmChoice(select) {
+  for (const a of ALGORITHMS) select.append(new Option(a.label, a.key));
+  select.addEventListener('change', showAlgorithm);
+  showAlgorithm();
+}
+
+function showAlgorithm() {
+  const a = ALGORITHMS.find((x) => x.key === $('setting-algorithm').value);
+  $('algorithm-about').textContent = a ? `${a.label}: ${a.about}.` : '';
+}
+
 export function buildAblationInputs(container) {
   for (const a of ABLATIONS) {
     const label = document.createElement('label');
@@ -107,6 +119,7 @@ export function readSettings(defaults) {
   const values = {
     seed: $('setting-seed').value,
     recipe: $('setting-recipe').value,
+    algorithm: $('setting-algorithm').value,
     totalSteps: $('setting-total-steps').value,
     airframe: key === CUSTOM ? customModel : key, // a preset by name, a file's model whole
   };
@@ -124,7 +137,9 @@ export function writeSettings(config, constants) {
   showAirframe();
   $('setting-recipe').value = recipeOf(config, constants);
   showRecipe();
-  $('setting-total-steps').value = String(config.td3.total_steps);
+  $('setting-algorithm').value = algorithmOf(config);
+  showAlgorithm();
+  $('setting-total-steps').value = String(config.total_steps);
   for (const a of ABLATIONS) {
     const input = $(`setting-${a.key}`);
     if (a.kind === 'bool') input.checked = Boolean(config.mdp[a.key]);
@@ -138,6 +153,8 @@ export function resetSettings(defaults) {
   showAirframe();
   $('setting-recipe').value = defaults.recipe;
   showRecipe();
+  $('setting-algorithm').value = defaults.algorithm;
+  showAlgorithm();
   $('setting-total-steps').value = String(defaults.totalSteps);
   for (const a of ABLATIONS) {
     const input = $(`setting-${a.key}`);

@@ -6,6 +6,7 @@ import {
   applyState,
   buildAblationInputs,
   buildAirframeChoice,
+  buildAlgorithmChoice,
   buildRecipeChoice,
   chosenAirframe,
   readSettings,
@@ -23,7 +24,7 @@ import { checkText, finishedText } from './flight-status.js';
 import { errorText } from './protocol.js';
 import { moduleDescription } from './module-choice.js';
 import { FlightScene } from './scene.js';
-import { RECIPES, checkpointFileName, defaultSettings, headerFileName, recipeOf, trainingConfig } from './settings.js';
+import { ALGORITHMS, RECIPES, algorithmOf, checkpointFileName, defaultSettings, headerFileName, recipeOf, trainingConfig } from './settings.js';
 import { eta, formatBytes, formatDuration, formatGflops, formatRate, formatSteps } from './stats.js';
 import { TrainerClient } from './trainer-client.js';
 
@@ -47,6 +48,7 @@ const page = {
 
 buildAblationInputs($('ablations'));
 buildRecipeChoice($('setting-recipe'));
+buildAlgorithmChoice($('setting-algorithm'));
 const query = new URLSearchParams(location.search);
 const scene = new FlightScene($('scene'), {
   antialias: query.has('aa') ? query.get('aa') === '1' : undefined,
@@ -175,7 +177,8 @@ $('start').addEventListener('click', () => {
   page.hasRun = true;
   page.seed = settings.seed;
   const airframe = typeof settings.airframe === 'string' ? settings.airframe : settings.airframe.name;
-  page.recipeLabel = `${RECIPES.find((r) => r.key === settings.recipe).label}, ${airframe}`;
+  const algorithmLabel = ALGORITHMS.find((a) => a.key === settings.algorithm).label;
+  page.recipeLabel = `${RECIPES.find((r) => r.key === settings.recipe).label}, ${algorithmLabel}, ${airframe}`;
   curves.setTotal(settings.totalSteps);
   curves.clear();
   scene.reset();
@@ -284,7 +287,8 @@ onFileChosen('checkpoint-file', async (file) => {
     writeSettings(r.config, page.constants);
     airframeKey = $('setting-airframe').value;
     drawAirframe();
-    page.recipeLabel = `${RECIPES.find((x) => x.key === recipeOf(r.config, page.constants)).label}, ${r.config.model.name}`;
+    const algorithmLabel = ALGORITHMS.find((a) => a.key === algorithmOf(r.config)).label;
+    page.recipeLabel = `${RECIPES.find((x) => x.key === recipeOf(r.config, page.constants)).label}, ${algorithmLabel}, ${r.config.model.name}`;
     page.hasRun = true;
     page.seed = r.config.seed;
     page.step = r.step;

@@ -12,6 +12,13 @@ export const RECIPES = Object.freeze([
   { key: 'paper', label: "The paper's training configuration", about: 'as published: exploration noise 0.1, the squared position cost only' },
 ]);
 
+// The training algorithms (core/rl/trainer.hpp's make_trainer). SAC squashes its actions
+// with tanh, and the header applies one activation to every layer: its runs use tanh.
+export const ALGORITHMS = Object.freeze([
+  { key: 'td3', label: 'TD3', about: "the paper's algorithm: a deterministic actor explored with Gaussian noise" },
+  { key: 'sac', label: 'SAC', about: 'soft actor-critic: a stochastic tanh-squashed Gaussian actor with a learned temperature; it flies the mean' },
+]);
+
 // The ablation switches of the core's MdpConfig, in the order the page lists them.
 export const ABLATIONS = Object.freeze([
   { key: 'observation_noise', label: 'Observation noise', default: true, kind: 'bool' },
@@ -27,6 +34,7 @@ export function defaultSettings(constants) {
   return Object.freeze({
     seed: 1,
     recipe: RECIPES[0].key,
+    algorithm: ALGORITHMS[0].key,
     airframe: 'crazyflie',
     totalSteps: constants.default_total_steps,
     ...Object.fromEntries(ABLATIONS.map((a) => [a.key, a.default])),
@@ -46,6 +54,12 @@ function integer(value, name, { min, max }) {
   return n;
 }
 
+function algorithm(key) {
+  if (!ALGORITHMS.some((a) => a.key === key))
+    throw new RangeError(`Algorithm must be one of ${ALGORITHMS.map((a) => a.key).join(', ')} (got "${key}")`);
+  return key;
+}
+
 function recipe(key) {
   if (!RECIPES.some((r) => r.key === key)) throw new RangeError(`Recipe must be one of ${RECIPES.map((r) => r.key).join(', ')} (got "${key}")`);
   return key;
@@ -58,6 +72,7 @@ export function parseSettings(values, defaults) {
   const s = {
     seed: integer(values.seed ?? defaults.seed, 'Seed', LIMITS.seed),
     recipe: recipe(values.recipe ?? defaults.recipe),
+    algorithm: algorithm(values.algorithm ?? defaults.algorithm),
     airframe: values.airframe ?? defaults.airframe,
     totalSteps: integer(values.totalSteps ?? defaults.totalSteps, 'Total steps', LIMITS.totalSteps),
   };
@@ -76,13 +91,20 @@ export function trainingConfig(settings, constants) {
   const mdp = { ...base.mdp };
   for (const a of ABLATIONS) mdp[a.key] = settings[a.key];
   // The core takes a preset's name or a complete model for "model".
-  return { seed: settings.seed, model: settings.airframe, mdp, td3: { ...base.td3, total_steps: settings.totalSteps } };
+  const config = { seed: settings.seed, model: settings.airframe, total_steps: settings.totalSteps, mdp, td3: { ...base.td3 } };
+  if (settings.algorithm === 'sac') Object.assign(config, { algorithm: 'sac', activation: 'tanh' });
+  return config;
+}
+
+// The algorithm of a TrainingConfig (a loaded checkpoint's; older ones are TD3's).
+export function algorithmOf(config) {
+  return config.algorithm ?? 'td3';
 }
 
 // The recipe a TrainingConfig (a loaded checkpoint's) was trained with: the paper's if it
 // has the preset's values apart from what the page sets itself, else rotorlab's.
 export function recipeOf(config, constants) {
-  const own = new Set([...ABLATIONS.map((a) => a.key), 'total_steps', 'parallel_critics']);
+  const own = new Set(ABLATIONS.map((a) => a.key));
   const same = (section) =>
     Object.entries(constants.paper_config[section]).every(([k, v]) => own.has(k) || JSON.stringify(config[section][k]) === JSON.stringify(v));
   return same('mdp') && same('td3') ? 'paper' : 'rotorlab';

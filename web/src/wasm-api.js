@@ -57,7 +57,7 @@ export class WasmTrainer {
   }
 
   // config: TrainingConfig as an object ({seed, mdp: {...}, td3: {...}}); throws an Error
-  // with the core's message (e.g. 'config field "td3.total_steps": ...').
+  // with the core's message (e.g. 'config field "total_steps": ...').
   // An airframe (model JSON object) as the core's strict loader reads it; throws its error
   // naming the field (e.g. 'model field "mass": must be positive, got -1').
   static checkModel(module, model) {

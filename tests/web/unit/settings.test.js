@@ -3,7 +3,7 @@ import { ABLATIONS, RECIPES, defaultSettings, parseSettings, recipeOf, trainingC
 // The run length is the trainer module's (tests/web/unit/wasm.test.js checks its value).
 // The paper's preset as the module exports it (constants.paper_config; a few fields here,
 // tests/web/unit/wasm.test.js checks the module's).
-const CONSTANTS = { default_total_steps: 300000, paper_config: { mdp: { reward_constant: 2, position_norm_weight: 0, curriculum: true }, td3: { exploration_noise: 0.1, total_steps: 300001 } } };
+const CONSTANTS = { default_total_steps: 300000, paper_config: { mdp: { reward_constant: 2, position_norm_weight: 0, curriculum: true }, td3: { exploration_noise: 0.1 } } };
 const DEFAULTS = defaultSettings(CONSTANTS);
 
 describe('settings', () => {
@@ -29,7 +29,8 @@ describe('settings', () => {
       seed: 3,
       model: 'crazyflie',
       mdp: { observation_noise: true, disturbances: true, asymmetric_critic: true, action_history: 0, curriculum: false, rotor_delay: true },
-      td3: { total_steps: 200000 },
+      total_steps: 200000,
+      td3: {},
     });
   });
 
@@ -43,7 +44,8 @@ describe('settings', () => {
     const s = parseSettings({ recipe: 'paper', curriculum: false, totalSteps: '100000' }, DEFAULTS);
     const c = trainingConfig(s, CONSTANTS);
     expect(c.mdp).toEqual({ reward_constant: 2, position_norm_weight: 0, observation_noise: true, disturbances: true, asymmetric_critic: true, action_history: 32, curriculum: false, rotor_delay: true });
-    expect(c.td3).toEqual({ exploration_noise: 0.1, total_steps: 100000 });
+    expect(c.td3).toEqual({ exploration_noise: 0.1 });
+    expect(c.total_steps).toBe(100000);
     expect(RECIPES.map((r) => r.key)).toEqual(['rotorlab', 'paper']);
   });
 

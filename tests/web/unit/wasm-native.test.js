@@ -15,7 +15,7 @@ import { loadWasm, tempDir } from '../helpers.mjs';
 import { buildNativeReference } from '../native-reference.mjs';
 import { WasmTrainer } from '../../../web/src/wasm-api.js';
 
-const CONFIG = { seed: 1, td3: { total_steps: 5000, critic_warmup: 1000, actor_warmup: 2000 } };
+const CONFIG = { seed: 1, total_steps: 5000, td3: { critic_warmup: 1000, actor_warmup: 2000 } };
 const INTERVAL = 1000;
 const EPISODES = 32;
 const EVAL_SEED = 12345;
@@ -89,7 +89,7 @@ describe('WebAssembly and native builds', () => {
     expect(done.threads).toBe(true);
     const t = WasmTrainer.fromCheckpoint(m, new Uint8Array(fs.readFileSync(file)));
     // The flag stays as trained; without threads the module runs both critics inline.
-    expect(t.config().td3.parallel_critics).toBe(true);
+    expect(t.config().threads).toBe(2);
     expect(t.step).toBe(1500);
     const w = t.evaluate(8, 1);
     expect(w.episode_length_mean).toBe(done.final.episode_length_mean);

@@ -7,7 +7,7 @@ beforeAll(async () => {
   m = await loadWasm();
 });
 
-const small = (steps, extra = {}) => ({ seed: 1, td3: { total_steps: steps, critic_warmup: 500, actor_warmup: 1000, ...extra } });
+const small = (steps, extra = {}) => ({ seed: 1, total_steps: steps, td3: { critic_warmup: 500, actor_warmup: 1000, ...extra } });
 
 describe('WebAssembly trainer', () => {
   test('is the single-threaded build', () => {
@@ -126,7 +126,7 @@ describe('WebAssembly trainer', () => {
 
   test('trains in chunks, evaluates, and evaluation in pieces gives the same numbers', () => {
     const t = WasmTrainer.create(m, small(3000));
-    expect(t.config().td3.parallel_critics).toBe(false);
+    expect(t.config().threads).toBe(1);
     let n = 0;
     while (!t.finished) n += t.run(250);
     expect(n).toBe(3000);
