@@ -208,6 +208,30 @@ describe('browser trainer page', () => {
     expect(r.output).toContain('self-test passed');
   });
 
+  test('trains SAC end to end, and its header compiles, passes its self-test and flies in rotorlab eval', async () => {
+    await button('Reset').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'idle', null, { timeout: 10000 });
+    await page.selectOption('#setting-airframe', 'crazyflie');
+    await page.selectOption('#setting-algorithm', 'sac');
+    expect(await page.textContent('#algorithm-about')).toMatch('soft actor-critic');
+    await setRun(3000, 1500);
+    await button('Start training').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 90000 });
+    expect(await page.isHidden('#error')).toBe(true);
+    expect(await page.evaluate(() => window.__rotorlab.page.recipeLabel)).toMatch('SAC');
+    const [download] = await Promise.all([page.waitForEvent('download'), button('Download policy header').click()]);
+    const file = path.join(dir, `sac_${download.suggestedFilename()}`);
+    await download.saveAs(file);
+    const text = fs.readFileSync(file, 'utf8');
+    expect(text).toContain('#define ROTORLAB_POLICY_FAST_TANH 0'); // SAC's tanh in every layer
+    expect(compileAndRunHeader(text, dir).output).toContain('self-test passed');
+    const rotorlab = path.join(path.dirname(new URL(import.meta.url).pathname), '../../../build/rotorlab');
+    const r = spawnSync(rotorlab, ['eval', '--header', file, '--json', '--episodes', '16'], { encoding: 'utf8' });
+    expect(r.status).toBe(0);
+    expect(JSON.parse(r.stdout).episodes).toBe(16);
+    await page.selectOption('#setting-algorithm', 'td3');
+  });
+
   test('an airframe file is checked by the core: a bad field is refused in words, a good one offered', async () => {
     const presets = await page.evaluate(() => window.__rotorlab.page.constants.model_presets);
     const bad = path.join(dir, 'heavy.json');

@@ -1,4 +1,4 @@
-import { ABLATIONS, RECIPES, defaultSettings, parseSettings, recipeOf, trainingConfig } from '../../../web/src/settings.js';
+import { ABLATIONS, ALGORITHMS, RECIPES, algorithmOf, defaultSettings, parseSettings, recipeOf, trainingConfig } from '../../../web/src/settings.js';
 
 // The run length is the trainer module's (tests/web/unit/wasm.test.js checks its value).
 // The paper's preset as the module exports it (constants.paper_config; a few fields here,
@@ -11,6 +11,7 @@ describe('settings', () => {
     expect(DEFAULTS).toEqual({
       seed: 1,
       recipe: 'rotorlab',
+      algorithm: 'td3',
       airframe: 'crazyflie',
       totalSteps: 300000,
       observation_noise: true,
@@ -56,8 +57,21 @@ describe('settings', () => {
     expect(recipeOf(recipe, CONSTANTS)).toBe('rotorlab');
   });
 
+  test('SAC trains the same MDP, with the tanh its squashed actions need; a checkpoint says its algorithm', () => {
+    expect(ALGORITHMS.map((a) => a.key)).toEqual(['td3', 'sac']);
+    const sac = trainingConfig(parseSettings({ algorithm: 'sac' }, DEFAULTS), CONSTANTS);
+    expect(sac.algorithm).toBe('sac');
+    expect(sac.activation).toBe('tanh');
+    const td3 = trainingConfig(DEFAULTS, CONSTANTS);
+    expect(td3.algorithm).toBeUndefined(); // the core's default
+    expect(sac.mdp).toEqual(td3.mdp);
+    expect(algorithmOf(sac)).toBe('sac');
+    expect(algorithmOf({ mdp: {}, td3: {} })).toBe('td3'); // a checkpoint from before SAC
+  });
+
   test('bad values are refused in words naming the field', () => {
     expect(() => parseSettings({ recipe: 'fast' }, DEFAULTS)).toThrow('Recipe must be one of rotorlab, paper (got "fast")');
+    expect(() => parseSettings({ algorithm: 'ppo' }, DEFAULTS)).toThrow('Algorithm must be one of td3, sac (got "ppo")');
     expect(() => parseSettings({ seed: 'abc' }, DEFAULTS)).toThrow('Seed must be a whole number (got "abc")');
     expect(() => parseSettings({ seed: '-1' }, DEFAULTS)).toThrow('Seed must be between 0');
     expect(() => parseSettings({ totalSteps: '10' }, DEFAULTS)).toThrow('Total steps must be between 1000 and 1000000 (got 10)');
