@@ -29,18 +29,15 @@ squashed_gaussian::Bounds bounds(const SacConfig& c) { return {c.log_std_min, c.
 
 }  // namespace
 
-// One update's samples and every buffer the critic and actor updates need, allocated once.
+// One update's samples, whole-batch matrices the halves fill and read, allocated once.
 struct Sac::Batch {
   std::vector<int64_t> indices;
   // Critics: (s, a), s' for the policy and the target critics, the soft target y.
-  Eigen::MatrixXf input, next_actor, next_input, next_noise, next_actions;
-  Eigen::VectorXf reward, bootstrap, target, next_log_prob, q_min;
-  nn::MlpWorkspace<float> actor_ws, target_ws;
+  Eigen::MatrixXf input, next_actor, next_input, next_noise;
+  Eigen::VectorXf reward, bootstrap, target;
   // Actor: s for the actor, s_priv with the sampled action for the critics.
-  Eigen::MatrixXf observation, critic_input, noise, actions, d_q[2], d_actions[2], d_out;
-  Eigen::VectorXf log_prob, d_log_prob;
-  nn::MlpWorkspace<float> critic_ws[2];
-  nn::MlpGradient<float> actor_gradient;
+  Eigen::MatrixXf observation, critic_input, noise;
+  Eigen::VectorXf log_prob;
 
   Batch(const Sac& s, int b)
       : indices(static_cast<size_t>(b)),
@@ -48,27 +45,111 @@ struct Sac::Batch {
         next_actor(s.config_.mdp.actor_observation_dim(), b),
         next_input(s.critic_input_dim_, b),
         next_noise(kActions, b),
-        next_actions(kActions, b),
         reward(b),
         bootstrap(b),
         target(b),
-        next_log_prob(b),
-        q_min(b),
-        actor_ws(s.actor_, b),
-        target_ws(s.critic_targets_[0], b),
         observation(s.config_.mdp.actor_observation_dim(), b),
         critic_input(s.critic_input_dim_, b),
         noise(kActions, b),
-        actions(kActions, b),
-        d_out(2 * kActions, b),
-        log_prob(b),
-        d_log_prob(b),
-        actor_gradient(s.actor_) {
+        log_prob(b) {}
+};
+
+// Columns first .. first + count of the batch, on one thread: their soft targets, and their
+// part of the actor's gradient (the losses are sums over samples, so two halves' gradients
+// add up to the batch's).
+struct Sac::Half {
+  Sac* sac;
+  int first, count;
+  nn::MlpWorkspace<float> actor_ws, target_ws, critic_ws[2];
+  Eigen::MatrixXf next_actions, actions, d_q[2], d_actions[2], d_out;
+  Eigen::VectorXf next_log_prob, q_min, d_log_prob;
+  nn::MlpGradient<float> actor_gradient;
+
+  Half(Sac* s, int first_column, int columns)
+      : sac(s),
+        first(first_column),
+        count(columns),
+        actor_ws(s->actor_, columns),
+        target_ws(s->critic_targets_[0], columns),
+        next_actions(kActions, columns),
+        actions(kActions, columns),
+        d_out(2 * kActions, columns),
+        next_log_prob(columns),
+        q_min(columns),
+        d_log_prob(columns),
+        actor_gradient(s->actor_) {
     for (int i = 0; i < 2; ++i) {
-      d_q[i].resize(1, b);
-      d_actions[i].resize(kActions, b);
-      critic_ws[i] = nn::MlpWorkspace<float>(s.critics_[i], b);
+      critic_ws[i] = nn::MlpWorkspace<float>(s->critics_[i], columns);
+      d_q[i].resize(1, columns);
+      d_actions[i].resize(kActions, columns);
     }
+  }
+
+  // y = r + gamma (1 - terminated) (min Q'(s', a') - alpha log pi(a'|s')), a' ~ pi(s').
+  static void targets(void* self) {
+    Half& h = *static_cast<Half*>(self);
+    Sac& sac = *h.sac;
+    Batch& b = *sac.batch_;
+    const ReplayBuffer& buffer = sac.experience_.buffer();
+    const int obs_dim = sac.config_.mdp.critic_observation_dim();
+    for (int k = h.first; k < h.first + h.count; ++k) {
+      const int64_t j = b.indices[k], next = buffer.next(j);
+      buffer.critic_observation(j, b.input.col(k).data());
+      std::memcpy(b.input.col(k).data() + obs_dim, buffer.action(j), kActions * sizeof(float));
+      buffer.actor_observation(next, b.next_actor.col(k).data());
+      buffer.critic_observation(next, b.next_input.col(k).data());
+      b.reward[k] = buffer.reward(j);
+      b.bootstrap[k] = buffer.kind(next) == RecordKind::terminated ? 0.0f : sac.config_.sac.gamma;
+    }
+    const auto out = sac.actor_.forward(b.next_actor.middleCols(h.first, h.count), h.actor_ws);
+    squashed_gaussian::sample(out, b.next_noise.middleCols(h.first, h.count), bounds(sac.config_.sac), h.next_actions,
+                              h.next_log_prob);
+    auto next_input = b.next_input.middleCols(h.first, h.count);
+    next_input.bottomRows(kActions) = h.next_actions;
+    h.q_min = sac.critic_targets_[0].forward(next_input, h.target_ws).row(0).transpose();
+    h.q_min = h.q_min.cwiseMin(sac.critic_targets_[1].forward(next_input, h.target_ws).row(0).transpose());
+    b.target.segment(h.first, h.count) =
+        b.reward.segment(h.first, h.count) +
+        b.bootstrap.segment(h.first, h.count).cwiseProduct(h.q_min - sac.temperature() * h.next_log_prob);
+  }
+
+  // dL/d(actor) of L = mean(alpha log pi(a|s) - min(Q1, Q2)(s_priv, a)), a = tanh(mean + std eps),
+  // over this half's samples.
+  static void actor(void* self) {
+    Half& h = *static_cast<Half*>(self);
+    Sac& sac = *h.sac;
+    Batch& b = *sac.batch_;
+    const ReplayBuffer& buffer = sac.experience_.buffer();
+    const MdpConfig& mdp = sac.config_.mdp;
+    const int obs_dim = mdp.critic_observation_dim();
+    for (int k = h.first; k < h.first + h.count; ++k) {
+      const int64_t j = b.indices[k];
+      float* actor = b.observation.col(k).data();
+      buffer.actor_observation(j, actor);
+      const auto copy_actor = [&](float* out) { std::memcpy(out, actor, static_cast<size_t>(obs_dim) * sizeof(float)); };
+      write_critic_observation(mdp, buffer.privileged(j), copy_actor, b.critic_input.col(k).data());
+    }
+    const auto observation = b.observation.middleCols(h.first, h.count);
+    const auto noise = b.noise.middleCols(h.first, h.count);
+    const auto out = sac.actor_.forward(observation, h.actor_ws);
+    auto log_prob = b.log_prob.segment(h.first, h.count);
+    squashed_gaussian::sample(out, noise, bounds(sac.config_.sac), h.actions, log_prob);
+    auto critic_input = b.critic_input.middleCols(h.first, h.count);
+    critic_input.bottomRows(kActions) = h.actions;
+    const auto q1 = sac.critics_[0].forward(critic_input, h.critic_ws[0]);
+    const auto q2 = sac.critics_[1].forward(critic_input, h.critic_ws[1]);
+    // The gradient of the min goes through the smaller critic of each sample.
+    const float scale = 1.0f / static_cast<float>(b.indices.size());
+    for (int k = 0; k < h.count; ++k) {
+      const bool first = q1(0, k) <= q2(0, k);
+      h.d_q[0](0, k) = first ? -scale : 0.0f;
+      h.d_q[1](0, k) = first ? 0.0f : -scale;
+    }
+    for (int i = 0; i < 2; ++i) sac.critics_[i].backward_input(h.critic_ws[i], h.d_q[i], h.d_actions[i], obs_dim);
+    h.d_actions[0] += h.d_actions[1];
+    h.d_log_prob.setConstant(sac.temperature() * scale);
+    squashed_gaussian::backward(out, noise, bounds(sac.config_.sac), h.actions, h.d_actions[0], h.d_log_prob, h.d_out);
+    sac.actor_.backward(observation, h.actor_ws, h.d_out, h.actor_gradient);
   }
 };
 
@@ -118,6 +199,8 @@ Sac::Sac(const TrainingConfig& config)
   deploy();
   const int b = config.sac.batch_size;
   batch_ = std::make_unique<Batch>(*this, b);
+  halves_[0] = std::make_unique<Half>(this, 0, b / 2);
+  halves_[1] = std::make_unique<Half>(this, b / 2, b - b / 2);
   for (int i = 0; i < 2; ++i) learners_[i] = std::make_unique<CriticLearner>(this, i, b);
   act_workspace_ = nn::MlpWorkspace<float>(actor_, 1);
   policy_workspace_ = nn::MlpWorkspace<float>(policy_, std::max(b, 256));
@@ -189,29 +272,16 @@ int64_t Sac::run(int64_t n) {
 void Sac::update_critics() {
   const auto t = Clock::now();
   const SacConfig& c = config_.sac;
-  const ReplayBuffer& buffer = experience_.buffer();
   Batch& b = *batch_;
-  const int n = c.batch_size, obs_dim = config_.mdp.critic_observation_dim();
-  for (int64_t& j : b.indices) j = buffer.sample(batch_rng_);
-  for (int k = 0; k < n; ++k) {
-    const int64_t j = b.indices[k], next = buffer.next(j);
-    buffer.critic_observation(j, b.input.col(k).data());
-    std::memcpy(b.input.col(k).data() + obs_dim, buffer.action(j), kActions * sizeof(float));
-    buffer.actor_observation(next, b.next_actor.col(k).data());
-    buffer.critic_observation(next, b.next_input.col(k).data());
-    b.reward[k] = buffer.reward(j);
-    b.bootstrap[k] = buffer.kind(next) == RecordKind::terminated ? 0.0f : c.gamma;
-  }
-  // y = r + gamma (1 - terminated) (min Q'(s', a') - alpha log pi(a'|s')), a' ~ pi(s').
+  const int n = c.batch_size;
+  // The samples and the noise first, here: the halves draw nothing.
+  for (int64_t& j : b.indices) j = experience_.buffer().sample(batch_rng_);
   for (int k = 0; k < n; ++k)
     for (int i = 0; i < kActions; ++i) b.next_noise(i, k) = target_rng_.normal();
-  const auto next_out = actor_.forward(b.next_actor, b.actor_ws);
-  squashed_gaussian::sample(next_out, b.next_noise, bounds(c), b.next_actions, b.next_log_prob);
-  b.next_input.bottomRows(kActions) = b.next_actions;
-  b.q_min = critic_targets_[0].forward(b.next_input, b.target_ws).row(0).transpose();
-  b.q_min = b.q_min.cwiseMin(critic_targets_[1].forward(b.next_input, b.target_ws).row(0).transpose());
-  b.target = b.reward + b.bootstrap.cwiseProduct(b.q_min - temperature() * b.next_log_prob);
-  // Both critics regress on it, one per thread.
+  worker_.start(&Half::targets, halves_[1].get());
+  Half::targets(halves_[0].get());
+  worker_.wait();
+  // Both critics regress on the targets, one per thread.
   worker_.start(&CriticLearner::run, learners_[1].get());
   CriticLearner::run(learners_[0].get());
   worker_.wait();
@@ -225,49 +295,29 @@ void Sac::update_critics() {
 void Sac::update_actor() {
   const auto t = Clock::now();
   const SacConfig& c = config_.sac;
-  const ReplayBuffer& buffer = experience_.buffer();
-  const MdpConfig& mdp = config_.mdp;
   Batch& b = *batch_;
-  const int n = c.batch_size, obs_dim = mdp.critic_observation_dim();
-  for (int64_t& j : b.indices) j = buffer.sample(batch_rng_);
-  for (int k = 0; k < n; ++k) {
-    const int64_t j = b.indices[k];
-    float* actor = b.observation.col(k).data();
-    buffer.actor_observation(j, actor);
-    const auto copy_actor = [&](float* out) { std::memcpy(out, actor, static_cast<size_t>(obs_dim) * sizeof(float)); };
-    write_critic_observation(mdp, buffer.privileged(j), copy_actor, b.critic_input.col(k).data());
-  }
-  // L = mean(alpha log pi(a|s) - min(Q1, Q2)(s_priv, a)), a = tanh(mean + std eps).
+  const int n = c.batch_size;
+  for (int64_t& j : b.indices) j = experience_.buffer().sample(batch_rng_);
   for (int k = 0; k < n; ++k)
     for (int i = 0; i < kActions; ++i) b.noise(i, k) = actor_rng_.normal();
-  const auto out = actor_.forward(b.observation, b.actor_ws);
-  squashed_gaussian::sample(out, b.noise, bounds(c), b.actions, b.log_prob);
-  b.critic_input.bottomRows(kActions) = b.actions;
-  const auto q1 = critics_[0].forward(b.critic_input, b.critic_ws[0]);
-  const auto q2 = critics_[1].forward(b.critic_input, b.critic_ws[1]);
-  // The gradient of the min goes through the smaller critic of each sample.
-  const float scale = 1.0f / static_cast<float>(n);
-  for (int k = 0; k < n; ++k) {
-    const bool first = q1(0, k) <= q2(0, k);
-    b.d_q[0](0, k) = first ? -scale : 0.0f;
-    b.d_q[1](0, k) = first ? 0.0f : -scale;
+  worker_.start(&Half::actor, halves_[1].get());
+  Half::actor(halves_[0].get());
+  worker_.wait();
+  nn::MlpGradient<float>& gradient = halves_[0]->actor_gradient;
+  for (size_t l = 0; l < gradient.layers.size(); ++l) {
+    gradient.layers[l].weight += halves_[1]->actor_gradient.layers[l].weight;
+    gradient.layers[l].bias += halves_[1]->actor_gradient.layers[l].bias;
   }
-  for (int i = 0; i < 2; ++i) critics_[i].backward_input(b.critic_ws[i], b.d_q[i], b.d_actions[i], obs_dim);
-  const float alpha = temperature();
-  b.d_actions[0] += b.d_actions[1];
-  b.d_log_prob.setConstant(alpha * scale);
-  squashed_gaussian::backward(out, b.noise, bounds(c), b.actions, b.d_actions[0], b.d_log_prob, b.d_out);
-  actor_.backward(b.observation, b.actor_ws, b.d_out, b.actor_gradient);
-  actor_optimizer_.step(actor_, b.actor_gradient);
+  actor_optimizer_.step(actor_, gradient);
   deploy();
   // The temperature: L(log alpha) = -mean(log alpha (log pi + target entropy)), by Adam.
   if (c.learn_temperature) {
-    const double gradient = -(b.log_prob.mean() + c.target_entropy);
+    const double g = -(b.log_prob.mean() + c.target_entropy);
     const nn::AdamConfig& o = c.temperature_optimizer;
     ++temperature_steps_;
     const double steps = static_cast<double>(temperature_steps_);
-    temperature_m_ = static_cast<float>(o.beta1 * temperature_m_ + (1 - o.beta1) * gradient);
-    temperature_v_ = static_cast<float>(o.beta2 * temperature_v_ + (1 - o.beta2) * gradient * gradient);
+    temperature_m_ = static_cast<float>(o.beta1 * temperature_m_ + (1 - o.beta1) * g);
+    temperature_v_ = static_cast<float>(o.beta2 * temperature_v_ + (1 - o.beta2) * g * g);
     const double m = temperature_m_ / (1 - std::pow(o.beta1, steps)), v = temperature_v_ / (1 - std::pow(o.beta2, steps));
     log_temperature_ -= static_cast<float>(o.learning_rate * m / (std::sqrt(v) + o.epsilon));
   }

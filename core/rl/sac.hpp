@@ -6,7 +6,9 @@
 // regress on one batch towards the soft target r + gamma (min Q'(s', a') - alpha log pi(a'|s'))
 // with a' drawn from the current policy; the actor is a tanh-squashed Gaussian
 // (squashed_gaussian.hpp) that maximises min Q - alpha log pi; the temperature alpha is
-// learned towards a target entropy. It explores by sampling its policy and deploys the
+// learned towards a target entropy. The soft targets and the actor's gradient are computed
+// in two halves of the batch, one per thread (the noise drawn first, so the numbers are the
+// same on one thread or two). It explores by sampling its policy and deploys the
 // squashed mean: policy() is that deterministic network (the actor's layers with the
 // means' rows, tanh after each), so the firmware header holds it as it holds TD3's.
 #include <memory>
@@ -39,6 +41,7 @@ class Sac final : public OffPolicyTrainer {
 
  private:
   struct Batch;
+  struct Half;
   struct CriticLearner;
   void update_critics();
   void update_actor();
@@ -55,6 +58,7 @@ class Sac final : public OffPolicyTrainer {
 
   Rng exploration_rng_, batch_rng_, target_rng_, actor_rng_;
   std::unique_ptr<Batch> batch_;
+  std::unique_ptr<Half> halves_[2];  // the batch's two halves, one per thread
   std::unique_ptr<CriticLearner> learners_[2];
   mutable nn::MlpWorkspace<float> act_workspace_, policy_workspace_;
 };
