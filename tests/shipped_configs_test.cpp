@@ -34,7 +34,7 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   EXPECT_EQ(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(rotorlab::paper_training_config()));
   const auto& m = c.mdp;
   EXPECT_EQ(m.action_history, 32);
-  EXPECT_TRUE(m.curriculum && m.reward_recalculation && m.rotor_delay && m.asymmetric_critic);
+  EXPECT_TRUE(m.curriculum && c.reward_recalculation && m.rotor_delay && m.asymmetric_critic);
   EXPECT_FLOAT_EQ(m.reward_scale, 0.5f);
   EXPECT_FLOAT_EQ(m.reward_constant, 2.0f);
   EXPECT_FLOAT_EQ(m.position_norm_weight, 0.0f);
@@ -104,14 +104,14 @@ TEST(ShippedConfigs, TrackingIsTheRecipeForFasterFlight) {
   const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "tracking.json");
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
-  EXPECT_EQ(changed, (std::set<std::string>{"mdp.exploration_noise_decay", "mdp.disturbance_force",
+  EXPECT_EQ(changed, (std::set<std::string>{"td3.exploration_noise_decay", "mdp.disturbance_force",
                                             "mdp.disturbance_distribution", "mdp.initial_linear_velocity",
                                             "mdp.full_episode_fraction", "td3.polyak",
                                             "td3.actor_optimizer.learning_rate",
                                             "td3.critic_optimizer.learning_rate", "td3.critic_warmup",
                                             "td3.actor_warmup"}));
   EXPECT_FLOAT_EQ(c.td3.polyak, 0.995f);
-  EXPECT_FALSE(c.mdp.exploration_noise_decay);
+  EXPECT_FALSE(c.td3.exploration_noise_decay);
   EXPECT_FLOAT_EQ(c.mdp.disturbance_force, 0.3f);
   EXPECT_EQ(c.mdp.disturbance_distribution, rotorlab::DisturbanceDistribution::uniform);
   EXPECT_FLOAT_EQ(c.mdp.initial_linear_velocity, 1.5f);

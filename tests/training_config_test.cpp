@@ -17,8 +17,6 @@ namespace {
   X(action_history, 7)                                                              \
   X(curriculum, false)                                                              \
   X(rotor_delay, false)                                                             \
-  X(reward_recalculation, false)                                                    \
-  X(exploration_noise_decay, false)                                                 \
   X(guidance, 0.3f)                                                                 \
   X(initial_position, 0.25f)                                                        \
   X(initial_max_angle, 1.25f)                                                       \
@@ -60,7 +58,8 @@ namespace {
   X(total_steps, 98765)                            \
   X(hidden_units, 48)                              \
   X(activation, nn::Activation::tanh)              \
-  X(threads, 1)
+  X(threads, 1)                                    \
+  X(reward_recalculation, false)
 
 #define ROTORLAB_SAC_FIELDS(X)                     \
   X(actor_optimizer.learning_rate, 4e-4)           \
@@ -98,6 +97,7 @@ namespace {
   X(target_noise, 0.3f)                            \
   X(target_noise_clip, 0.4f)                       \
   X(exploration_noise, 0.6f)                       \
+  X(exploration_noise_decay, false)                \
   X(exploration_decay, 0.8f)                       \
   X(exploration_decay_start, 123456)               \
   X(exploration_decay_interval, 7890)              \
@@ -160,6 +160,10 @@ TEST(TrainingConfig, FilesOfTheEarlierLayoutKeepRunSettingsInTd3) {
     old.erase(key);
   }
   old.erase("threads");
+  old["mdp"]["reward_recalculation"] = old["reward_recalculation"];
+  old.erase("reward_recalculation");
+  old["mdp"]["exploration_noise_decay"] = old["td3"]["exploration_noise_decay"];
+  old["td3"].erase("exploration_noise_decay");
   old["td3"]["parallel_critics"] = false;
   EXPECT_EQ(training_config_to_json(training_config_from_json(old)), training_config_to_json(every_field_changed()));
   old["td3"]["parallel_critics"] = true;
@@ -168,6 +172,7 @@ TEST(TrainingConfig, FilesOfTheEarlierLayoutKeepRunSettingsInTd3) {
   const TrainingConfig c = with_overrides(TrainingConfig{}, {{"td3", {{"total_steps", 1234}, {"batch_size", 64}}}});
   EXPECT_EQ(c.total_steps, 1234);
   EXPECT_EQ(c.td3.batch_size, 64);
+  EXPECT_FALSE(with_overrides(TrainingConfig{}, {{"mdp", {{"exploration_noise_decay", false}}}}).td3.exploration_noise_decay);
   // Both places at once is ambiguous, and refused naming the old one.
   old["hidden_units"] = 32;
   try {

@@ -61,8 +61,8 @@ struct MdpConfig {
   int action_history = 32;         // N_H, 0 allowed
   bool curriculum = true;          // false: target reward weights from the start
   bool rotor_delay = true;         // false: rotor speed = setpoint instantly, no rotor state
-  bool reward_recalculation = true;
-  bool exploration_noise_decay = true;
+  // The paper's other two ablations are the training's, not the MDP's:
+  // TrainingConfig::reward_recalculation and Td3Config::exploration_noise_decay.
 
   // Initial-state distribution.
   float guidance = 0.1f;                // probability of starting level at the origin

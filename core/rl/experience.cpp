@@ -53,7 +53,7 @@ void Experience::take(const float action[4], TrainingTiming& timing) {
   if (curriculum_.due(step_)) {
     const auto c = Clock::now();
     curriculum_.advance();
-    if (config_.mdp.reward_recalculation) buffer_.recalculate_rewards(curriculum_.weights());
+    if (config_.reward_recalculation) buffer_.recalculate_rewards(curriculum_.weights());
     timing.curriculum += since(c);
   }
 }

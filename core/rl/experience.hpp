@@ -2,7 +2,7 @@
 // The off-policy machinery every algorithm here shares, so each algorithm's file holds
 // only its learning: one environment stepped with the algorithm's exploring actions, each
 // transition kept in the replay buffer, the curriculum advanced on its schedule with the
-// stored rewards recalculated (MdpConfig::reward_recalculation), the acting state, and the
+// stored rewards recalculated (TrainingConfig::reward_recalculation), the acting state, and the
 // divergence check's verdict, which holds for every later step.
 #include <cstdint>
 #include <string>

@@ -260,7 +260,7 @@ int64_t Td3::run(int64_t n) {
     experience_.take(action, timing_);
 
     const int64_t step = experience_.step();
-    if (config_.mdp.exploration_noise_decay && step >= config_.td3.exploration_decay_start &&
+    if (config_.td3.exploration_noise_decay && step >= config_.td3.exploration_decay_start &&
         (step - config_.td3.exploration_decay_start) % config_.td3.exploration_decay_interval == 0)
       exploration_sigma_ *= config_.td3.exploration_decay;
 

@@ -28,6 +28,7 @@ struct Td3Config {
   float target_noise = 0.2f;  // target policy smoothing (sheet: 0.5)
   float target_noise_clip = 0.5f;
   float exploration_noise = 0.5f;  // the sheet's; the paper's configuration: 0.1
+  bool exploration_noise_decay = true;  // an ablation of the paper's (reference §4)
   float exploration_decay = 0.9f;  // applied every decay interval from decay start
   int64_t exploration_decay_start = 500000;
   int64_t exploration_decay_interval = 100000;

@@ -55,8 +55,6 @@ void visit(MdpConfig& c, V&& v) {
   v("action_history", c.action_history);
   v("curriculum", c.curriculum);
   v("rotor_delay", c.rotor_delay);
-  v("reward_recalculation", c.reward_recalculation);
-  v("exploration_noise_decay", c.exploration_noise_decay);
   v("guidance", c.guidance);
   v("initial_position", c.initial_position);
   v("initial_max_angle", c.initial_max_angle);
@@ -102,6 +100,7 @@ void visit_run_settings(TrainingConfig& c, V&& v) {
   v("hidden_units", c.hidden_units);
   v("activation", c.activation);
   v("threads", c.threads);
+  v("reward_recalculation", c.reward_recalculation);
 }
 
 template <class V>
@@ -135,6 +134,7 @@ void visit(Td3Config& c, V&& v) {
   v("target_noise", c.target_noise);
   v("target_noise_clip", c.target_noise_clip);
   v("exploration_noise", c.exploration_noise);
+  v("exploration_noise_decay", c.exploration_noise_decay);
   v("exploration_decay", c.exploration_decay);
   v("exploration_decay_start", c.exploration_decay_start);
   v("exploration_decay_interval", c.exploration_decay_interval);
@@ -247,25 +247,38 @@ struct Reader {
   }
 };
 
-const char* const kRunSettings[] = {"algorithm", "total_steps", "hidden_units", "activation", "threads"};
+const char* const kRunSettings[] = {"algorithm", "total_steps", "hidden_units", "activation", "threads",
+                                    "reward_recalculation"};
 
 // Files of the earlier layout kept the run-wide settings in "td3" (the threads as
-// "parallel_critics", true for two): they move to the top level, where they are read.
-json with_run_settings_on_top(json j) {
-  if (!j.is_object() || !j.contains("td3") || !j["td3"].is_object()) return j;
-  json& td3 = j["td3"];
-  for (const std::string key : {"total_steps", "hidden_units", "activation", "parallel_critics"}) {
-    if (!td3.contains(key)) continue;
-    const std::string top = key == "parallel_critics" ? "threads" : key;
-    if (j.contains(top))
-      fail("td3." + key, "is \"" + top + "\" at the top level now, which the file gives too; keep that one");
-    json value = td3[key];
-    if (key == "parallel_critics") {
-      if (!value.is_boolean()) fail("td3.parallel_critics", "must be true or false, got " + value.dump());
+// "parallel_critics", true for two) and two training switches in "mdp": each moves to
+// where it is read now, "section.key" -> "section.key" ("" the top level).
+json in_current_layout(json j) {
+  if (!j.is_object()) return j;
+  struct Move {
+    const char *from_section, *from, *to_section, *to;
+  };
+  static const Move moves[] = {{"td3", "total_steps", "", "total_steps"},
+                               {"td3", "hidden_units", "", "hidden_units"},
+                               {"td3", "activation", "", "activation"},
+                               {"td3", "parallel_critics", "", "threads"},
+                               {"mdp", "reward_recalculation", "", "reward_recalculation"},
+                               {"mdp", "exploration_noise_decay", "td3", "exploration_noise_decay"}};
+  for (const Move& m : moves) {
+    if (!j.contains(m.from_section) || !j[m.from_section].is_object() || !j[m.from_section].contains(m.from)) continue;
+    const std::string old_field = std::string(m.from_section) + "." + m.from;
+    const std::string new_field = *m.to_section ? std::string(m.to_section) + "." + m.to : std::string(m.to);
+    if (*m.to_section && !j.contains(m.to_section)) j[m.to_section] = json::object();
+    json& target = *m.to_section ? j[m.to_section] : j;
+    if (!target.is_object()) continue;  // the section's own check names it
+    if (target.contains(m.to)) fail(old_field, "is \"" + new_field + "\" now, which the file gives too; keep that one");
+    json value = j[m.from_section][m.from];
+    if (std::string(m.from) == "parallel_critics") {
+      if (!value.is_boolean()) fail(old_field, "must be true or false, got " + value.dump());
       value = value.get<bool>() ? 2 : 1;
     }
-    j[top] = value;
-    td3.erase(key);
+    target[m.to] = value;
+    j[m.from_section].erase(m.from);
   }
   return j;
 }
@@ -300,7 +313,7 @@ TrainingConfig training_config_from_json(const json& file) {
   std::set<std::string> known = {"seed", "model", "mdp", "td3", "sac"};
   known.insert(std::begin(kRunSettings), std::end(kRunSettings));
   Reader::check_known(file, "", known);
-  const json j = with_run_settings_on_top(file);
+  const json j = in_current_layout(file);
   visit_run_settings(c, Reader{j, ""});
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) fail("seed", "must be a non-negative integer, got " + j["seed"].dump());
@@ -324,7 +337,7 @@ TrainingConfig training_config_from_json(const json& file) {
 TrainingConfig with_overrides(const TrainingConfig& config, const json& overrides) {
   if (!overrides.is_object()) throw ConfigError("overrides must be an object, got " + overrides.dump());
   json merged = training_config_to_json(config);
-  merged.merge_patch(with_run_settings_on_top(overrides));
+  merged.merge_patch(in_current_layout(overrides));
   return training_config_from_json(merged);
 }
 

@@ -29,6 +29,9 @@ struct TrainingConfig {
   int hidden_units = 64;  // two hidden layers for the actor and the critics
   nn::Activation activation = nn::Activation::fast_tanh;  // or exact tanh
   int threads = 2;  // 1 or 2: the updates' work (the twin critics, the actor's batch halves) split two ways
+  // The stored rewards recomputed when the curriculum advances (an ablation of the
+  // paper's, reference §4): the shared experience's (experience.hpp), every algorithm's.
+  bool reward_recalculation = true;
   QuadrotorModel model = crazyflie_model();
   MdpConfig mdp;
   Td3Config td3;
@@ -55,7 +58,8 @@ struct ConfigError : std::runtime_error {
 // Every field is written. Reading starts from the defaults and overrides what the JSON
 // names: {"seed": 3, "total_steps": 100000, "mdp": {"action_history": 0}, "td3": {...}};
 // files of the earlier layout (total_steps, hidden_units, activation and parallel_critics
-// inside "td3") read as their run-wide fields;
+// inside "td3", reward_recalculation and exploration_noise_decay inside "mdp") read as
+// their fields of today;
 // "model" is a preset's name ("crazyflie_brushless", model_presets.hpp) or a complete
 // model (quadrotor_model_json.hpp); it is written as the complete model. Unknown fields, wrong
 // types and invalid values throw ConfigError naming the field.
