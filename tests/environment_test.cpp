@@ -49,10 +49,10 @@ TEST(Reward, EqualsHandComputedValue) {
 
 TEST(Reward, PositionNormCostsInProportionToTheDistance) {
   MdpConfig plain;
-  plain.action_baseline = {false, 0.334f};  // the reward alone: no model to resolve "hover" from
-  plain.position_norm_weight = 0;
+  plain.reward.action_baseline = {false, 0.334f};  // the reward alone: no model to resolve "hover" from
+  plain.reward.position_norm_weight = 0;
   MdpConfig norm = plain;
-  norm.position_norm_weight = 2;
+  norm.reward.position_norm_weight = 2;
   const RewardWeights w{5, 5, 0.01f, 0, 0.01f};
   const float v[3] = {0, 0, 0}, omega[3] = {0, 0, 0}, a[4] = {0.334f, 0.334f, 0.334f, 0.334f};
   // |p| = 0.05 and 0.5: the squared term costs 0.0125 and 1.25, the norm 0.1 and 1 (times 0.5).
@@ -71,7 +71,7 @@ TEST(Reward, EnvironmentUsesStateBeforeTheStep) {
   Environment env(crazyflie_model(), c);
   env.reset(level_start(0.1f, 0, 0));
   const float a[4] = {0.334f, 0.334f, 0.334f, 0.334f};
-  const StepResult r = env.step(a, c.reward_weights.initial);
+  const StepResult r = env.step(a, c.reward.weights.initial);
   EXPECT_NEAR(r.reward, 3.0f - 0.5f * (5 * 0.01f + 5 * 0.1f), 1e-6f);
 }
 
@@ -86,18 +86,18 @@ TEST(Termination, PositionBoxAndTruncation) {
   const float hover = static_cast<float>(crazyflie_model().action_for_rpm(hover_rpm(crazyflie_model())));
   const float a[4] = {hover, hover, hover, hover};
   env.reset(level_start(0.599f, 0, 0));
-  EXPECT_FALSE(env.step(a, c.reward_weights.target).terminated);
+  EXPECT_FALSE(env.step(a, c.reward.weights.target).terminated);
   env.reset(level_start(0, -0.6001f, 0));
-  EXPECT_TRUE(env.step(a, c.reward_weights.target).terminated);
+  EXPECT_TRUE(env.step(a, c.reward.weights.target).terminated);
   env.reset(level_start(0, 0, 0.61f));
-  EXPECT_TRUE(env.step(a, c.reward_weights.target).terminated);
+  EXPECT_TRUE(env.step(a, c.reward.weights.target).terminated);
   env.reset(level_start());
   StepResult r{};
   for (int t = 0; t < 499; ++t) {
-    r = env.step(a, c.reward_weights.target);
+    r = env.step(a, c.reward.weights.target);
     ASSERT_FALSE(r.truncated || r.terminated) << t;
   }
-  r = env.step(a, c.reward_weights.target);
+  r = env.step(a, c.reward.weights.target);
   EXPECT_TRUE(r.truncated);
   EXPECT_FALSE(r.terminated);
 }
@@ -125,10 +125,10 @@ TEST(Termination, ShortTrainingEpisodes) {
   do env.reset(rng);
   while (env.episode_limit() != 25);
   for (int t = 0; t < 24; ++t) {
-    const StepResult r = env.step(a, c.reward_weights.target);
+    const StepResult r = env.step(a, c.reward.weights.target);
     ASSERT_FALSE(r.truncated) << t;
   }
-  const StepResult cut = env.step(a, c.reward_weights.target);
+  const StepResult cut = env.step(a, c.reward.weights.target);
   EXPECT_TRUE(cut.truncated);
   EXPECT_FALSE(cut.terminated) << "a cut episode is truncated: the critic bootstraps what follows";
   env.reset(level_start());
@@ -138,7 +138,7 @@ TEST(Termination, ShortTrainingEpisodes) {
   int cut_at_25 = 0;
   for (int t = 0; t < 25; ++t) {
     std::vector<float> actions(4 * batch.width(), hover);
-    batch.step(actions.data(), c.reward_weights.target);
+    batch.step(actions.data(), c.reward.weights.target);
     if (t == 24)
       for (int i = 0; i < 256; ++i) cut_at_25 += batch.truncated()[i] != 0;
   }
@@ -163,7 +163,7 @@ TEST(Termination, VelocityLimitEndsAFreeFallWhenItIsReached) {
   const float off[4] = {-1, -1, -1, -1};
   int steps = 0;
   for (bool terminated = false; !terminated && steps < 100; ++steps)
-    terminated = env.step(off, c.reward_weights.target).terminated;
+    terminated = env.step(off, c.reward.weights.target).terminated;
   EXPECT_EQ(steps, 21);
   EXPECT_NEAR(env.state().linear_velocity()[2], -9.81f * 0.21f, 1e-4);
   EXPECT_NEAR(env.state().position()[2], -0.5f * 9.81f * 0.21f * 0.21f, 1e-4);
@@ -319,7 +319,7 @@ TEST(ActionHistory, OldestFirstNewestLastClamped) {
   for (int t = 1; t <= 5; ++t) {
     const float v = 0.1f * t;
     const float a[4] = {v, -v, v + 0.01f, t == 5 ? 3.0f : v};
-    env.step(a, c.reward_weights.target);
+    env.step(a, c.reward.weights.target);
   }
   env.observe(obs.data(), nullptr, rng);
   // History holds the actions of steps 3, 4, 5.
@@ -334,7 +334,7 @@ TEST(ActionHistory, OldestFirstNewestLastClamped) {
 TEST(Curriculum, MultipliesEveryIntervalAndCaps) {
   const MdpConfig c;
   Curriculum cur(c);
-  EXPECT_EQ(cur.weights(), c.reward_weights.initial);
+  EXPECT_EQ(cur.weights(), c.reward.weights.initial);
   EXPECT_FALSE(cur.due(0));
   EXPECT_FALSE(cur.due(99999));
   EXPECT_TRUE(cur.due(100000));
@@ -343,11 +343,11 @@ TEST(Curriculum, MultipliesEveryIntervalAndCaps) {
   EXPECT_FLOAT_EQ(cur.weights().linear_velocity, 0.014f);
   EXPECT_FLOAT_EQ(cur.weights().action, 0.014f);
   for (int i = 0; i < 40; ++i) cur.advance();
-  EXPECT_EQ(cur.weights(), c.reward_weights.target);
+  EXPECT_EQ(cur.weights(), c.reward.weights.target);
   MdpConfig off;
   off.curriculum = false;
   Curriculum none(off);
-  EXPECT_EQ(none.weights(), off.reward_weights.target);
+  EXPECT_EQ(none.weights(), off.reward.weights.target);
   EXPECT_FALSE(none.due(100000));
 }
 
@@ -361,7 +361,7 @@ TEST(Determinism, SameSeedSameEpisodes) {
     for (int t = 0; t < 300; ++t) {
       env.observe(obs.data(), nullptr, rng);
       const float a[4] = {obs[0], obs[5], 0.3f, obs[13]};
-      const StepResult r = env.step(a, c.reward_weights.target);
+      const StepResult r = env.step(a, c.reward.weights.target);
       trace.push_back(r.reward);
       trace.insert(trace.end(), obs.begin(), obs.begin() + 18);
       if (r.terminated || r.truncated) env.reset(rng);
@@ -394,12 +394,12 @@ TEST_P(BatchMatchesSingle, StatesRewardsAndObservations) {
   for (int t = 0; t < 20; ++t) {
     for (int i = 0; i < n; ++i)
       for (int k = 0; k < 4; ++k) actions[k * batch.width() + i] = std::sin(0.3f * t + i + k) * 0.5f + 0.3f;
-    batch.step(actions.data(), c.reward_weights.target);
+    batch.step(actions.data(), c.reward.weights.target);
     for (int i = 0; i < n; ++i) {
       if (ended[i]) continue;
       const float a[4] = {actions[i], actions[batch.width() + i], actions[2 * batch.width() + i],
                           actions[3 * batch.width() + i]};
-      const StepResult r = singles[i].step(a, c.reward_weights.target);
+      const StepResult r = singles[i].step(a, c.reward.weights.target);
       ASSERT_NEAR(batch.reward()[i], r.reward, 1e-4f);
       ASSERT_EQ(batch.terminated()[i] != 0, r.terminated) << "env " << i << " step " << t;
       if (r.terminated || r.truncated) {
@@ -423,7 +423,7 @@ TEST(Batch, SameSeedSameNumbers) {
     std::vector<float> actions(4 * batch.width(), 0.2f);
     double sum = 0;
     for (int t = 0; t < 200; ++t) {
-      batch.step(actions.data(), c.reward_weights.target);
+      batch.step(actions.data(), c.reward.weights.target);
       for (int i = 0; i < 64; ++i) sum += batch.reward()[i] + batch.observation()[i];
     }
     return sum;
@@ -442,6 +442,6 @@ TEST(Batch, NonFiniteStateTerminates) {
   e.state.angular_velocity()[0] = std::nanf("");
   batch.reset(5, e);
   std::vector<float> actions(4 * batch.width(), 0.334f);
-  batch.step(actions.data(), c.reward_weights.target);
+  batch.step(actions.data(), c.reward.weights.target);
   for (int i = 0; i < 16; ++i) EXPECT_EQ(batch.terminated()[i], i == 3 || i == 5) << i;
 }

@@ -14,7 +14,7 @@ TEST(EvaluationSetting, PoliciesAreJudgedUnderThePapersConditionsWhateverTheyTra
   trained.mdp.initial_max_angle = 0.5f;
   trained.mdp.position_limit = 2;
   trained.mdp.action_history = 0;
-  trained.mdp.position_norm_weight = 3;
+  trained.mdp.reward.position_norm_weight = 3;
   const auto judged = evaluation_setting(trained, nlohmann::json::object());
   const MdpConfig paper = MdpConfig::paper();
   EXPECT_TRUE(judged.mdp.rotor_delay);
@@ -24,7 +24,7 @@ TEST(EvaluationSetting, PoliciesAreJudgedUnderThePapersConditionsWhateverTheyTra
   EXPECT_EQ(judged.mdp.position_limit, 0.6f);
   // The policy's observation and the reward stay as trained.
   EXPECT_EQ(judged.mdp.action_history, 0);
-  EXPECT_EQ(judged.mdp.position_norm_weight, 3);
+  EXPECT_EQ(judged.mdp.reward.position_norm_weight, 3);
   EXPECT_EQ(judged.model.mass, trained.model.mass);
 }
 

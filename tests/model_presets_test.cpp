@@ -119,16 +119,16 @@ TEST(ModelPresets, HoverActionFollowsTheAirframe) {
     const QuadrotorModel m = model_preset(name);
     for (const bool paper_baseline : {false, true}) {
       MdpConfig c;
-      if (paper_baseline) c.action_baseline = {false, 0.334f};
+      if (paper_baseline) c.reward.action_baseline = {false, 0.334f};
       Environment env(m, c);
       env.reset(level_start(0, 0, 0, m));
       const float a = static_cast<float>(hover_action(m));
       const float action[4] = {a, a, a, a};
-      const float r = env.step(action, c.reward_weights.target).reward;
+      const float r = env.step(action, c.reward.weights.target).reward;
       if (!paper_baseline || name == "crazyflie")
-        EXPECT_NEAR(r, c.reward_constant, 1e-6) << name;
+        EXPECT_NEAR(r, c.reward.constant, 1e-6) << name;
       else
-        EXPECT_LT(r, c.reward_constant - 0.01) << name;
+        EXPECT_LT(r, c.reward.constant - 0.01) << name;
     }
   }
 }

@@ -101,7 +101,7 @@ TEST(ModelRandomisation, EachEpisodeFliesItsOwnModelAndTheCriticSeesIt) {
   a.reset(level_start(0, 0, 0, m));
   const float action = static_cast<float>(hover_action(m));
   const float actions[4] = {action, action, action, action};
-  for (int t = 0; t < 10; ++t) a.step(actions, heavy.reward_weights.target);
+  for (int t = 0; t < 10; ++t) a.step(actions, heavy.reward.weights.target);
   const double expected_acceleration = 9.81 * (m.mass / a.episode_model().mass - 1);
   EXPECT_NEAR(a.state().linear_velocity()[2], expected_acceleration * 0.1, 2e-4);
 }

@@ -183,7 +183,7 @@ TEST(NnNoAllocation, RandomisedEnvironmentEpisodesMakeNoHeapCalls) {
       if (t % 100 == 0) env.reset(rng);
       env.observe(actor.data(), critic.data(), rng);
       const float a[4] = {0.2f, 0.1f, 0.3f, 0.2f};
-      sink += env.step(a, c.reward_weights.target).reward;
+      sink += env.step(a, c.reward.weights.target).reward;
     }
     EXPECT_EQ(counter.calls(), 0);
   }

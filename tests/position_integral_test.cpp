@@ -62,7 +62,7 @@ TEST(PositionIntegral, TheActorSeesPositionPlusShiftAndTheCriticTheShift) {
       ASSERT_NEAR(critic[i], env.state().position()[i], 1e-7f);  // the critic's p is the true one
       ASSERT_NEAR(critic[28 + i], shift[i], 1e-7f);
     }
-    env.step(a, c.reward_weights.target);
+    env.step(a, c.reward.weights.target);
     // What the environment integrates: the position after the step, one control period.
     float p[3];
     std::copy(env.state().position(), env.state().position() + 3, p);
@@ -85,7 +85,7 @@ TEST(PositionIntegral, OffIsThePapersObservation) {
   std::vector<float> actor(146);
   Rng rng(0);
   const float a[4] = {0.334f, 0.334f, 0.334f, 0.334f};
-  for (int t = 0; t < 50; ++t) env.step(a, c.reward_weights.target);
+  for (int t = 0; t < 50; ++t) env.step(a, c.reward.weights.target);
   env.observe(actor.data(), nullptr, rng);
   EXPECT_EQ(actor[0], env.state().position()[0]);
   EXPECT_EQ(MdpConfig::paper().position_integral_gain, 0.0f);

@@ -63,7 +63,7 @@ TEST(ReplayBuffer, RebuiltObservationsEqualTheEnvironments) {
   MdpConfig c;
   c.action_history = 32;
   ReplayBuffer buffer(resolved_for_model(c, crazyflie_model()), 5000);
-  const Recorded rec = fill(buffer, c, 3000, c.reward_weights.initial, 1);
+  const Recorded rec = fill(buffer, c, 3000, c.reward.weights.initial, 1);
   ASSERT_EQ(static_cast<size_t>(buffer.size()), rec.observations.size());
   EXPECT_EQ(buffer.transitions(), 3000);
   std::vector<float> rebuilt(c.actor_observation_dim());
@@ -79,7 +79,7 @@ TEST(ReplayBuffer, CriticSeesWhatTheEnvironmentShowsIt) {
     MdpConfig c;
     c.asymmetric_critic = asymmetric;
     ReplayBuffer buffer(resolved_for_model(c, crazyflie_model()), 3000);
-    const Recorded rec = fill(buffer, c, 2000, c.reward_weights.initial, 4);
+    const Recorded rec = fill(buffer, c, 2000, c.reward.weights.initial, 4);
     std::vector<float> critic(c.critic_observation_dim());
     for (int64_t i = 0; i < buffer.size(); ++i) {
       buffer.critic_observation(i, critic.data());
@@ -92,7 +92,7 @@ TEST(ReplayBuffer, RebuildsAcrossTheRingsEnd) {
   MdpConfig c;
   c.action_history = 5;
   ReplayBuffer buffer(resolved_for_model(c, crazyflie_model()), 301);  // wraps several times
-  const Recorded rec = fill(buffer, c, 1000, c.reward_weights.initial, 2);
+  const Recorded rec = fill(buffer, c, 1000, c.reward.weights.initial, 2);
   std::vector<float> rebuilt(c.actor_observation_dim());
   Rng rng(0);
   const size_t total = rec.observations.size();
@@ -109,8 +109,8 @@ TEST(ReplayBuffer, RebuildsAcrossTheRingsEnd) {
 TEST(ReplayBuffer, RewardRecalculationEqualsRecomputingFromScratch) {
   const MdpConfig c = resolved_for_model(MdpConfig{}, crazyflie_model());
   ReplayBuffer buffer(c, 4000);
-  const Recorded rec = fill(buffer, c, 2000, c.reward_weights.initial, 3);
-  const RewardWeights w = c.reward_weights.target;
+  const Recorded rec = fill(buffer, c, 2000, c.reward.weights.initial, 3);
+  const RewardWeights w = c.reward.weights.target;
   buffer.recalculate_rewards(w);
   int checked = 0;
   for (int64_t i = 0; i < buffer.size(); ++i) {
@@ -128,9 +128,9 @@ TEST(ReplayBuffer, RecalculatedRewardsEqualTheEnvironmentsWithNewWeights) {
   MdpConfig c;
   c.observation_noise = false;  // the replay must not depend on the noise stream
   ReplayBuffer a(resolved_for_model(c, crazyflie_model()), 3000), b(resolved_for_model(c, crazyflie_model()), 3000);
-  fill(a, c, 1500, c.reward_weights.initial, 4);
-  fill(b, c, 1500, c.reward_weights.target, 4);
-  a.recalculate_rewards(c.reward_weights.target);
+  fill(a, c, 1500, c.reward.weights.initial, 4);
+  fill(b, c, 1500, c.reward.weights.target, 4);
+  a.recalculate_rewards(c.reward.weights.target);
   for (int64_t i = 0; i < a.size(); ++i) {
     if (a.kind(i) != RecordKind::transition) continue;
     ASSERT_NEAR(a.reward(i), b.reward(i), 1e-5f) << i;
@@ -145,7 +145,7 @@ TEST(ReplayBuffer, RefusesAnUnresolvedActionBaseline) {
 TEST(ReplayBuffer, SamplesUniformlyAmongTransitions) {
   const MdpConfig c;
   ReplayBuffer buffer(resolved_for_model(c, crazyflie_model()), 2000);
-  fill(buffer, c, 1000, c.reward_weights.initial, 5);
+  fill(buffer, c, 1000, c.reward.weights.initial, 5);
   std::vector<int> hits(buffer.size(), 0);
   Rng rng(9);
   const int n = 200000;

@@ -35,19 +35,19 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
   const auto& m = c.mdp;
   EXPECT_EQ(m.action_history, 32);
   EXPECT_TRUE(m.curriculum && c.reward_recalculation && m.rotor_delay && m.asymmetric_critic);
-  EXPECT_FLOAT_EQ(m.reward_scale, 0.5f);
-  EXPECT_FLOAT_EQ(m.reward_constant, 2.0f);
-  EXPECT_FLOAT_EQ(m.position_norm_weight, 0.0f);
+  EXPECT_FLOAT_EQ(m.reward.scale, 0.5f);
+  EXPECT_FLOAT_EQ(m.reward.constant, 2.0f);
+  EXPECT_FLOAT_EQ(m.reward.position_norm_weight, 0.0f);
   EXPECT_FLOAT_EQ(m.position_integral_gain, 0.0f);  // the paper's policy sees p alone
   EXPECT_FLOAT_EQ(m.linear_velocity_limit, 1000.0f);
   EXPECT_FLOAT_EQ(m.position_limit, 0.6f);
   EXPECT_EQ(m.episode_steps, 500);
   EXPECT_EQ(m.short_episode_steps, 0);  // every training episode runs 5 s
-  EXPECT_TRUE(m.action_baseline == (rotorlab::ActionBaseline{false, 0.334f}));
-  EXPECT_TRUE(m.reward_weights.initial == (rotorlab::RewardWeights{5, 5, 0.01f, 0, 0.01f}));
-  EXPECT_TRUE(m.reward_weights.target == (rotorlab::RewardWeights{40, 5, 1, 0, 1}));
-  EXPECT_TRUE(m.reward_weights.factor == (rotorlab::RewardWeights{1.2f, 1, 1.4f, 1, 1.4f}));
-  EXPECT_EQ(m.reward_weights.interval, 100000);
+  EXPECT_TRUE(m.reward.action_baseline == (rotorlab::ActionBaseline{false, 0.334f}));
+  EXPECT_TRUE(m.reward.weights.initial == (rotorlab::RewardWeights{5, 5, 0.01f, 0, 0.01f}));
+  EXPECT_TRUE(m.reward.weights.target == (rotorlab::RewardWeights{40, 5, 1, 0, 1}));
+  EXPECT_TRUE(m.reward.weights.factor == (rotorlab::RewardWeights{1.2f, 1, 1.4f, 1, 1.4f}));
+  EXPECT_EQ(m.reward.weights.interval, 100000);
   const auto& t = c.td3;
   EXPECT_EQ(c.hidden_units, 64);
   EXPECT_EQ(t.batch_size, 256);
@@ -75,9 +75,9 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
               rotorlab::training_config_to_json(rotorlab::paper_training_config()), "", changed);
   // action_baseline: the recipe centres the action cost on the model's hover action
   // ("hover", 0.33403 for the Crazyflie), the paper on its rounded 0.334.
-  EXPECT_EQ(changed, (std::set<std::string>{"mdp.linear_velocity_limit", "mdp.reward_constant",
-                                            "mdp.position_norm_weight", "mdp.position_integral_gain",
-                                            "mdp.action_baseline", "mdp.short_episode_steps",
+  EXPECT_EQ(changed, (std::set<std::string>{"mdp.linear_velocity_limit", "mdp.reward.constant",
+                                            "mdp.reward.position_norm_weight", "mdp.position_integral_gain",
+                                            "mdp.reward.action_baseline", "mdp.short_episode_steps",
                                             "mdp.full_episode_fraction", "td3.exploration_noise",
                                             "td3.shared_critic_batch", "td3.polyak",
                                             "td3.actor_optimizer.learning_rate",

@@ -88,11 +88,11 @@ TEST(Td3, CountsTheUpdatesItRanAndTheirArithmetic) {
 
 TEST(Td3, CurriculumAdvancesAndRewardsAreRecalculated) {
   TrainingConfig c = small_config(1);
-  c.mdp.reward_weights.interval = 2000;
+  c.mdp.reward.weights.interval = 2000;
   const MdpConfig mdp = resolved_for_model(c.mdp, c.model);  // as the environment uses it
   Td3 td3(c);
   td3.run(1999);
-  EXPECT_EQ(td3.curriculum().weights(), mdp.reward_weights.initial);
+  EXPECT_EQ(td3.curriculum().weights(), mdp.reward.weights.initial);
   td3.run(1);
   EXPECT_FLOAT_EQ(td3.curriculum().weights().position, 6.0f);
   // Every stored reward now uses the new weights.

@@ -35,14 +35,14 @@ namespace {
   X(episode_steps, 321)                                                             \
   X(short_episode_steps, 40)                                                        \
   X(full_episode_fraction, 0.2f)                                                    \
-  X(reward_scale, 0.75f)                                                            \
-  X(reward_constant, 1.5f)                                                          \
-  X(action_baseline, (ActionBaseline{false, 0.25f}))                                \
-  X(position_norm_weight, 0.5f)                                                     \
-  X(reward_weights.initial, (RewardWeights{1.5f, 2.5f, 0.5f, 0.25f, 0.125f}))       \
-  X(reward_weights.target, (RewardWeights{30.0f, 6.0f, 2.0f, 0.5f, 3.0f}))          \
-  X(reward_weights.factor, (RewardWeights{1.1f, 1.3f, 1.5f, 1.7f, 1.9f}))           \
-  X(reward_weights.interval, 50000)                                                 \
+  X(reward.scale, 0.75f)                                                            \
+  X(reward.constant, 1.5f)                                                          \
+  X(reward.action_baseline, (ActionBaseline{false, 0.25f}))                         \
+  X(reward.position_norm_weight, 0.5f)                                              \
+  X(reward.weights.initial, (RewardWeights{1.5f, 2.5f, 0.5f, 0.25f, 0.125f}))       \
+  X(reward.weights.target, (RewardWeights{30.0f, 6.0f, 2.0f, 0.5f, 3.0f}))          \
+  X(reward.weights.factor, (RewardWeights{1.1f, 1.3f, 1.5f, 1.7f, 1.9f}))           \
+  X(reward.weights.interval, 50000)                                                 \
   X(randomisation.mass, 0.1f)                                                       \
   X(randomisation.inertia, 0.2f)                                                    \
   X(randomisation.thrust_curve, 0.05f)                                              \
@@ -151,9 +151,10 @@ TEST(TrainingConfig, EveryFieldSurvivesJson) {
 #undef ROTORLAB_CHECK
 }
 
-TEST(TrainingConfig, FilesOfTheEarlierLayoutKeepRunSettingsInTd3) {
-  // Before the run-wide settings moved to the top level, "td3" held them; such config
-  // files, sweep overrides and checkpoints' configurations read as they meant.
+TEST(TrainingConfig, FilesOfTheEarlierLayoutsReadAsTheyMeant) {
+  // Before the run-wide settings moved to the top level, "td3" held them, and "mdp" the
+  // two training switches and the reward's settings loose; such config files, sweep
+  // overrides and checkpoints' configurations read as they meant.
   nlohmann::json old = training_config_to_json(every_field_changed());
   for (const char* key : {"total_steps", "hidden_units", "activation"}) {
     old["td3"][key] = old[key];
@@ -162,6 +163,11 @@ TEST(TrainingConfig, FilesOfTheEarlierLayoutKeepRunSettingsInTd3) {
   old.erase("threads");
   old["mdp"]["reward_recalculation"] = old["reward_recalculation"];
   old.erase("reward_recalculation");
+  for (const auto& [from, to] : {std::pair<const char*, const char*>{"scale", "reward_scale"}, {"constant", "reward_constant"},
+                                 {"action_baseline", "action_baseline"}, {"position_norm_weight", "position_norm_weight"},
+                                 {"weights", "reward_weights"}})
+    old["mdp"][to] = old["mdp"]["reward"][from];
+  old["mdp"].erase("reward");
   old["mdp"]["exploration_noise_decay"] = old["td3"]["exploration_noise_decay"];
   old["td3"].erase("exploration_noise_decay");
   old["td3"]["parallel_critics"] = false;
@@ -187,16 +193,16 @@ TEST(TrainingConfig, SavedRunsWithoutLaterFieldsReadAsTheyTrained) {
   // A run written before the |p| reward and integral action existed trained without them:
   // its file must not pick up today's defaults (which would change its policy's inputs).
   nlohmann::json old = training_config_to_json(TrainingConfig{});
-  old["mdp"].erase("position_norm_weight");
+  old["mdp"]["reward"].erase("position_norm_weight");
   old["mdp"].erase("position_integral_gain");
   old["mdp"].erase("short_episode_steps");  // and before short training episodes
   const TrainingConfig saved = saved_training_config_from_json(old);
-  EXPECT_EQ(saved.mdp.position_norm_weight, 0.0f);
+  EXPECT_EQ(saved.mdp.reward.position_norm_weight, 0.0f);
   EXPECT_EQ(saved.mdp.position_integral_gain, 0.0f);
   EXPECT_EQ(saved.mdp.short_episode_steps, 0);
   // A configuration a user writes starts from the defaults instead.
   const TrainingConfig written = training_config_from_json(old);
-  EXPECT_EQ(written.mdp.position_norm_weight, MdpConfig{}.position_norm_weight);
+  EXPECT_EQ(written.mdp.reward.position_norm_weight, MdpConfig{}.reward.position_norm_weight);
   EXPECT_EQ(written.mdp.position_integral_gain, MdpConfig{}.position_integral_gain);
   // A saved file that names them keeps its values.
   old["mdp"]["position_integral_gain"] = 0.4;
@@ -219,10 +225,11 @@ TEST(TrainingConfig, WritesEveryFieldItReads) {
 #define ROTORLAB_COUNT(field, value) ++td3;
   ROTORLAB_TD3_FIELDS(ROTORLAB_COUNT)
 #undef ROTORLAB_COUNT
-  // Nested objects: reward_weights has initial/target/factor (5 weights each) and interval;
-  // randomisation its spreads; each optimiser has 5 values.
-  const auto& w = j["mdp"]["reward_weights"];
-  EXPECT_EQ(leaves(j["mdp"]) + 3 + leaves(w) + leaves(j["mdp"]["randomisation"]), mdp);
+  // Nested objects: reward has its scale, constant, baseline and |p| weight, and weights
+  // with initial/target/factor (5 weights each) and interval; randomisation its spreads;
+  // each optimiser has 5 values.
+  const auto& w = j["mdp"]["reward"]["weights"];
+  EXPECT_EQ(leaves(j["mdp"]) + leaves(j["mdp"]["reward"]) + 3 + leaves(w) + leaves(j["mdp"]["randomisation"]), mdp);
   EXPECT_EQ(leaves(w["initial"]), 5);
   EXPECT_EQ(leaves(j["td3"]) + leaves(j["td3"]["actor_optimizer"]) + leaves(j["td3"]["critic_optimizer"]), td3);
 }

@@ -50,7 +50,7 @@ double single_env_rate(long steps, uint64_t seed) {
   const auto start = std::chrono::steady_clock::now();
   for (long t = 0; t < steps; ++t) {
     action[t & 3] = kHoverAction + ((t & 64) ? 0.05f : -0.05f);
-    const StepResult r = env.step(action, config.reward_weights.target);
+    const StepResult r = env.step(action, config.reward.weights.target);
     if (r.terminated || r.truncated) env.reset(rng);
     env.observe(obs.data(), nullptr, rng);
     checksum += obs[0] + r.reward;
@@ -72,7 +72,7 @@ double batched_rate(long steps_per_env, int width, int threads, uint64_t seed) {
       const auto start = std::chrono::steady_clock::now();
       for (long s = 0; s < steps_per_env; ++s) {
         for (int i = 0; i < batch.width(); ++i) actions[(s & 3) * batch.width() + i] = kHoverAction + ((s & 64) ? 0.05f : -0.05f);
-        batch.step(actions.data(), config.reward_weights.target);
+        batch.step(actions.data(), config.reward.weights.target);
       }
       seconds[t] = seconds_since(start);
     });

@@ -64,7 +64,7 @@ TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Tr
     env.observe(observation.data(), nullptr, rng);
     float action[4];
     controller.act(observation.data(), t < 0 ? hold : trajectory.at(t), action);
-    env.step(action, flight.reward_weights.target);
+    env.step(action, flight.reward.weights.target);
 
     const double next = t + model.dt;
     const Eigen::Vector3d reference = next < 0 ? hold.position : trajectory.at(next).position;

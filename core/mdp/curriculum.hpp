@@ -12,8 +12,8 @@ namespace rotorlab {
 class Curriculum {
  public:
   explicit Curriculum(const MdpConfig& config)
-      : config_(config.reward_weights),
-        weights_(config.curriculum ? config.reward_weights.initial : config.reward_weights.target),
+      : config_(config.reward.weights),
+        weights_(config.curriculum ? config.reward.weights.initial : config.reward.weights.target),
         enabled_(config.curriculum) {}
 
   const RewardWeights& weights() const { return weights_; }

@@ -4,38 +4,11 @@
 // reward and the termination only; each ablation of the paper is one switch here.
 #include <cstdint>
 
+#include "core/mdp/reward_config.hpp"
+
 namespace rotorlab {
 
-struct RewardWeights {
-  float position;
-  float orientation;
-  float linear_velocity;
-  float angular_velocity;
-  float action;
-  bool operator==(const RewardWeights& o) const {
-    return position == o.position && orientation == o.orientation && linear_velocity == o.linear_velocity &&
-           angular_velocity == o.angular_velocity && action == o.action;
-  }
-};
-
-struct CurriculumConfig {
-  RewardWeights initial{5.0f, 5.0f, 0.01f, 0.0f, 0.01f};
-  RewardWeights target{40.0f, 5.0f, 1.0f, 0.0f, 1.0f};
-  RewardWeights factor{1.2f, 1.0f, 1.4f, 1.0f, 1.4f};  // applied every `interval` steps, capped at target
-  int64_t interval = 100000;
-};
-
 enum class DisturbanceDistribution { normal, uniform };
-
-// The action the reward's action cost is centred on: the model's hover action (JSON
-// "hover"; the default, so another airframe is not pulled towards the Crazyflie's 0.334),
-// or a fixed value (the paper's 0.334, JSON a number). Environments resolve it with
-// resolved_for_model (mdp_config_model.hpp) from their model.
-struct ActionBaseline {
-  bool hover = true;
-  float value = 0.0f;  // when !hover
-  bool operator==(const ActionBaseline& o) const { return hover == o.hover && (hover || value == o.value); }
-};
 
 // Domain randomisation: per episode, each parameter of the model is multiplied by its own
 // factor drawn uniformly from [1 - spread, 1 + spread] (inertia: one factor per axis;
@@ -98,14 +71,7 @@ struct MdpConfig {
   int short_episode_steps = 25;
   float full_episode_fraction = 0.03f;
 
-  // reward = -reward_scale * cost + reward_constant, cost with |a - action_baseline|^2.
-  float reward_scale = 0.5f;
-  float reward_constant = 3.0f;
-  ActionBaseline action_baseline;
-  // cost += w |p|: |p|^2 has no gradient at the setpoint, so a 10 cm offset costs almost
-  // nothing; the norm keeps pulling until the drone is on it. 0: the paper's reward.
-  float position_norm_weight = 5.0f;
-  CurriculumConfig reward_weights;
+  RewardConfig reward;  // reward_config.hpp
 
   // Integral action (position_integral.hpp): the policy sees p + s, s = k_i * integral of
   // p, |s| <= limit per axis. Gain in 1/s, limit in m; gain 0: off (the paper). 0.25/s
@@ -142,10 +108,10 @@ struct MdpConfig {
   static MdpConfig paper() {
     MdpConfig c;
     c.linear_velocity_limit = 1000.0f;
-    c.reward_constant = 2.0f;
-    c.position_norm_weight = 0.0f;
+    c.reward.constant = 2.0f;
+    c.reward.position_norm_weight = 0.0f;
     c.position_integral_gain = 0.0f;
-    c.action_baseline = {false, 0.334f};
+    c.reward.action_baseline = {false, 0.334f};
     c.short_episode_steps = 0;  // every episode runs episode_steps
     c.full_episode_fraction = 1.0f;
     return c;

@@ -10,7 +10,7 @@ namespace rotorlab {
 // form reward() takes.
 inline MdpConfig resolved_for_model(const MdpConfig& config, const QuadrotorModel& model) {
   MdpConfig c = config;
-  if (c.action_baseline.hover) c.action_baseline = {false, static_cast<float>(hover_action(model))};
+  if (c.reward.action_baseline.hover) c.reward.action_baseline = {false, static_cast<float>(hover_action(model))};
   return c;
 }
 

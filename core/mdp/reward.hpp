@@ -23,7 +23,7 @@ inline T reward(const RewardWeights& w, const MdpConfig& c, const T p[3], T qw_s
   }
   // Unresolved ("hover" without a model) is a caller's bug: NaN rewards show it at once
   // instead of a quietly wrong baseline.
-  const float baseline = c.action_baseline.hover ? std::nanf("") : c.action_baseline.value;
+  const float baseline = c.reward.action_baseline.hover ? std::nanf("") : c.reward.action_baseline.value;
   for (int i = 0; i < 4; ++i) {
     const T a = action[i] - T(baseline);
     aa += a * a;
@@ -31,11 +31,11 @@ inline T reward(const RewardWeights& w, const MdpConfig& c, const T p[3], T qw_s
   T cost = T(w.position) * pp + T(w.orientation) * (T(1) - qw_squared) + T(w.linear_velocity) * vv +
                  T(w.angular_velocity) * ww + T(w.action) * aa;
   // Behind a branch so that without it the arithmetic (and training) is the paper's, bit for bit.
-  if (c.position_norm_weight != 0) {
+  if (c.reward.position_norm_weight != 0) {
     using std::sqrt;
-    cost += T(c.position_norm_weight) * sqrt(pp);
+    cost += T(c.reward.position_norm_weight) * sqrt(pp);
   }
-  return T(c.reward_constant) - T(c.reward_scale) * cost;
+  return T(c.reward.constant) - T(c.reward.scale) * cost;
 }
 
 // The same reward from an observation's first 18 values (p, R row-major, v, w).

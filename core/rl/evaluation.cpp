@@ -77,14 +77,14 @@ struct PolicyFlight {
       PolicyFlight* flight;
       const nn::Mlp<float>* actor;
       const RewardWeights* weights;
-    } task{this, &actor, &mdp.reward_weights.target};
+    } task{this, &actor, &mdp.reward.weights.target};
     const auto second_part = [](void* context) {
       auto* t = static_cast<Task*>(context);
       t->flight->act_and_step(*t->actor, *t->weights, t->flight->parts[1]);
     };
     for (int k = 0; k < steps && t < limit && remaining > 0; ++k, ++t) {
       if (helper) helper->start(second_part, &task);
-      act_and_step(actor, mdp.reward_weights.target, parts[0]);
+      act_and_step(actor, mdp.reward.weights.target, parts[0]);
       if (helper) helper->wait();
       batch.finish_step(actions.data());
       per_step(batch, alive);

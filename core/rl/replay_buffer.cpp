@@ -20,7 +20,7 @@ ReplayBuffer::ReplayBuffer(const MdpConfig& config, int64_t capacity)
       episode_steps_(static_cast<size_t>(capacity)),
       kinds_(static_cast<size_t>(capacity), static_cast<uint8_t>(RecordKind::terminated)) {
   // Recalculated rewards must equal the environment's: the baseline it resolved, not "hover".
-  if (config.action_baseline.hover)
+  if (config.reward.action_baseline.hover)
     throw std::invalid_argument("replay buffer: the MDP's action baseline must be resolved for the model (Environment::config())");
 }
 

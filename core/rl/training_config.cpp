@@ -1,5 +1,6 @@
 #include "core/rl/training_config.hpp"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <fstream>
@@ -34,6 +35,15 @@ void visit(CurriculumConfig& c, V&& v) {
   v("target", c.target);
   v("factor", c.factor);
   v("interval", c.interval);
+}
+
+template <class V>
+void visit(RewardConfig& c, V&& v) {
+  v("scale", c.scale);
+  v("constant", c.constant);
+  v("action_baseline", c.action_baseline);
+  v("position_norm_weight", c.position_norm_weight);
+  v("weights", c.weights);
 }
 
 template <class V>
@@ -73,11 +83,7 @@ void visit(MdpConfig& c, V&& v) {
   v("episode_steps", c.episode_steps);
   v("short_episode_steps", c.short_episode_steps);
   v("full_episode_fraction", c.full_episode_fraction);
-  v("reward_scale", c.reward_scale);
-  v("reward_constant", c.reward_constant);
-  v("action_baseline", c.action_baseline);
-  v("position_norm_weight", c.position_norm_weight);
-  v("reward_weights", c.reward_weights);
+  v("reward", c.reward);
   v("randomisation", c.randomisation);
   v("position_integral_gain", c.position_integral_gain);
   v("position_integral_limit", c.position_integral_limit);
@@ -147,7 +153,7 @@ void visit(Td3Config& c, V&& v) {
 // The structs that have a field list above (and become nested JSON objects).
 template <class T>
 struct is_struct
-    : std::bool_constant<std::is_same_v<T, RewardWeights> || std::is_same_v<T, CurriculumConfig> ||
+    : std::bool_constant<std::is_same_v<T, RewardWeights> || std::is_same_v<T, CurriculumConfig> || std::is_same_v<T, RewardConfig> ||
                          std::is_same_v<T, MdpConfig> || std::is_same_v<T, RandomisationConfig> || std::is_same_v<T, nn::AdamConfig> ||
                          std::is_same_v<T, Td3Config> || std::is_same_v<T, SacConfig>> {};
 
@@ -250,35 +256,45 @@ struct Reader {
 const char* const kRunSettings[] = {"algorithm", "total_steps", "hidden_units", "activation", "threads",
                                     "reward_recalculation"};
 
-// Files of the earlier layout kept the run-wide settings in "td3" (the threads as
-// "parallel_critics", true for two) and two training switches in "mdp": each moves to
-// where it is read now, "section.key" -> "section.key" ("" the top level).
+// Files of the earlier layouts kept the run-wide settings in "td3" (the threads as
+// "parallel_critics", true for two), two training switches and the reward's settings
+// loose in "mdp": each moves to where it is read now.
 json in_current_layout(json j) {
   if (!j.is_object()) return j;
-  struct Move {
-    const char *from_section, *from, *to_section, *to;
+  static const std::pair<const char*, const char*> moves[] = {
+      {"/td3/total_steps", "/total_steps"},
+      {"/td3/hidden_units", "/hidden_units"},
+      {"/td3/activation", "/activation"},
+      {"/td3/parallel_critics", "/threads"},
+      {"/mdp/reward_recalculation", "/reward_recalculation"},
+      {"/mdp/exploration_noise_decay", "/td3/exploration_noise_decay"},
+      {"/mdp/reward_scale", "/mdp/reward/scale"},
+      {"/mdp/reward_constant", "/mdp/reward/constant"},
+      {"/mdp/action_baseline", "/mdp/reward/action_baseline"},
+      {"/mdp/position_norm_weight", "/mdp/reward/position_norm_weight"},
+      {"/mdp/reward_weights", "/mdp/reward/weights"}};
+  const auto dotted = [](const json::json_pointer& p) {
+    std::string out = p.to_string().substr(1);
+    std::replace(out.begin(), out.end(), '/', '.');
+    return out;
   };
-  static const Move moves[] = {{"td3", "total_steps", "", "total_steps"},
-                               {"td3", "hidden_units", "", "hidden_units"},
-                               {"td3", "activation", "", "activation"},
-                               {"td3", "parallel_critics", "", "threads"},
-                               {"mdp", "reward_recalculation", "", "reward_recalculation"},
-                               {"mdp", "exploration_noise_decay", "td3", "exploration_noise_decay"}};
-  for (const Move& m : moves) {
-    if (!j.contains(m.from_section) || !j[m.from_section].is_object() || !j[m.from_section].contains(m.from)) continue;
-    const std::string old_field = std::string(m.from_section) + "." + m.from;
-    const std::string new_field = *m.to_section ? std::string(m.to_section) + "." + m.to : std::string(m.to);
-    if (*m.to_section && !j.contains(m.to_section)) j[m.to_section] = json::object();
-    json& target = *m.to_section ? j[m.to_section] : j;
-    if (!target.is_object()) continue;  // the section's own check names it
-    if (target.contains(m.to)) fail(old_field, "is \"" + new_field + "\" now, which the file gives too; keep that one");
-    json value = j[m.from_section][m.from];
-    if (std::string(m.from) == "parallel_critics") {
-      if (!value.is_boolean()) fail(old_field, "must be true or false, got " + value.dump());
+  for (const auto& [from_text, to_text] : moves) {
+    const json::json_pointer from(from_text), to(to_text);
+    const json& section = j.value(from.parent_pointer(), json());
+    if (!section.is_object() || !section.contains(from.back())) continue;  // a section's own check names a bad one
+    // Every object on the way to the new place must be one (or absent).
+    bool placeable = true;
+    for (json::json_pointer p = to.parent_pointer(); !p.empty(); p = p.parent_pointer())
+      placeable = placeable && (!j.contains(p) || j[p].is_object());
+    if (!placeable) continue;
+    if (j.contains(to)) fail(dotted(from), "is \"" + dotted(to) + "\" now, which the file gives too; keep that one");
+    json value = j[from];
+    if (from.back() == "parallel_critics") {
+      if (!value.is_boolean()) fail(dotted(from), "must be true or false, got " + value.dump());
       value = value.get<bool>() ? 2 : 1;
     }
-    target[m.to] = value;
-    j[m.from_section].erase(m.from);
+    j[to] = value;
+    j[from.parent_pointer()].erase(from.back());
   }
   return j;
 }
@@ -286,10 +302,14 @@ json in_current_layout(json j) {
 }  // namespace
 
 TrainingConfig saved_training_config_from_json(const json& j) {
-  json filled = j;
-  if (filled.is_object() && filled.contains("mdp") && filled["mdp"].is_object())
-    for (const char* added : {"position_norm_weight", "position_integral_gain", "short_episode_steps"})
+  json filled = in_current_layout(j);
+  if (filled.is_object() && filled.contains("mdp") && filled["mdp"].is_object()) {
+    for (const char* added : {"position_integral_gain", "short_episode_steps"})
       if (!filled["mdp"].contains(added)) filled["mdp"][added] = 0;
+    json& reward = filled["mdp"]["reward"];
+    if (reward.is_null()) reward = json::object();
+    if (reward.is_object() && !reward.contains("position_norm_weight")) reward["position_norm_weight"] = 0;
+  }
   return training_config_from_json(filled);
 }
 
@@ -380,15 +400,15 @@ void validate(const TrainingConfig& c) {
       fail(field, "must be from " + std::to_string(static_cast<int64_t>(lo)) + " to " +
                       std::to_string(static_cast<int64_t>(kMaxRewardTerm)) + ", got " + std::to_string(x));
   };
-  reward_term("mdp.reward_scale", c.mdp.reward_scale, 0);
-  reward_term("mdp.reward_constant", c.mdp.reward_constant, -kMaxRewardTerm);
+  reward_term("mdp.reward.scale", c.mdp.reward.scale, 0);
+  reward_term("mdp.reward.constant", c.mdp.reward.constant, -kMaxRewardTerm);
   positive("mdp.episode_steps", c.mdp.episode_steps);
   non_negative("mdp.short_episode_steps", c.mdp.short_episode_steps);
   unit_interval("mdp.full_episode_fraction", c.mdp.full_episode_fraction);
   positive("mdp.position_limit", c.mdp.position_limit);
   positive("mdp.linear_velocity_limit", c.mdp.linear_velocity_limit);
   positive("mdp.angular_velocity_limit", c.mdp.angular_velocity_limit);
-  positive("mdp.reward_weights.interval", static_cast<double>(c.mdp.reward_weights.interval));
+  positive("mdp.reward.weights.interval", static_cast<double>(c.mdp.reward.weights.interval));
   unit_interval("mdp.guidance", c.mdp.guidance);
   non_negative("mdp.initial_position", c.mdp.initial_position);
   non_negative("mdp.initial_max_angle", c.mdp.initial_max_angle);
@@ -400,7 +420,7 @@ void validate(const TrainingConfig& c) {
   non_negative("mdp.noise_angular_velocity", c.mdp.noise_angular_velocity);
   non_negative("mdp.disturbance_force", c.mdp.disturbance_force);
   non_negative("mdp.disturbance_torque", c.mdp.disturbance_torque);
-  non_negative("mdp.position_norm_weight", c.mdp.position_norm_weight);
+  non_negative("mdp.reward.position_norm_weight", c.mdp.reward.position_norm_weight);
   non_negative("mdp.position_integral_gain", c.mdp.position_integral_gain);
   positive("mdp.position_integral_limit", c.mdp.position_integral_limit);
   // A factor 1 - spread must stay positive: mass, inertia and time constant must.

@@ -132,9 +132,9 @@ TEST(InputLimits, SweepFileThatIsNotAnObjectIsNamed) {
 TEST(InputLimits, RewardTermsAndSimulatedRotorSpeedsStayInRange) {
   // A reward scale of 3e38 passed and overflowed the float returns; a negative one turns
   // the cost into a bonus.
-  EXPECT_TRUE(contains(config_error(R"({"mdp": {"reward_scale": 3e38}})"), "\"mdp.reward_scale\": must be from 0 to 1000000"));
-  EXPECT_TRUE(contains(config_error(R"({"mdp": {"reward_scale": -1}})"), "\"mdp.reward_scale\": must be from 0 to 1000000"));
-  EXPECT_TRUE(contains(config_error(R"({"mdp": {"reward_constant": -1e9}})"), "\"mdp.reward_constant\": must be from -1000000"));
+  EXPECT_TRUE(contains(config_error(R"({"mdp": {"reward_scale": 3e38}})"), "\"mdp.reward.scale\": must be from 0 to 1000000"));
+  EXPECT_TRUE(contains(config_error(R"({"mdp": {"reward_scale": -1}})"), "\"mdp.reward.scale\": must be from 0 to 1000000"));
+  EXPECT_TRUE(contains(config_error(R"({"mdp": {"reward_constant": -1e9}})"), "\"mdp.reward.constant\": must be from -1000000"));
   EXPECT_EQ(config_error(R"({"mdp": {"reward_scale": 0.5, "reward_constant": 2}})"), "(accepted)");
   // simulate's start state: rotor speeds outside the model's range (the dynamics clamp to
   // it after each step, so such a start is no state of the model).

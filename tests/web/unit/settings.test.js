@@ -3,7 +3,7 @@ import { ABLATIONS, ALGORITHMS, RECIPES, algorithmOf, defaultSettings, parseSett
 // The run length is the trainer module's (tests/web/unit/wasm.test.js checks its value).
 // The paper's preset as the module exports it (constants.paper_config; a few fields here,
 // tests/web/unit/wasm.test.js checks the module's).
-const CONSTANTS = { default_total_steps: 300000, paper_config: { mdp: { reward_constant: 2, position_norm_weight: 0, curriculum: true }, td3: { exploration_noise: 0.1 } } };
+const CONSTANTS = { default_total_steps: 300000, paper_config: { mdp: { reward: { constant: 2, position_norm_weight: 0 }, curriculum: true }, td3: { exploration_noise: 0.1 } } };
 const DEFAULTS = defaultSettings(CONSTANTS);
 
 describe('settings', () => {
@@ -44,7 +44,7 @@ describe('settings', () => {
   test("the paper's recipe trains from the module's preset, with the page's switches on top", () => {
     const s = parseSettings({ recipe: 'paper', curriculum: false, totalSteps: '100000' }, DEFAULTS);
     const c = trainingConfig(s, CONSTANTS);
-    expect(c.mdp).toEqual({ reward_constant: 2, position_norm_weight: 0, observation_noise: true, disturbances: true, asymmetric_critic: true, action_history: 32, curriculum: false, rotor_delay: true });
+    expect(c.mdp).toEqual({ reward: { constant: 2, position_norm_weight: 0 }, observation_noise: true, disturbances: true, asymmetric_critic: true, action_history: 32, curriculum: false, rotor_delay: true });
     expect(c.td3).toEqual({ exploration_noise: 0.1 });
     expect(c.total_steps).toBe(100000);
     expect(RECIPES.map((r) => r.key)).toEqual(['rotorlab', 'paper']);
@@ -53,7 +53,7 @@ describe('settings', () => {
   test('a loaded configuration is recognised as the paper preset or the recipe', () => {
     const paper = trainingConfig(parseSettings({ recipe: 'paper', action_history: '16' }, DEFAULTS), CONSTANTS);
     expect(recipeOf(paper, CONSTANTS)).toBe('paper');
-    const recipe = { mdp: { ...paper.mdp, reward_constant: 3, position_norm_weight: 5 }, td3: { ...paper.td3, exploration_noise: 0.5 } };
+    const recipe = { mdp: { ...paper.mdp, reward: { constant: 3, position_norm_weight: 5 } }, td3: { ...paper.td3, exploration_noise: 0.5 } };
     expect(recipeOf(recipe, CONSTANTS)).toBe('rotorlab');
   });
 

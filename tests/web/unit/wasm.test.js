@@ -25,8 +25,8 @@ describe('WebAssembly trainer', () => {
       evaluation_interval: 10000,
     });
     // The paper's preset (configs/paper.json, checked against the reference in ctest).
-    expect(paper.mdp.reward_constant).toBe(2);
-    expect(paper.mdp.position_norm_weight).toBe(0);
+    expect(paper.mdp.reward.constant).toBe(2);
+    expect(paper.mdp.reward.position_norm_weight).toBe(0);
     expect(paper.mdp.linear_velocity_limit).toBe(1000);
     expect(paper.td3.exploration_noise).toBeCloseTo(0.1, 6);
     expect(Object.keys(paper)).toEqual(['mdp', 'td3']);
