@@ -80,7 +80,7 @@ Rollout TrainerSession::rollout(const std::vector<EpisodeStart>& starts, int ste
     trainer_->act(observations.data(), n, actions.data());
     for (int i = 0; i < n; ++i) {
       if (alive[i]) {
-        const StepResult s = envs[i].step(&actions[4 * static_cast<size_t>(i)], mdp.reward_weights.target);
+        const StepResult s = envs[i].step(&actions[4 * static_cast<size_t>(i)], mdp.reward.weights.target);
         if (s.terminated || !finite_state(envs[i].state())) alive[i] = 0;
         else r.length[i] = t + 1;
         write_frame(envs[i].state(), frame(i, t));

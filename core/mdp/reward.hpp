@@ -2,7 +2,7 @@
 // The paper's reward (reference §2), from the state before the step and the applied
 // action: reward = -scale * cost + constant with
 //   cost = Cp |p|^2 + Cq (1 - q_w^2) + Cv |v|^2 + Cw |w|^2 + Ca |a - baseline|^2
-// plus rotorlab's optional Cp1 |p| (MdpConfig::position_norm_weight; the paper has none).
+// plus rotorlab's optional Cp1 |p| (RewardConfig::position_norm_weight; the paper has none).
 // q_w^2 is taken as an argument so that the replay buffer can recompute rewards from a
 // stored rotation matrix: q_w^2 = (1 + trace R) / 4. `c` is resolved for the model
 // (mdp_for_model.hpp): its baseline is a value.

@@ -359,7 +359,7 @@ Flight environment_flight(const Scenario& sc) {
     }
     float action[4];
     rotorlab_compiled_policy()->eval(observation.data(), action);
-    env.step(action, mdp.reward_weights.target);
+    env.step(action, mdp.reward.weights.target);
     const float* p = env.state().position();
     const std::array<double, 3> e_ref = relative_reference((k + 1) * dt);
     double sq = 0;
@@ -522,7 +522,7 @@ TEST(firmware_sil, matches_environment) {
         ASSERT_LE(d, 2e-4f) << "rotor " << r << ", episode " << episode << " step " << step;
       }
       ++compared;
-      if (env.step(action.data(), mdp.reward_weights.target).terminated) break;
+      if (env.step(action.data(), mdp.reward.weights.target).terminated) break;
     }
   }
   std::printf("[sil] matches_environment: %d steps compared, largest observation difference %.3g, "
