@@ -15,15 +15,16 @@ cmake --build build-asan -j"$(nproc)" --target rotorlab rotorlab_tests rotorlab_
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# Td3.ShortRunLearnsToStayUpLonger is left out: a learning-quality test of 100k+ steps
-# through the same code the short Td3 tests run, 7 of the 10 minutes here under ASan.
-build-asan/tests/rotorlab_tests --gtest_brief=1 --gtest_filter=-Td3.ShortRunLearnsToStayUpLonger
+# Td3.ShortRunLearnsToStayUpLonger and Sac.ShortRunLearnsToStayUpLonger are left out:
+# learning-quality tests of 60k+ steps through the same code the short Td3 and Sac tests
+# run, most of the time here under ASan.
+build-asan/tests/rotorlab_tests --gtest_brief=1 --gtest_filter=-Td3.ShortRunLearnsToStayUpLonger:Sac.ShortRunLearnsToStayUpLonger
 build-asan/tests/rotorlab_reliability_tests --gtest_brief=1
 
 # A tiny checkpoint of the current format seeds the checkpoint reader's corpus.
 work=build-asan/fuzz
 rm -rf "$work" && mkdir -p "$work"
-echo '{"mdp": {"action_history": 0}, "td3": {"hidden_units": 4, "batch_size": 4, "critic_warmup": 20, "actor_warmup": 40}}' >"$work/tiny.json"
+echo '{"hidden_units": 4, "mdp": {"action_history": 0}, "td3": {"batch_size": 4, "critic_warmup": 20, "actor_warmup": 40}}' >"$work/tiny.json"
 build-asan/rotorlab train --config "$work/tiny.json" --steps 64 --eval-interval 64 --eval-episodes 2 --out "$work/tiny" >/dev/null 2>&1
 for target in training_config model_json gains_json sweep_file trajectory_file checkpoint simulate_input; do
   corpus="$work/$target"
