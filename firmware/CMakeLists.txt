@@ -226,55 +226,67 @@ endif()
 # The policy comes from `rotorlab train --seed 1 --steps 300000` into build/firmware/sil/run;
 # that run and the test program are built by the fixture test firmware_sil_build, not by the
 # default build target, so editing the core does not retrain on every build, only on the
-# next ctest (the run is redone whenever the rotorlab binary changed).
+# next ctest (the run is redone whenever the rotorlab binary changed). tests
+# firmware_sil_sac_*: the same with SAC's policy (configs/sac.json, trained until it flies),
+# which the firmware flies through the same header contract.
 set(ROTORLAB_FIRMWARE_SIL_RUN "" CACHE PATH
   "Run directory of rotorlab train (policy.h, config.json) for the software-in-the-loop tests; empty: train one (seed 1, 300k steps)")
-if(ROTORLAB_BUILD_TESTS AND TARGET rotorlab AND TARGET rotorlab_core)
-  find_package(GTest REQUIRED)
-  set(ROTORLAB_SIL_DIR ${CMAKE_CURRENT_BINARY_DIR}/sil)
-  if(ROTORLAB_FIRMWARE_SIL_RUN)
-    set(ROTORLAB_SIL_RUN ${ROTORLAB_FIRMWARE_SIL_RUN})
-  else()
-    set(ROTORLAB_SIL_RUN ${ROTORLAB_SIL_DIR}/run)
+
+# One suite: the run in `run_dir` (trained there by `rotorlab train ARGN` when ARGN is
+# given), its header compiled into the test program, tests firmware_<name>_*.
+function(rotorlab_sil_suite name run_dir)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  if(ARGN)
     # rotorlab train refuses a directory that already holds a run: start afresh each time.
     add_custom_command(
-      OUTPUT ${ROTORLAB_SIL_RUN}/policy.h
-      COMMAND ${CMAKE_COMMAND} -E rm -rf ${ROTORLAB_SIL_RUN}
-      COMMAND rotorlab train --seed 1 --steps 300000 --out ${ROTORLAB_SIL_RUN}
-              --eval-interval 100000 --eval-episodes 64
+      OUTPUT ${run_dir}/policy.h
+      COMMAND ${CMAKE_COMMAND} -E rm -rf ${run_dir}
+      COMMAND rotorlab train ${ARGN} --out ${run_dir}
       DEPENDS rotorlab
-      COMMENT "Training the software-in-the-loop policy (rotorlab train --seed 1 --steps 300000)"
+      COMMENT "Training the ${name} policy (rotorlab train ${ARGN})"
       VERBATIM)
   endif()
-  set(ROTORLAB_SIL_HEADER ${ROTORLAB_SIL_DIR}/include/rotorlab_policy.h)
+  set(header ${dir}/include/rotorlab_policy.h)
   add_custom_command(
-    OUTPUT ${ROTORLAB_SIL_HEADER}
-    COMMAND ${CMAKE_COMMAND} -E copy ${ROTORLAB_SIL_RUN}/policy.h ${ROTORLAB_SIL_HEADER}
-    DEPENDS ${ROTORLAB_SIL_RUN}/policy.h
-    COMMENT "Taking the trained policy header for the software-in-the-loop tests"
+    OUTPUT ${header}
+    COMMAND ${CMAKE_COMMAND} -E copy ${run_dir}/policy.h ${header}
+    DEPENDS ${run_dir}/policy.h
+    COMMENT "Taking the trained policy header for the ${name} tests"
     VERBATIM)
 
-  add_library(rotorlab_firmware_sil_policy STATIC EXCLUDE_FROM_ALL
-    ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c ${ROTORLAB_SIL_HEADER})
-  set_target_properties(rotorlab_firmware_sil_policy PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-  target_include_directories(rotorlab_firmware_sil_policy PUBLIC ${ROTORLAB_SIL_DIR}/include)
-  target_compile_options(rotorlab_firmware_sil_policy PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
-  target_link_libraries(rotorlab_firmware_sil_policy PUBLIC rotorlab_firmware_portable)
+  add_library(rotorlab_firmware_${name}_policy STATIC EXCLUDE_FROM_ALL
+    ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c ${header})
+  set_target_properties(rotorlab_firmware_${name}_policy PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_include_directories(rotorlab_firmware_${name}_policy PUBLIC ${dir}/include)
+  target_compile_options(rotorlab_firmware_${name}_policy PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
+  target_link_libraries(rotorlab_firmware_${name}_policy PUBLIC rotorlab_firmware_portable)
 
-  add_executable(rotorlab_firmware_sil EXCLUDE_FROM_ALL test/sil/firmware_sil_test.cpp)
-  target_link_libraries(rotorlab_firmware_sil PRIVATE rotorlab_firmware_sil_policy rotorlab_core
+  add_executable(rotorlab_firmware_${name} EXCLUDE_FROM_ALL test/sil/firmware_sil_test.cpp)
+  target_link_libraries(rotorlab_firmware_${name} PRIVATE rotorlab_firmware_${name}_policy rotorlab_core
     GTest::gtest GTest::gtest_main)
-  target_compile_definitions(rotorlab_firmware_sil PRIVATE ROTORLAB_SIL_RUN_DIR="${ROTORLAB_SIL_RUN}")
+  target_compile_definitions(rotorlab_firmware_${name} PRIVATE ROTORLAB_SIL_RUN_DIR="${run_dir}")
 
-  add_test(NAME firmware_sil_build
-    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target rotorlab_firmware_sil --config $<CONFIG> --parallel 2)
+  add_test(NAME firmware_${name}_build
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target rotorlab_firmware_${name} --config $<CONFIG> --parallel 2)
   # PROCESSORS: training updates the twin critics on two threads; ctest -j counts them.
-  set_tests_properties(firmware_sil_build PROPERTIES FIXTURES_SETUP firmware_sil TIMEOUT 1200 PROCESSORS 2)
-  # Started through `cmake -E env` because the program only exists once firmware_sil_build ran
+  # RESOURCE_LOCK: two builds of one tree at once would share ninja's log.
+  set_tests_properties(firmware_${name}_build PROPERTIES FIXTURES_SETUP firmware_${name} TIMEOUT 1200 PROCESSORS 2
+                       RESOURCE_LOCK rotorlab_build_tree)
+  # Started through `cmake -E env` because the program only exists once the build test ran
   # (ctest would otherwise warn, when listing, that it cannot find it).
   foreach(rotorlab_sil_case policy_header_self_test matches_environment hover figure_eight)
-    add_test(NAME firmware_sil_${rotorlab_sil_case}
-      COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:rotorlab_firmware_sil> --gtest_filter=firmware_sil.${rotorlab_sil_case})
-    set_tests_properties(firmware_sil_${rotorlab_sil_case} PROPERTIES FIXTURES_REQUIRED firmware_sil TIMEOUT 120)
+    add_test(NAME firmware_${name}_${rotorlab_sil_case}
+      COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:rotorlab_firmware_${name}> --gtest_filter=firmware_sil.${rotorlab_sil_case})
+    set_tests_properties(firmware_${name}_${rotorlab_sil_case} PROPERTIES FIXTURES_REQUIRED firmware_${name} TIMEOUT 120)
   endforeach()
+endfunction()
+
+if(ROTORLAB_BUILD_TESTS AND TARGET rotorlab AND TARGET rotorlab_core)
+  find_package(GTest REQUIRED)
+  if(ROTORLAB_FIRMWARE_SIL_RUN)
+    rotorlab_sil_suite(sil ${ROTORLAB_FIRMWARE_SIL_RUN})
+  else()
+    rotorlab_sil_suite(sil ${CMAKE_CURRENT_BINARY_DIR}/sil/run --seed 1 --steps 300000 --eval-interval 100000 --eval-episodes 64)
+  endif()
+  rotorlab_sil_suite(sil_sac ${CMAKE_CURRENT_BINARY_DIR}/sil_sac/run --seed 1 --config ${ROTORLAB_FIRMWARE_REPO_ROOT}/configs/sac.json)
 endif()
