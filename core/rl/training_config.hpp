@@ -15,6 +15,7 @@
 #include "core/rl/sac_config.hpp"
 #include "core/rl/td3_config.hpp"
 #include "core/sim/quadrotor_model.hpp"
+#include "core/util/json_fields.hpp"
 
 namespace rotorlab {
 
@@ -47,13 +48,9 @@ inline TrainingConfig paper_training_config() {
   return c;
 }
 
-struct ConfigError : std::runtime_error {
-  explicit ConfigError(const std::string& what, std::string field = {})
-      : std::runtime_error(what), field(std::move(field)) {}
-  // The offending field as a dotted path ("mdp.action_history"), empty when the error is
-  // not about one field; lets a caller point into its own file (the sweep file's lines).
-  std::string field;
-};
+// A configuration field that cannot be (json_fields.hpp): names the field as a dotted path
+// ("mdp.action_history"), so a caller can point into its own file (the sweep file's lines).
+using ConfigError = FieldError;
 
 // Every field is written. Reading starts from the defaults and overrides what the JSON
 // names: {"seed": 3, "total_steps": 100000, "mdp": {"action_history": 0}, "td3": {...}};
