@@ -55,6 +55,14 @@ struct MlpGradient {
     }
   }
 
+  // Adds `other` (the same shapes): the gradient of a loss summed over two halves of a batch.
+  void add(const MlpGradient& other) {
+    for (size_t l = 0; l < layers.size(); ++l) {
+      layers[l].weight += other.layers[l].weight;
+      layers[l].bias += other.layers[l].bias;
+    }
+  }
+
   // f(Eigen::Map<Vector> values, ParameterKind), per layer weight (column-major) then bias.
   template <class F>
   void for_each_parameter(F&& f) {

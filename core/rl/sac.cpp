@@ -269,15 +269,19 @@ int64_t Sac::run(int64_t n) {
   return experience_.step() - start;
 }
 
+// The batch's records and its standard-normal noise, drawn here before the halves start:
+// they draw nothing, so the numbers are the same on one thread or two.
+void Sac::draw_batch(Eigen::MatrixXf& noise, Rng& noise_rng) {
+  for (int64_t& j : batch_->indices) j = experience_.buffer().sample(batch_rng_);
+  for (Eigen::Index k = 0; k < noise.cols(); ++k)
+    for (Eigen::Index i = 0; i < noise.rows(); ++i) noise(i, k) = noise_rng.normal();
+}
+
 void Sac::update_critics() {
   const auto t = Clock::now();
   const SacConfig& c = config_.sac;
-  Batch& b = *batch_;
   const int n = c.batch_size;
-  // The samples and the noise first, here: the halves draw nothing.
-  for (int64_t& j : b.indices) j = experience_.buffer().sample(batch_rng_);
-  for (int k = 0; k < n; ++k)
-    for (int i = 0; i < kActions; ++i) b.next_noise(i, k) = target_rng_.normal();
+  draw_batch(batch_->next_noise, target_rng_);
   worker_.start(&Half::targets, halves_[1].get());
   Half::targets(halves_[0].get());
   worker_.wait();
@@ -297,17 +301,12 @@ void Sac::update_actor() {
   const SacConfig& c = config_.sac;
   Batch& b = *batch_;
   const int n = c.batch_size;
-  for (int64_t& j : b.indices) j = experience_.buffer().sample(batch_rng_);
-  for (int k = 0; k < n; ++k)
-    for (int i = 0; i < kActions; ++i) b.noise(i, k) = actor_rng_.normal();
+  draw_batch(b.noise, actor_rng_);
   worker_.start(&Half::actor, halves_[1].get());
   Half::actor(halves_[0].get());
   worker_.wait();
   nn::MlpGradient<float>& gradient = halves_[0]->actor_gradient;
-  for (size_t l = 0; l < gradient.layers.size(); ++l) {
-    gradient.layers[l].weight += halves_[1]->actor_gradient.layers[l].weight;
-    gradient.layers[l].bias += halves_[1]->actor_gradient.layers[l].bias;
-  }
+  gradient.add(halves_[1]->actor_gradient);
   actor_optimizer_.step(actor_, gradient);
   deploy();
   // The temperature: L(log alpha) = -mean(log alpha (log pi + target entropy)), by Adam.

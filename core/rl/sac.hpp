@@ -43,6 +43,7 @@ class Sac final : public OffPolicyTrainer {
   struct Batch;
   struct Half;
   struct CriticLearner;
+  void draw_batch(Eigen::MatrixXf& noise, Rng& noise_rng);
   void update_critics();
   void update_actor();
   void deploy();

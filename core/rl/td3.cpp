@@ -317,10 +317,7 @@ void Td3::update_actor() {
   actor_halves_[0]->compute();
   worker_.wait();
   nn::MlpGradient<float>& gradient = actor_halves_[0]->gradient;
-  for (size_t l = 0; l < gradient.layers.size(); ++l) {
-    gradient.layers[l].weight += actor_halves_[1]->gradient.layers[l].weight;
-    gradient.layers[l].bias += actor_halves_[1]->gradient.layers[l].bias;
-  }
+  gradient.add(actor_halves_[1]->gradient);
   actor_optimizer_.step(actor_, gradient);
   nn::polyak_update(actor_target_, actor_, config_.td3.polyak);
   ++work_.actor_updates;

@@ -99,9 +99,6 @@ void visit_fields(Td3Config& c, V&& v) {
 
 namespace {
 
-const char* const kRunSettings[] = {"algorithm", "total_steps", "hidden_units", "activation", "threads",
-                                    "reward_recalculation"};
-
 // Files of the earlier layouts kept the run-wide settings in "td3" (the threads as
 // "parallel_critics", true for two), two training switches and the reward's settings
 // loose in "mdp": each moves to where it is read now.
@@ -174,7 +171,7 @@ json training_config_to_json(const TrainingConfig& config) {
 TrainingConfig training_config_from_json(const json& file) {
   TrainingConfig c;
   std::set<std::string> known = {"seed", "model", "mdp", "td3", "sac"};
-  known.insert(std::begin(kRunSettings), std::end(kRunSettings));
+  visit_run_settings(c, [&](const char* name, auto&) { known.insert(name); });
   json_fields::Reader::check_known(file, "", known);
   const json j = in_current_layout(file);
   visit_run_settings(c, json_fields::Reader{j, ""});

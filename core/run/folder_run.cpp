@@ -23,14 +23,13 @@ void note_removed(const std::vector<fs::path>& removed, std::vector<std::string>
 
 FolderRun::FolderRun(std::unique_ptr<RunFolder> folder, std::unique_ptr<Trainer> trainer, std::string run_id,
                      RunSchedule schedule, double earlier_seconds)
-    : folder_ptr_(std::move(folder)),
-      folder_(*folder_ptr_),
+    : folder_(std::move(folder)),
       trainer_(std::move(trainer)),
       run_id_(std::move(run_id)),
       schedule_(std::move(schedule)),
       run_(*trainer_, schedule_.eval_interval, evaluation_setting(trainer_->config(), schedule_.eval_overrides),
            schedule_.until_flying),
-      metrics_(folder_.file("metrics.csv")),
+      metrics_(folder_->file("metrics.csv")),
       earlier_seconds_(earlier_seconds) {}
 
 std::unique_ptr<FolderRun> FolderRun::start(const fs::path& dir, const TrainingConfig& config, const RunSchedule& schedule) {
@@ -109,7 +108,7 @@ std::unique_ptr<FolderRun> FolderRun::resume(const fs::path& dir) {
   // nothing was lost).
   if (record.policy_step == run->trainer_->step())
     save_policy_header(policy_header_info(*run->trainer_, run->run_.kept_policy(), run->run_.kept_step()),
-                       run->folder_.file("policy.h").string());
+                       run->folder_->file("policy.h").string());
   run->notes_ = std::move(notes);
   return run;
 }
@@ -144,11 +143,11 @@ std::optional<EvaluationResult> FolderRun::advance(int64_t steps) {
 void FolderRun::save() {
   // The rows on disk before the checkpoint that fingerprints them.
   metrics_.sync();
-  const RunRecord record{run_id_, fingerprint(folder_.file("metrics.csv")), run_.flight(), run_.kept_step()};
-  save_checkpoint(*trainer_, folder_.file("checkpoint").string(), run_record_bytes(record));
+  const RunRecord record{run_id_, fingerprint(folder_->file("metrics.csv")), run_.flight(), run_.kept_step()};
+  save_checkpoint(*trainer_, folder_->file("checkpoint").string(), run_record_bytes(record));
   try {
     save_policy_header(policy_header_info(*trainer_, run_.kept_policy(), run_.kept_step()),
-                       folder_.file("policy.h").string());
+                       folder_->file("policy.h").string());
   } catch (const std::runtime_error& e) {
     throw RunFolderError(std::string(e.what()) + "; the checkpoint is saved: make room and continue with train --resume " +
                          dir().string() + ", which writes policy.h");

@@ -41,7 +41,7 @@ class FolderRun {
 
   const Trainer& trainer() const { return *trainer_; }
   const TrainingRun& run() const { return run_; }
-  const std::filesystem::path& dir() const { return folder_.dir(); }
+  const std::filesystem::path& dir() const { return folder_->dir(); }
   // The run's wall-clock seconds, earlier sessions of a resumed run included.
   double seconds() const;
   // What the folder needed before the run began (stale temporaries removed, a stopped
@@ -53,8 +53,7 @@ class FolderRun {
  private:
   FolderRun(std::unique_ptr<RunFolder> folder, std::unique_ptr<Trainer> trainer, std::string run_id,
             RunSchedule schedule, double earlier_seconds);
-  std::unique_ptr<RunFolder> folder_ptr_;
-  const RunFolder& folder_;
+  std::unique_ptr<RunFolder> folder_;
   std::unique_ptr<Trainer> trainer_;
   std::string run_id_;
   RunSchedule schedule_;
