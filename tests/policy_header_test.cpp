@@ -400,12 +400,15 @@ TEST(PolicyHeader, RejectsTestPairThatDisagreesWithNetwork) {
   expect_invalid(info, "test_action");
 }
 
-TEST(PolicyHeader, RejectsAirframeThatWouldBreakTheCommentAndAnEmptyRpmRange) {
+TEST(PolicyHeader, RejectsNamesThatWouldBreakTheCommentAndAnEmptyRpmRange) {
   PolicyHeaderInfo info = random_policy(PolicyActivation::fast_tanh, 14);
   info.airframe = "paper */ int x;";
   expect_invalid(info, "airframe");
   info.airframe = "";
   expect_invalid(info, "airframe");
+  info = random_policy(PolicyActivation::fast_tanh, 14);
+  info.algorithm = "sac */ int x;";
+  expect_invalid(info, "algorithm");
   info = random_policy(PolicyActivation::fast_tanh, 14);
   info.rpm_min = 22000;
   expect_invalid(info, "rpm_min, rpm_max");

@@ -142,8 +142,11 @@ TEST(Sac, DeploysTheSquashedMeanAndTheHeaderFliesIt) {
   sac.act(obs.data(), 1, action);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(action[i], std::tanh(out(i, 0)), 1e-6) << i;
   // The header's own forward pass gives the same action (the contract TD3's follows).
-  const PolicyHeaderInfo info = read_policy_header(export_policy_header(sac));
+  const std::string header = export_policy_header(sac);
+  EXPECT_NE(header.find(" * Training run: sac, seed "), std::string::npos);  // the file says what trained it
+  const PolicyHeaderInfo info = read_policy_header(header);
   EXPECT_EQ(info.activation, PolicyActivation::tanh);
+  EXPECT_EQ(info.algorithm, "sac");
   const std::vector<float> header_action = policy_header_forward(info, obs.data(), obs.size());
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(header_action[static_cast<size_t>(i)], action[i], 1e-5) << i;
 }

@@ -40,15 +40,14 @@ void check_finite(const std::vector<float>& values, const std::string& field) {
   }
 }
 
-void validate_airframe(const std::string& preset) {
-  if (preset.empty()) fail("airframe is empty");
-  if (preset.size() > 64) fail("airframe is longer than 64 characters");
-  // It lands inside a comment and a string literal: keep it to characters that can break
-  // neither ("*/", quotes, backslashes and newlines would).
-  for (char c : preset) {
+// A name that lands inside a comment (and the airframe's also in a string literal): kept to
+// characters that can break neither ("*/", quotes, backslashes and newlines would).
+void validate_name(const char* field, const std::string& name) {
+  if (name.size() > 64) fail(std::string(field) + " is longer than 64 characters");
+  for (char c : name) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                     c == '_' || c == '-' || c == '.';
-    if (!ok) fail("airframe \"" + preset + "\" may only contain letters, digits, '_', '-' and '.'");
+    if (!ok) fail(std::string(field) + " \"" + name + "\" may only contain letters, digits, '_', '-' and '.'");
   }
 }
 
@@ -77,7 +76,9 @@ void validate(const PolicyHeaderInfo& info) {
     fail("observation_dim (" + std::to_string(info.observation_dim) + ") must be 18 + action_dim * action_history = " +
          std::to_string(expected_obs));
   }
-  validate_airframe(info.airframe);
+  if (info.airframe.empty()) fail("airframe is empty");
+  validate_name("airframe", info.airframe);
+  validate_name("algorithm", info.algorithm);
   if (!(std::isfinite(info.rpm_min) && std::isfinite(info.rpm_max) && info.rpm_min >= 0 && info.rpm_max > info.rpm_min))
     fail("rpm_min, rpm_max must be finite with 0 <= rpm_min < rpm_max (got " + std::to_string(info.rpm_min) + ", " +
          std::to_string(info.rpm_max) + ")");
@@ -190,8 +191,9 @@ void write_comment_block(std::ostream& out, const PolicyHeaderInfo& info, long p
          " * Self-contained C99 (also valid C++): no dynamic memory, no other file needed";
   out << (info.activation == PolicyActivation::tanh ? " (math.h for tanhf).\n" : ".\n");
   out << " *\n"
-         " * Training run: seed "
-      << info.seed << ", " << info.steps << " steps, airframe \"" << info.airframe << "\".\n";
+         " * Training run: ";
+  if (!info.algorithm.empty()) out << info.algorithm << ", ";
+  out << "seed " << info.seed << ", " << info.steps << " steps, airframe \"" << info.airframe << "\".\n";
   out << " * Network: ";
   out << info.layers.front().inputs;
   for (const PolicyHeaderLayer& layer : info.layers) out << " -> " << layer.outputs;
@@ -302,8 +304,9 @@ std::string write_policy_header(const PolicyHeaderInfo& info) {
       << "#define ROTORLAB_POLICY_NUM_PARAMETERS " << parameters << "\n"
       << "#define ROTORLAB_POLICY_FAST_TANH " << (info.activation == PolicyActivation::fast_tanh ? 1 : 0) << "\n"
       << "#define ROTORLAB_POLICY_SEED " << info.seed << "ULL\n"
-      << "#define ROTORLAB_POLICY_STEPS " << info.steps << "LL\n"
-      << "#define ROTORLAB_POLICY_AIRFRAME \"" << info.airframe << "\"\n"
+      << "#define ROTORLAB_POLICY_STEPS " << info.steps << "LL\n";
+  if (!info.algorithm.empty()) out << "#define ROTORLAB_POLICY_ALGORITHM \"" << info.algorithm << "\"\n";
+  out << "#define ROTORLAB_POLICY_AIRFRAME \"" << info.airframe << "\"\n"
       << "#define ROTORLAB_POLICY_RPM_MIN " << c_float(info.rpm_min) << "\n"
       << "#define ROTORLAB_POLICY_RPM_MAX " << c_float(info.rpm_max) << "\n"
       << "/* what observation[0..2] holds: 1 p, 2 p + s (integral action); a firmware refuses others */\n"
@@ -421,6 +424,12 @@ std::string define_value(const std::string& text, const std::string& name) {
   return value;
 }
 
+std::string define_string(const std::string& text, const std::string& name) {
+  const std::string v = define_value(text, name);
+  if (v.size() < 2 || v.front() != '"' || v.back() != '"') unreadable(name + " is not a string");
+  return v.substr(1, v.size() - 2);
+}
+
 long long define_integer(const std::string& text, const std::string& name, long long lo, long long hi) {
   const std::string v = define_value(text, name);
   char* end = nullptr;
@@ -481,9 +490,10 @@ PolicyHeaderInfo read_policy_header(const std::string& text) {
   const std::string seed = define_value(text, "ROTORLAB_POLICY_SEED");
   info.seed = std::strtoull(seed.c_str(), nullptr, 10);
   info.steps = define_integer(text, "ROTORLAB_POLICY_STEPS", 0, std::numeric_limits<long long>::max());
-  const std::string airframe = define_value(text, "ROTORLAB_POLICY_AIRFRAME");
-  if (airframe.size() < 2 || airframe.front() != '"' || airframe.back() != '"') unreadable("ROTORLAB_POLICY_AIRFRAME is not a string");
-  info.airframe = airframe.substr(1, airframe.size() - 2);
+  // Headers written before the algorithm was recorded have none.
+  if (text.find("\n#define ROTORLAB_POLICY_ALGORITHM ") != std::string::npos)
+    info.algorithm = define_string(text, "ROTORLAB_POLICY_ALGORITHM");
+  info.airframe = define_string(text, "ROTORLAB_POLICY_AIRFRAME");
   info.rpm_min = parse_c_float(define_value(text, "ROTORLAB_POLICY_RPM_MIN"), "ROTORLAB_POLICY_RPM_MIN");
   info.rpm_max = parse_c_float(define_value(text, "ROTORLAB_POLICY_RPM_MAX"), "ROTORLAB_POLICY_RPM_MAX");
   info.position_integral_gain =

@@ -34,6 +34,7 @@ struct PolicyHeaderInfo {
   int control_hz = 100;     // rate the policy was trained at (the history's rate)
   uint64_t seed = 0;
   int64_t steps = 0;
+  std::string algorithm;     // what trained it, the configuration's name ("td3", "sac"); may be empty
   std::string airframe;      // the model's name, e.g. "crazyflie_brushless"; letters, digits, '_', '-', '.'
   float rpm_min = 0, rpm_max = 21702;  // the model's rotor speed range: a = -1 and a = 1 command these
   PolicyActivation activation = PolicyActivation::fast_tanh;

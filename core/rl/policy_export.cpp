@@ -17,6 +17,7 @@ PolicyHeaderInfo policy_header_info(const Trainer& trainer, const nn::Mlp<float>
   info.control_hz = static_cast<int>(std::lround(std::min(1.0 / trainer.model().dt, 1e9)));
   info.seed = trainer.seed();
   info.steps = steps;
+  info.algorithm = algorithm_name(trainer.config().algorithm);
   info.airframe = trainer.model().name;
   info.rpm_min = static_cast<float>(trainer.model().rpm_min);
   info.rpm_max = static_cast<float>(trainer.model().rpm_max);

@@ -39,7 +39,9 @@ void field_from_json(const json& v, const std::string& field, Activation& a) {
 }
 }  // namespace nn
 
-json field_to_json(const Algorithm& a) { return a == Algorithm::sac ? "sac" : "td3"; }
+const char* algorithm_name(Algorithm a) { return a == Algorithm::sac ? "sac" : "td3"; }
+
+json field_to_json(const Algorithm& a) { return algorithm_name(a); }
 void field_from_json(const json& v, const std::string& field, Algorithm& a) {
   if (v == "td3") a = Algorithm::td3;
   else if (v == "sac") a = Algorithm::sac;

@@ -20,6 +20,8 @@
 namespace rotorlab {
 
 enum class Algorithm { td3, sac };
+// Its name in the configuration ("algorithm": "td3"), also written into the policy header.
+const char* algorithm_name(Algorithm a);
 
 struct TrainingConfig {
   Algorithm algorithm = Algorithm::td3;

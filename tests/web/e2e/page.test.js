@@ -224,6 +224,7 @@ describe('browser trainer page', () => {
     await download.saveAs(file);
     const text = fs.readFileSync(file, 'utf8');
     expect(text).toContain('#define ROTORLAB_POLICY_FAST_TANH 0'); // SAC's tanh in every layer
+    expect(text).toContain(' * Training run: sac, seed 1, 3000 steps');
     expect(compileAndRunHeader(text, dir).output).toContain('self-test passed');
     const rotorlab = path.join(path.dirname(new URL(import.meta.url).pathname), '../../../build/rotorlab');
     const r = spawnSync(rotorlab, ['eval', '--header', file, '--json', '--episodes', '16'], { encoding: 'utf8' });
