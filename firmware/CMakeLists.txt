@@ -45,26 +45,33 @@ set(rotorlab_policy_arguments)
 if(ROTORLAB_FIRMWARE_TEST_POLICY)
   set(rotorlab_policy_arguments --policy ${ROTORLAB_FIRMWARE_TEST_POLICY})
 endif()
-add_custom_command(
-  OUTPUT ${ROTORLAB_FIRMWARE_TEST_HEADER} ${ROTORLAB_FIRMWARE_TEST_DATA}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${ROTORLAB_FIRMWARE_TEST_DIR}
-  COMMAND rotorlab_firmware_make_test_data --header ${ROTORLAB_FIRMWARE_TEST_HEADER}
-          --data ${ROTORLAB_FIRMWARE_TEST_DATA} ${rotorlab_policy_arguments}
-  DEPENDS rotorlab_firmware_make_test_data ${ROTORLAB_FIRMWARE_TEST_POLICY}
-  COMMENT "Writing the firmware test policy header and recorded data"
-  VERBATIM)
+
+# Writes dir/rotorlab_policy.h and dir/rotorlab_test_data.h for a cross-check program:
+# make_test_data with ARGN (a random header for an airframe, or --policy FILE, which it then
+# depends on).
+function(rotorlab_firmware_test_data dir comment)
+  set(depends rotorlab_firmware_make_test_data)
+  list(FIND ARGN --policy policy_index)
+  if(policy_index GREATER -1)
+    math(EXPR policy_index "${policy_index} + 1")
+    list(GET ARGN ${policy_index} policy)
+    list(APPEND depends ${policy})
+  endif()
+  add_custom_command(
+    OUTPUT ${dir}/rotorlab_policy.h ${dir}/rotorlab_test_data.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${dir}
+    COMMAND rotorlab_firmware_make_test_data ${ARGN} --header ${dir}/rotorlab_policy.h --data ${dir}/rotorlab_test_data.h
+    DEPENDS ${depends}
+    COMMENT "Writing the ${comment} firmware test policy header and recorded data"
+    VERBATIM)
+endfunction()
+
+rotorlab_firmware_test_data(${ROTORLAB_FIRMWARE_TEST_DIR} Crazyflie ${rotorlab_policy_arguments})
 
 # The same for the Crazyflie 2.1 Brushless: a random header trained "for" it and its recording,
 # for the Brushless build's cross-check (firmware_qemu_matches_host_brushless).
 set(ROTORLAB_FIRMWARE_BRUSHLESS_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_policy_brushless)
-add_custom_command(
-  OUTPUT ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_policy.h ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_test_data.h
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}
-  COMMAND rotorlab_firmware_make_test_data --airframe crazyflie_brushless
-          --header ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_policy.h --data ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_test_data.h
-  DEPENDS rotorlab_firmware_make_test_data
-  COMMENT "Writing the Brushless firmware test policy header and recorded data"
-  VERBATIM)
+rotorlab_firmware_test_data(${ROTORLAB_FIRMWARE_BRUSHLESS_DIR} Brushless --airframe crazyflie_brushless)
 
 add_library(rotorlab_firmware_test_policy STATIC ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c
   ${ROTORLAB_FIRMWARE_TEST_HEADER})
@@ -96,16 +103,20 @@ target_include_directories(rotorlab_firmware_scenario_host PRIVATE ${CMAKE_CURRE
 target_compile_options(rotorlab_firmware_scenario_host PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
 target_link_libraries(rotorlab_firmware_scenario_host PRIVATE rotorlab_firmware_test_policy)
 
-# The Brushless build of it: the portable code compiled again with the airframe's define.
-add_executable(rotorlab_firmware_scenario_host_brushless qemu/scenario.c qemu/platform_host.c
-  ${ROTORLAB_FIRMWARE_PORTABLE_SOURCES} ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c
-  ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_policy.h ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}/rotorlab_test_data.h)
-set_target_properties(rotorlab_firmware_scenario_host_brushless PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-target_include_directories(rotorlab_firmware_scenario_host_brushless PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/qemu
-  ${ROTORLAB_FIRMWARE_SRC} ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR})
-target_compile_definitions(rotorlab_firmware_scenario_host_brushless PRIVATE ROTORLAB_AIRFRAME_CRAZYFLIE_BRUSHLESS)
-target_compile_options(rotorlab_firmware_scenario_host_brushless PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
-target_link_libraries(rotorlab_firmware_scenario_host_brushless PRIVATE m)
+# The cross-check program built for the host over the header and data in test_dir, the
+# portable code compiled again with ARGN's definitions (an airframe's).
+function(rotorlab_firmware_scenario_host target test_dir)
+  add_executable(${target} qemu/scenario.c qemu/platform_host.c ${ROTORLAB_FIRMWARE_PORTABLE_SOURCES}
+    ${ROTORLAB_FIRMWARE_SRC}/rotorlab_policy_binding.c ${test_dir}/rotorlab_policy.h ${test_dir}/rotorlab_test_data.h)
+  set_target_properties(${target} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/qemu ${ROTORLAB_FIRMWARE_SRC} ${test_dir})
+  target_compile_definitions(${target} PRIVATE ${ARGN})
+  target_compile_options(${target} PRIVATE ${ROTORLAB_FIRMWARE_C_WARNINGS})
+  target_link_libraries(${target} PRIVATE m)
+endfunction()
+# The Brushless build of it.
+rotorlab_firmware_scenario_host(rotorlab_firmware_scenario_host_brushless ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR}
+  ROTORLAB_AIRFRAME_CRAZYFLIE_BRUSHLESS)
 
 add_executable(rotorlab_firmware_compare tools/compare_outputs.cpp)
 
@@ -128,8 +139,9 @@ file(GLOB ROTORLAB_QEMU_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/qe
 
 # One cross-compiled cross-check program per flag set: compiles every source with
 # arm-none-eabi-gcc against the test header and data in `test_dir`, links
-# rotorlab_scenario_<variant>.elf, and sets rotorlab_arm_<variant>_controller_objects
-# (controller + policy only, for the size report).
+# rotorlab_scenario_<variant>.elf (target rotorlab_firmware_arm_<variant>), and sets
+# rotorlab_arm_<variant>_elf and rotorlab_arm_<variant>_controller_objects (controller + policy
+# only, for the size report).
 function(rotorlab_arm_program variant test_dir)
   set(directory ${ROTORLAB_ARM_DIR}/${variant})
   set(includes -I${ROTORLAB_FIRMWARE_SRC} -I${test_dir} -I${CMAKE_CURRENT_SOURCE_DIR}/qemu)
@@ -162,7 +174,8 @@ function(rotorlab_arm_program variant test_dir)
     DEPENDS ${program_objects} ${controller_objects} ${CMAKE_CURRENT_SOURCE_DIR}/qemu/stm32f405.ld
     COMMENT "Linking the Cortex-M4F cross-check program (${variant})"
     VERBATIM)
-  add_custom_target(rotorlab_firmware_arm_${variant} ALL DEPENDS ${elf})
+  add_custom_target(rotorlab_firmware_arm_${variant} DEPENDS ${elf})
+  set(rotorlab_arm_${variant}_elf ${elf} PARENT_SCOPE)
   set(rotorlab_arm_${variant}_controller_objects ${controller_objects} PARENT_SCOPE)
 endfunction()
 
@@ -171,35 +184,40 @@ if(ROTORLAB_ARM_GCC AND ROTORLAB_ARM_SIZE)
   rotorlab_arm_program(o2 ${ROTORLAB_FIRMWARE_TEST_DIR} -std=c99 -O2)
   # ... and with the code generation flags the Crazyflie firmware's build uses (GNU C lets GCC
   # fuse multiply-adds), the policy's buffers in .bss as the Makefile asks.
-  rotorlab_arm_program(firmware ${ROTORLAB_FIRMWARE_TEST_DIR} -std=gnu11 -Os -fno-strict-aliasing -fno-strict-overflow -fconserve-stack
-                       -Wmissing-braces -DROTORLAB_POLICY_BUFFER_STORAGE=static)
-  set(ROTORLAB_ARM_ELFS ${ROTORLAB_ARM_DIR}/rotorlab_scenario_o2.elf ${ROTORLAB_ARM_DIR}/rotorlab_scenario_firmware.elf)
+  set(ROTORLAB_ARM_FIRMWARE_FLAGS -std=gnu11 -Os -fno-strict-aliasing -fno-strict-overflow -fconserve-stack
+      -Wmissing-braces -DROTORLAB_POLICY_BUFFER_STORAGE=static)
+  rotorlab_arm_program(firmware ${ROTORLAB_FIRMWARE_TEST_DIR} ${ROTORLAB_ARM_FIRMWARE_FLAGS})
+  set(ROTORLAB_ARM_ELFS ${rotorlab_arm_o2_elf} ${rotorlab_arm_firmware_elf})
   # The Brushless build (make AIRFRAME=crazyflie_brushless) with the firmware's flags.
-  rotorlab_arm_program(brushless ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR} -std=gnu11 -Os -fno-strict-aliasing
-                       -fno-strict-overflow -fconserve-stack -Wmissing-braces -DROTORLAB_POLICY_BUFFER_STORAGE=static
+  rotorlab_arm_program(brushless ${ROTORLAB_FIRMWARE_BRUSHLESS_DIR} ${ROTORLAB_ARM_FIRMWARE_FLAGS}
                        -DROTORLAB_AIRFRAME_CRAZYFLIE_BRUSHLESS)
+  add_custom_target(rotorlab_firmware_arm_programs ALL)
+  add_dependencies(rotorlab_firmware_arm_programs rotorlab_firmware_arm_o2 rotorlab_firmware_arm_firmware
+                   rotorlab_firmware_arm_brushless)
 endif()
+
+# Test firmware_qemu_matches_<name>: the host program `host_target` against the Cortex-M4F
+# programs `elfs` (a list) under QEMU, outputs in out_dir.
+function(rotorlab_qemu_test name host_target elfs out_dir)
+  # '|' instead of ';' so the list survives as one command-line argument.
+  string(REPLACE ";" "|" elf_argument "${elfs}")
+  file(MAKE_DIRECTORY ${out_dir})
+  add_test(NAME firmware_qemu_matches_${name}
+    COMMAND ${CMAKE_COMMAND}
+            -DHOST=$<TARGET_FILE:${host_target}>
+            -DCOMPARE=$<TARGET_FILE:rotorlab_firmware_compare>
+            -DQEMU=${ROTORLAB_QEMU_ARM} -DELF=${elf_argument} -DOUT=${out_dir}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_qemu_test.cmake)
+  set_tests_properties(firmware_qemu_matches_${name} PROPERTIES TIMEOUT 300)
+endfunction()
 
 if(ROTORLAB_BUILD_TESTS)
   # '|' instead of ';' so the lists survive as one command-line argument each.
   string(REPLACE ";" "|" rotorlab_elfs_argument "${ROTORLAB_ARM_ELFS}")
   if(ROTORLAB_ARM_GCC AND ROTORLAB_ARM_SIZE AND ROTORLAB_QEMU_ARM)
-    add_test(NAME firmware_qemu_matches_host
-      COMMAND ${CMAKE_COMMAND}
-              -DHOST=$<TARGET_FILE:rotorlab_firmware_scenario_host>
-              -DCOMPARE=$<TARGET_FILE:rotorlab_firmware_compare>
-              -DQEMU=${ROTORLAB_QEMU_ARM} -DELF=${rotorlab_elfs_argument} -DOUT=${ROTORLAB_ARM_DIR}
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_qemu_test.cmake)
-    set_tests_properties(firmware_qemu_matches_host PROPERTIES TIMEOUT 300)
-    file(MAKE_DIRECTORY ${ROTORLAB_ARM_DIR}/brushless_check)
-    add_test(NAME firmware_qemu_matches_host_brushless
-      COMMAND ${CMAKE_COMMAND}
-              -DHOST=$<TARGET_FILE:rotorlab_firmware_scenario_host_brushless>
-              -DCOMPARE=$<TARGET_FILE:rotorlab_firmware_compare>
-              -DQEMU=${ROTORLAB_QEMU_ARM} -DELF=${ROTORLAB_ARM_DIR}/rotorlab_scenario_brushless.elf
-              -DOUT=${ROTORLAB_ARM_DIR}/brushless_check
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_qemu_test.cmake)
-    set_tests_properties(firmware_qemu_matches_host_brushless PROPERTIES TIMEOUT 300)
+    rotorlab_qemu_test(host rotorlab_firmware_scenario_host "${ROTORLAB_ARM_ELFS}" ${ROTORLAB_ARM_DIR})
+    rotorlab_qemu_test(host_brushless rotorlab_firmware_scenario_host_brushless ${rotorlab_arm_brushless_elf}
+                       ${ROTORLAB_ARM_DIR}/brushless_check)
   else()
     add_test(NAME firmware_qemu_matches_host
       COMMAND sh -c "echo 'SKIPPED: firmware_qemu_matches_host needs arm-none-eabi-gcc, arm-none-eabi-size and qemu-system-arm (Debian: apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm), then re-run cmake'; exit 77")
@@ -289,4 +307,37 @@ if(ROTORLAB_BUILD_TESTS AND TARGET rotorlab AND TARGET rotorlab_core)
     rotorlab_sil_suite(sil ${CMAKE_CURRENT_BINARY_DIR}/sil/run --seed 1 --steps 300000 --eval-interval 100000 --eval-episodes 64)
   endif()
   rotorlab_sil_suite(sil_sac ${CMAKE_CURRENT_BINARY_DIR}/sil_sac/run --seed 1 --config ${ROTORLAB_FIRMWARE_REPO_ROOT}/configs/sac.json)
+endif()
+
+# --- the page's own file on the firmware: tests firmware_page_sac_* ------------------------
+# firmware_page_sac_download trains SAC in the browser page as a user does (headless Chromium,
+# tests/web/train_in_page.mjs: the default run, trained until the page says it flies) and saves
+# the header its Download button gives; rotorlab eval, the software-in-the-loop suite
+# (firmware_sil_page_sac_*) and the QEMU cross-check (firmware_qemu_matches_page_sac) then fly
+# that file. The programs are built only by firmware_sil_page_sac_build, once the file exists.
+find_program(ROTORLAB_NODE node)
+find_program(ROTORLAB_CHROMIUM chromium)
+if(ROTORLAB_BUILD_TESTS AND TARGET rotorlab AND TARGET rotorlab_core AND ROTORLAB_NODE AND ROTORLAB_CHROMIUM)
+  set(page_dir ${CMAKE_CURRENT_BINARY_DIR}/page_sac)
+  set(page_header ${page_dir}/run/policy.h)
+  add_test(NAME firmware_page_sac_download
+    COMMAND ${ROTORLAB_NODE} ${ROTORLAB_FIRMWARE_REPO_ROOT}/tests/web/train_in_page.mjs --algorithm sac --seed 1 --out ${page_header})
+  # PROCESSORS: the page's trainer runs on two threads (and the first call builds the module).
+  set_tests_properties(firmware_page_sac_download PROPERTIES FIXTURES_SETUP firmware_page_sac_header TIMEOUT 1200 PROCESSORS 2)
+  add_test(NAME firmware_page_sac_flies_in_eval
+    COMMAND ${CMAKE_COMMAND} -DROTORLAB=$<TARGET_FILE:rotorlab> -DHEADER=${page_header}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_header_flies.cmake)
+  set_tests_properties(firmware_page_sac_flies_in_eval PROPERTIES FIXTURES_REQUIRED firmware_page_sac_header)
+
+  rotorlab_sil_suite(sil_page_sac ${page_dir}/run)
+  set_tests_properties(firmware_sil_page_sac_build PROPERTIES FIXTURES_REQUIRED firmware_page_sac_header)
+  if(ROTORLAB_ARM_GCC AND ROTORLAB_QEMU_ARM)
+    rotorlab_firmware_test_data(${page_dir}/qemu "page's SAC" --policy ${page_header})
+    rotorlab_firmware_scenario_host(rotorlab_firmware_scenario_host_page_sac ${page_dir}/qemu)
+    set_target_properties(rotorlab_firmware_scenario_host_page_sac PROPERTIES EXCLUDE_FROM_ALL ON)
+    rotorlab_arm_program(page_sac ${page_dir}/qemu ${ROTORLAB_ARM_FIRMWARE_FLAGS})
+    add_dependencies(rotorlab_firmware_sil_page_sac rotorlab_firmware_scenario_host_page_sac rotorlab_firmware_arm_page_sac)
+    rotorlab_qemu_test(page_sac rotorlab_firmware_scenario_host_page_sac ${rotorlab_arm_page_sac_elf} ${page_dir}/qemu_check)
+    set_tests_properties(firmware_qemu_matches_page_sac PROPERTIES FIXTURES_REQUIRED firmware_sil_page_sac)
+  endif()
 endif()

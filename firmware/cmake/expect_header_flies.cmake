@@ -1,0 +1,20 @@
+# firmware_page_sac_flies_in_eval: `rotorlab eval --header HEADER --json` (the full evaluation:
+# 256 episodes and the 20 s hover test) must say the header flies.
+foreach(variable ROTORLAB HEADER)
+  if(NOT DEFINED ${variable})
+    message(FATAL_ERROR "expect_header_flies.cmake needs -D${variable}=...")
+  endif()
+endforeach()
+execute_process(COMMAND ${ROTORLAB} eval --header ${HEADER} --json
+                OUTPUT_VARIABLE report ERROR_VARIABLE errors RESULT_VARIABLE status TIMEOUT 300)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "rotorlab eval --header ${HEADER} failed (${status}): ${errors}")
+endif()
+string(JSON flies ERROR_VARIABLE json_error GET "${report}" flies)
+if(json_error)
+  message(FATAL_ERROR "rotorlab eval --json printed no \"flies\" field (${json_error}): ${report}")
+endif()
+message("${report}")
+if(NOT flies)
+  message(FATAL_ERROR "the header ${HEADER} does not fly by the full evaluation")
+endif()
