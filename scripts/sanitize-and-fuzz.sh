@@ -4,21 +4,26 @@
 # UndefinedBehaviorSanitizer,
 # then a libFuzzer target per parser for FUZZ_SECONDS each (default 5) from the seed
 # inputs in tests/fuzz/corpus. Any sanitizer report, crash or failed check fails the run.
-# Optimised at -O1: the sanitizers' slowdown stays small and the build stays short.
+# Optimised at -O1: the sanitizers' slowdown stays small and the build stays short. A unity
+# build (CMake's batches of 8 sources as one translation unit) compiles in half the time, as
+# each batch parses Eigen, the JSON library and GoogleTest once; it also keeps every source
+# free of names that clash with another's (the native build checks each file's own includes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-5}"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DROTORLAB_SANITIZE=ON -DROTORLAB_FUZZ=ON -DROTORLAB_BUILD_BENCHMARKS=OFF >/dev/null
+  -DROTORLAB_SANITIZE=ON -DROTORLAB_FUZZ=ON -DROTORLAB_BUILD_BENCHMARKS=OFF -DCMAKE_UNITY_BUILD=ON >/dev/null
 cmake --build build-asan -j"$(nproc)" --target rotorlab rotorlab_tests rotorlab_reliability_tests rotorlab_fuzzers
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# Td3.ShortRunLearnsToStayUpLonger and Sac.ShortRunLearnsToStayUpLonger are left out:
-# learning-quality tests of 60k+ steps through the same code the short Td3 and Sac tests
-# run, most of the time here under ASan.
-build-asan/tests/rotorlab_tests --gtest_brief=1 --gtest_filter=-Td3.ShortRunLearnsToStayUpLonger:Sac.ShortRunLearnsToStayUpLonger
+# Td3.ShortRunLearnsToStayUpLonger, Sac.ShortRunLearnsToStayUpLonger and
+# TrainCommand.TrainsUntilItFliesAndEvalAgrees are left out: learning-quality tests of 60k+
+# steps through the same code the short Td3, Sac and TrainCommand tests run, most of the
+# time here under ASan.
+build-asan/tests/rotorlab_tests --gtest_brief=1 \
+  --gtest_filter=-Td3.ShortRunLearnsToStayUpLonger:Sac.ShortRunLearnsToStayUpLonger:TrainCommand.TrainsUntilItFliesAndEvalAgrees
 build-asan/tests/rotorlab_reliability_tests --gtest_brief=1
 
 # A tiny checkpoint of the current format seeds the checkpoint reader's corpus.

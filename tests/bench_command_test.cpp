@@ -15,10 +15,11 @@ using nlohmann::json;
 using rotorlab_cli_test::run;
 
 namespace {
-// 32000 steps: past both warm-ups (15k critic, 30k actor), so both kinds of update run.
+// 12000 steps: past the recipe's warm-ups (5k critic, 10k actor), so both kinds of update
+// run in the timed configuration.
 json bench_train(const std::string& extra) {
   std::string out;
-  EXPECT_EQ(run("bench train --steps 32000 --repeats 1 --json" + extra, &out), 0) << out;
+  EXPECT_EQ(run("bench train --steps 12000 --repeats 1 --json" + extra, &out), 0) << out;
   return json::parse(out);
 }
 }  // namespace

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/nn_test_support.hpp"
+
 namespace rotorlab::nn {
 namespace {
 
-constexpr Activation kAll[] = {Activation::identity, Activation::tanh, Activation::fast_tanh};
+using test::kAllActivations;
 
 TEST(NnActivation, FastTanhHandValues) {
   // c (27 + c^2) / (27 + 9 c^2) worked out by hand.
@@ -45,7 +47,7 @@ TEST(NnActivation, FastTanhStaysCloseToTanh) {
 
 TEST(NnActivation, DerivativesMatchCentralDifferences) {
   const double h = 1e-6;
-  for (Activation f : kAll) {
+  for (Activation f : kAllActivations) {
     for (double x = -5; x <= 5; x += 0.0625) {
       const double numeric = (activate(f, x + h) - activate(f, x - h)) / (2 * h);
       EXPECT_NEAR(activation_derivative(f, x), numeric, 1e-8) << "activation " << int(f) << " x " << x;
@@ -60,7 +62,7 @@ TEST(NnActivation, BatchedApplyAndDerivativeMatchScalar) {
     pre.data()[i] = -4.5f + 0.1423f * float(i);  // covers both clamp regions
     delta.data()[i] = 0.5f + 0.01f * float(i);
   }
-  for (Activation f : kAll) {
+  for (Activation f : kAllActivations) {
     Matrix out(7, 9);
     activate<float>(f, pre, out);
     Matrix scaled = delta;

@@ -11,29 +11,29 @@ namespace rotorlab::nn {
 namespace {
 
 using Eigen::Index;
-constexpr Activation kAll[] = {Activation::identity, Activation::tanh, Activation::fast_tanh};
+using test::kAllActivations;
 
 template <typename Scalar>
-using Matrix = typename DenseLayer<Scalar>::Matrix;
+using LayerMatrix = typename DenseLayer<Scalar>::Matrix;
 
 using test::random_matrix;
 
 // sum(r .* f(W x + b)): a scalar loss whose d/d(out) is r.
 template <typename Scalar>
-Scalar loss(const DenseLayer<Scalar>& layer, const Matrix<Scalar>& x, const Matrix<Scalar>& r) {
-  Matrix<Scalar> pre(layer.output_size(), x.cols()), out(layer.output_size(), x.cols());
+Scalar loss(const DenseLayer<Scalar>& layer, const LayerMatrix<Scalar>& x, const LayerMatrix<Scalar>& r) {
+  LayerMatrix<Scalar> pre(layer.output_size(), x.cols()), out(layer.output_size(), x.cols());
   layer.forward(x, pre, out);
   return (out.array() * r.array()).sum();
 }
 
 TEST(NnDenseLayer, ForwardIsActivationOfAffineMap) {
   std::mt19937 rng(4);
-  for (Activation f : kAll) {
+  for (Activation f : kAllActivations) {
     DenseLayer<float> layer(37, 64, f);
     layer.weight = random_matrix<float>(64, 37, 0.5, rng);
     layer.bias = random_matrix<float>(64, 1, 0.5, rng);
-    const Matrix<float> x = random_matrix<float>(37, 11, 3.0, rng);
-    Matrix<float> pre(64, 11), out(64, 11);
+    const LayerMatrix<float> x = random_matrix<float>(37, 11, 3.0, rng);
+    LayerMatrix<float> pre(64, 11), out(64, 11);
     layer.forward(x, pre, out);
     for (Index j = 0; j < 11; ++j)
       for (Index i = 0; i < 64; ++i) {
@@ -47,11 +47,11 @@ TEST(NnDenseLayer, ForwardIsActivationOfAffineMap) {
 // dL/dW, dL/db and dL/dx of every activation against central differences, in double.
 // 21 outputs exercise every row path of the products; inputs reach the fast_tanh clamp.
 TEST(NnDenseLayer, GradientsMatchCentralDifferences) {
-  using M = Matrix<double>;
+  using M = LayerMatrix<double>;
   std::mt19937 rng(5);
   const Index in = 9, out = 21, batch = 4;
   const double h = 1e-6, tolerance = 1e-7;
-  for (Activation f : kAll) {
+  for (Activation f : kAllActivations) {
     DenseLayer<double> layer(in, out, f);
     layer.weight = random_matrix<double>(out, in, 0.6, rng);
     layer.bias = random_matrix<double>(out, 1, 0.6, rng);
@@ -94,8 +94,8 @@ TEST(NnDenseLayer, InputGradientOfSomeRowsEqualsThoseRowsOfTheFullOne) {
   std::mt19937 rng(6);
   DenseLayer<float> layer(32, 64, Activation::tanh);
   layer.weight = random_matrix<float>(64, 32, 0.5, rng);
-  const Matrix<float> delta = random_matrix<float>(64, 256, 1.0, rng);
-  Matrix<float> weight_t(32, 64), full(32, 256), rows(4, 256);
+  const LayerMatrix<float> delta = random_matrix<float>(64, 256, 1.0, rng);
+  LayerMatrix<float> weight_t(32, 64), full(32, 256), rows(4, 256);
   layer.input_gradient(delta, weight_t, full);
   layer.input_gradient(delta, weight_t, rows, 28);
   EXPECT_LT((rows - full.middleRows(28, 4)).cwiseAbs().maxCoeff(), 1e-5f);

@@ -15,7 +15,7 @@ namespace {
 using Eigen::Index;
 
 template <typename Scalar>
-using Matrix = typename Mlp<Scalar>::Matrix;
+using MlpMatrix = typename Mlp<Scalar>::Matrix;
 
 using test::random_matrix;
 
@@ -31,7 +31,7 @@ Mlp<Scalar> random_mlp(const std::vector<int>& sizes, Activation hidden, Activat
 
 // Plain loops, one sample at a time, in double.
 template <typename Scalar>
-Eigen::MatrixXd reference_forward(const Mlp<Scalar>& net, const Matrix<Scalar>& input) {
+Eigen::MatrixXd reference_forward(const Mlp<Scalar>& net, const MlpMatrix<Scalar>& input) {
   Eigen::MatrixXd out(net.output_size(), input.cols());
   for (Index j = 0; j < input.cols(); ++j) {
     std::vector<double> x(input.col(j).data(), input.col(j).data() + input.rows());
@@ -70,8 +70,8 @@ TEST(NnMlp, ForwardMatchesPlainLoopsForAnyBatchUpToTheWorkspace) {
   const auto net = random_mlp<float>({146, 64, 64, 4}, Activation::fast_tanh, Activation::tanh, rng);
   Mlp<float>::Workspace ws(net, 256);
   for (Index batch : {1, 7, 256}) {
-    const Matrix<float> x = random_matrix<float>(146, batch, 1.5, rng);
-    const Matrix<float> y = net.forward(x, ws);
+    const MlpMatrix<float> x = random_matrix<float>(146, batch, 1.5, rng);
+    const MlpMatrix<float> y = net.forward(x, ws);
     ASSERT_EQ(y.rows(), 4);
     ASSERT_EQ(y.cols(), batch);
     EXPECT_EQ(ws.batch(), batch);
@@ -83,17 +83,17 @@ TEST(NnMlp, ForwardReadsInputBlocksInPlace) {
   std::mt19937 rng(11);
   const auto net = random_mlp<float>({32, 64, 64, 1}, Activation::fast_tanh, Activation::identity, rng);
   Mlp<float>::Workspace ws(net, 16);
-  const Matrix<float> big = random_matrix<float>(40, 20, 1.0, rng);
-  const Matrix<float> x = big.block(3, 2, 32, 16);
-  const Matrix<float> from_block = net.forward(big.block(3, 2, 32, 16), ws);
-  const Matrix<float> from_copy = net.forward(x, ws);
+  const MlpMatrix<float> big = random_matrix<float>(40, 20, 1.0, rng);
+  const MlpMatrix<float> x = big.block(3, 2, 32, 16);
+  const MlpMatrix<float> from_block = net.forward(big.block(3, 2, 32, 16), ws);
+  const MlpMatrix<float> from_copy = net.forward(x, ws);
   EXPECT_EQ((from_block - from_copy).cwiseAbs().maxCoeff(), 0.0f);
 }
 
 // L = sum(r .* net(x)); every parameter gradient and the input gradient against central
 // differences, in double, for the actor's and the critic's activation patterns.
 void check_gradients(Activation hidden, Activation output) {
-  using M = Matrix<double>;
+  using M = MlpMatrix<double>;
   std::mt19937 rng(12);
   const std::vector<int> sizes{6, 20, 17, 5};  // rows that take every kernel path
   auto net = random_mlp<double>(sizes, hidden, output, rng);
@@ -160,7 +160,7 @@ TEST(NnMlp, GradientsMatchCentralDifferencesLinearHiddenFastTanhOutput) {
 // The float path at the paper's sizes: central differences in float with a loose
 // tolerance, on a sample of parameters and inputs.
 TEST(NnMlp, FloatGradientsMatchCentralDifferencesLoosely) {
-  using M = Matrix<float>;
+  using M = MlpMatrix<float>;
   std::mt19937 rng(13);
   auto net = random_mlp<float>({32, 64, 64, 1}, Activation::fast_tanh, Activation::identity, rng);
   const Index batch = 256;
@@ -215,15 +215,15 @@ TEST(NnMlp, FloatGradientsAgreeWithDoubleAtActorSize) {
     net_d.layer(l).weight = net.layer(l).weight.cast<double>();
     net_d.layer(l).bias = net.layer(l).bias.cast<double>();
   }
-  const Matrix<float> x = random_matrix<float>(146, 256, 1.0, rng);
-  const Matrix<float> r = random_matrix<float>(4, 256, 1.0, rng);
+  const MlpMatrix<float> x = random_matrix<float>(146, 256, 1.0, rng);
+  const MlpMatrix<float> r = random_matrix<float>(4, 256, 1.0, rng);
   Mlp<float>::Workspace ws(net, 256);
   Mlp<double>::Workspace ws_d(net_d, 256);
   Mlp<float>::Gradient grad(net);
   Mlp<double>::Gradient grad_d(net_d);
-  Matrix<float> d_x(146, 256);
-  Matrix<double> d_x_d(146, 256);
-  const Matrix<double> x_d = x.cast<double>(), r_d = r.cast<double>();
+  MlpMatrix<float> d_x(146, 256);
+  MlpMatrix<double> d_x_d(146, 256);
+  const MlpMatrix<double> x_d = x.cast<double>(), r_d = r.cast<double>();
   net.forward(x, ws);
   net.backward(x, ws, r, grad, d_x);
   net_d.forward(x_d, ws_d);
@@ -239,8 +239,8 @@ TEST(NnMlp, FloatGradientsAgreeWithDoubleAtActorSize) {
 TEST(NnMlp, GradientIsOverwrittenNotAccumulated) {
   std::mt19937 rng(15);
   const auto net = random_mlp<float>({32, 64, 64, 1}, Activation::fast_tanh, Activation::identity, rng);
-  const Matrix<float> x = random_matrix<float>(32, 64, 1.0, rng);
-  const Matrix<float> r = random_matrix<float>(1, 64, 1.0, rng);
+  const MlpMatrix<float> x = random_matrix<float>(32, 64, 1.0, rng);
+  const MlpMatrix<float> r = random_matrix<float>(1, 64, 1.0, rng);
   Mlp<float>::Workspace ws(net, 64);
   Mlp<float>::Gradient once(net), twice(net);
   net.forward(x, ws);
@@ -257,11 +257,11 @@ TEST(NnMlp, GradientIsOverwrittenNotAccumulated) {
 TEST(NnMlp, BackwardInputOfActionRowsEqualsThoseRowsOfTheFullInputGradient) {
   std::mt19937 rng(16);
   const auto critic = random_mlp<float>({32, 64, 64, 1}, Activation::fast_tanh, Activation::identity, rng);
-  const Matrix<float> x = random_matrix<float>(32, 256, 1.0, rng);
-  const Matrix<float> d_q = Matrix<float>::Constant(1, 256, -1.0f / 256);
+  const MlpMatrix<float> x = random_matrix<float>(32, 256, 1.0, rng);
+  const MlpMatrix<float> d_q = MlpMatrix<float>::Constant(1, 256, -1.0f / 256);
   Mlp<float>::Workspace ws(critic, 256);
   Mlp<float>::Gradient grad(critic);
-  Matrix<float> full(32, 256), actions(4, 256);
+  MlpMatrix<float> full(32, 256), actions(4, 256);
   critic.forward(x, ws);
   critic.backward(x, ws, d_q, grad, full);
   critic.backward_input(ws, d_q, actions, 28);
@@ -274,20 +274,20 @@ TEST(NnMlp, ShapeErrorsThrowInsteadOfOverrunningTheWorkspace) {
   const auto net = random_mlp<float>({32, 64, 64, 1}, Activation::fast_tanh, Activation::identity, rng);
   Mlp<float>::Workspace ws(net, 8);
   Mlp<float>::Gradient grad(net);
-  EXPECT_THROW(net.forward(Matrix<float>::Zero(32, 9), ws), std::invalid_argument);
-  EXPECT_THROW(net.forward(Matrix<float>::Zero(31, 8), ws), std::invalid_argument);
-  const Matrix<float> x = Matrix<float>::Zero(32, 8);
+  EXPECT_THROW(net.forward(MlpMatrix<float>::Zero(32, 9), ws), std::invalid_argument);
+  EXPECT_THROW(net.forward(MlpMatrix<float>::Zero(31, 8), ws), std::invalid_argument);
+  const MlpMatrix<float> x = MlpMatrix<float>::Zero(32, 8);
   net.forward(x, ws);
-  EXPECT_THROW(net.backward(x, ws, Matrix<float>::Zero(1, 7), grad), std::invalid_argument);
+  EXPECT_THROW(net.backward(x, ws, MlpMatrix<float>::Zero(1, 7), grad), std::invalid_argument);
   const auto other = random_mlp<float>({32, 64, 63, 1}, Activation::fast_tanh, Activation::identity, rng);
   Mlp<float>::Gradient wrong(other);
-  EXPECT_THROW(net.backward(x, ws, Matrix<float>::Zero(1, 8), wrong), std::invalid_argument);
+  EXPECT_THROW(net.backward(x, ws, MlpMatrix<float>::Zero(1, 8), wrong), std::invalid_argument);
   auto target = net;
   EXPECT_THROW(polyak_update(target, other, 0.5f), std::invalid_argument);
   EXPECT_THROW(copy_parameters(target, other), std::invalid_argument);
-  Matrix<float> d_action(4, 8);
-  EXPECT_THROW(net.backward_input(ws, Matrix<float>::Zero(1, 8), d_action, 29), std::invalid_argument);
-  EXPECT_NO_THROW(net.backward_input(ws, Matrix<float>::Zero(1, 8), d_action, 28));
+  MlpMatrix<float> d_action(4, 8);
+  EXPECT_THROW(net.backward_input(ws, MlpMatrix<float>::Zero(1, 8), d_action, 29), std::invalid_argument);
+  EXPECT_NO_THROW(net.backward_input(ws, MlpMatrix<float>::Zero(1, 8), d_action, 28));
 }
 
 TEST(NnMlp, PolyakUpdateBlendsTowardsTheSource) {
@@ -319,10 +319,10 @@ TEST(NnMlp, CopyParametersMakesOutputsEqual) {
   const auto source = random_mlp<float>({32, 64, 64, 1}, Activation::fast_tanh, Activation::identity, rng);
   auto target = random_mlp<float>({32, 64, 64, 1}, Activation::fast_tanh, Activation::identity, rng);
   copy_parameters(target, source);
-  const Matrix<float> x = random_matrix<float>(32, 9, 1.0, rng);
+  const MlpMatrix<float> x = random_matrix<float>(32, 9, 1.0, rng);
   Mlp<float>::Workspace ws_s(source, 9), ws_t(target, 9);
-  const Matrix<float> ys = source.forward(x, ws_s);
-  const Matrix<float> yt = target.forward(x, ws_t);
+  const MlpMatrix<float> ys = source.forward(x, ws_s);
+  const MlpMatrix<float> yt = target.forward(x, ws_t);
   EXPECT_EQ(ys, yt);
 }
 

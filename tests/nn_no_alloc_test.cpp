@@ -63,7 +63,7 @@ namespace rotorlab::nn {
 namespace {
 
 using Eigen::Index;
-using Matrix = Mlp<float>::Matrix;
+using FloatMatrix = Mlp<float>::Matrix;
 
 // Heap calls made while an instance is alive.
 class HeapCallCounter {
@@ -88,7 +88,7 @@ TEST(NnNoAllocation, CounterSeesEigenAndOperatorNewAllocations) {
   volatile float sink = 0;
   {
     HeapCallCounter counter;
-    Matrix m(100, 100);
+    FloatMatrix m(100, 100);
     m(3, 4) = 1.0f;
     sink = sink + m(3, 4);
     EXPECT_GE(counter.calls(), 1);
@@ -113,9 +113,9 @@ struct Td3Shaped {
       exact_ws{exact, 256};
   Mlp<float>::Gradient actor_grad{actor}, critic_grad{critic}, exact_grad{exact};
   Adam<float> actor_adam{actor}, critic_adam{critic};
-  Matrix observation = Matrix::Random(146, 256), critic_input = Matrix::Random(32, 256),
-         d_q = Matrix::Constant(1, 256, -1.0f / 256), d_action = Matrix(4, 256),
-         d_exact = Matrix::Random(4, 256), d_exact_input = Matrix(32, 256);
+  FloatMatrix observation = FloatMatrix::Random(146, 256), critic_input = FloatMatrix::Random(32, 256),
+         d_q = FloatMatrix::Constant(1, 256, -1.0f / 256), d_action = FloatMatrix(4, 256),
+         d_exact = FloatMatrix::Random(4, 256), d_exact_input = FloatMatrix(32, 256);
 
   Td3Shaped() {
     std::uniform_real_distribution<float> dist(0.0f, 1.0f);

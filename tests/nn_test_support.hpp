@@ -1,6 +1,6 @@
 #pragma once
-// What the network and trainer tests share: random matrices with entries uniform in
-// [-scale, scale], and a network's parameters as one list (to compare two runs).
+// What the network and trainer tests share: every activation, random matrices with entries
+// uniform in [-scale, scale], and a network's parameters as one list (to compare two runs).
 #include <Eigen/Core>
 #include <random>
 #include <vector>
@@ -8,6 +8,8 @@
 #include "core/nn/mlp.hpp"
 
 namespace rotorlab::nn::test {
+
+constexpr Activation kAllActivations[] = {Activation::identity, Activation::tanh, Activation::fast_tanh};
 
 template <typename Scalar>
 Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> random_matrix(Eigen::Index rows, Eigen::Index cols, double scale,

@@ -1,9 +1,12 @@
 #pragma once
 // Runs the built rotorlab binary for the command-line tests: exit code (128 + the signal
 // for a killed process), and standard output and error together.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace rotorlab_cli_test {
@@ -30,6 +33,14 @@ inline int run_env(const std::string& environment, const std::string& args, std:
 
 inline int run(const std::string& args, std::string* output = nullptr, const std::string& stdout_to = "") {
   return run_env("", args, output, stdout_to);
+}
+
+// An empty directory of the test's own (named for the process, as ctest runs tests in parallel).
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 }  // namespace rotorlab_cli_test

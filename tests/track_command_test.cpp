@@ -16,15 +16,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using rotorlab_cli_test::fresh_dir;
 using rotorlab_cli_test::run;
 
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);

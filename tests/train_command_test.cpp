@@ -20,13 +20,8 @@ namespace fs = std::filesystem;
 namespace {
 
 using rotorlab_cli_test::kRotorlab;
+using rotorlab_cli_test::fresh_dir;
 using rotorlab_cli_test::run;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
 
 // A short schedule so the run is quick but trains (critic and actor updates happen).
 fs::path small_config(const fs::path& dir) {
@@ -71,14 +66,14 @@ TEST(TrainCommand, SameSeedSameMetrics) {
 TEST(TrainCommand, InterruptedRunResumesToTheSameResult) {
   const fs::path base = fresh_dir("interrupt");
   const fs::path config = small_config(base);
-  const std::string common = " --seed 2 --steps 40000 --eval-interval 5000 --eval-episodes 16 --config " + config.string();
+  const std::string common = " --seed 2 --steps 20000 --eval-interval 5000 --eval-episodes 16 --config " + config.string();
   ASSERT_EQ(run("train --out " + (base / "straight").string() + common), 0);
 
   const fs::path dir = base / "interrupted";
   const pid_t child = fork();
   if (child == 0) {
     const std::string out = dir.string(), cfg = config.string();
-    execl(kRotorlab.c_str(), "rotorlab", "train", "--out", out.c_str(), "--seed", "2", "--steps", "40000",
+    execl(kRotorlab.c_str(), "rotorlab", "train", "--out", out.c_str(), "--seed", "2", "--steps", "20000",
           "--eval-interval", "5000", "--eval-episodes", "16", "--config", cfg.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }

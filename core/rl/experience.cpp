@@ -1,14 +1,8 @@
 #include "core/rl/experience.hpp"
 
-#include <chrono>
 #include <cstdio>
 
 namespace rotorlab {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-}  // namespace
 
 Experience::Experience(const TrainingConfig& config)
     : config_(config),
@@ -37,7 +31,7 @@ const std::vector<float>& Experience::observation_to_act_on() {
 }
 
 void Experience::take(const float action[4], TrainingTiming& timing) {
-  const auto t = Clock::now();
+  const auto t = TimingClock::now();
   const int episode_step = env_.steps();
   const StepResult r = env_.step(action, curriculum_.weights());
   buffer_.add_transition(observation_.data(), privileged_.data(), action, r.reward, episode_step);
@@ -48,13 +42,13 @@ void Experience::take(const float action[4], TrainingTiming& timing) {
     episode_over_ = true;
   }
   ++step_;
-  timing.simulation += since(t);
+  timing.simulation += seconds_since(t);
   // Curriculum at 100k, 200k, ...: harsher weights, and the stored rewards follow.
   if (curriculum_.due(step_)) {
-    const auto c = Clock::now();
+    const auto c = TimingClock::now();
     curriculum_.advance();
     if (config_.reward_recalculation) buffer_.recalculate_rewards(curriculum_.weights());
-    timing.curriculum += since(c);
+    timing.curriculum += seconds_since(c);
   }
 }
 

@@ -26,6 +26,15 @@ class OffPolicyTrainer : public Trainer {
   explicit OffPolicyTrainer(const TrainingConfig& config)
       : config_(config), experience_(config_), worker_(config.threads == 2) {}
 
+  // The actor's and the critics' shape: two hidden layers of `hidden` units.
+  static nn::Mlp<float> make_network(int inputs, int hidden, int outputs, nn::Activation activation,
+                                     nn::Activation output, Rng& rng) {
+    nn::Mlp<float> net({inputs, hidden, hidden, outputs}, activation, output);
+    auto uniform = [&rng] { return rng.uniform(); };
+    net.init(uniform);
+    return net;
+  }
+
   // A network's parameters, or an optimiser's moments and step count, as one section.
   static void visit_network(const StateVisitor& visit, nn::Mlp<float>& net, const char* section) {
     net.for_each_parameter([&](auto values, nn::ParameterKind) { visit(section, values.data(), values.size() * sizeof(float)); });

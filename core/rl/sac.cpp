@@ -1,7 +1,6 @@
 #include "core/rl/sac.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -12,18 +11,7 @@
 namespace rotorlab {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 constexpr int kActions = MdpConfig::action_dim();
-
-nn::Mlp<float> make_network(int inputs, int hidden, int outputs, nn::Activation activation, nn::Activation output,
-                            Rng& rng) {
-  nn::Mlp<float> net({inputs, hidden, hidden, outputs}, activation, output);
-  auto uniform = [&rng] { return rng.uniform(); };
-  net.init(uniform);
-  return net;
-}
 
 squashed_gaussian::Bounds bounds(const SacConfig& c) { return {c.log_std_min, c.log_std_max}; }
 
@@ -238,7 +226,7 @@ int64_t Sac::run(int64_t n) {
   const int64_t start = experience_.step(), end = std::min(start + n, config_.total_steps);
   while (experience_.step() < end) {
     // Explore by sampling the policy: a = tanh(mean + std eps).
-    const auto t0 = Clock::now();
+    const auto t0 = TimingClock::now();
     const std::vector<float>& observation = experience_.observation_to_act_on();
     const Eigen::Map<const Eigen::MatrixXf> input(observation.data(), config_.mdp.actor_observation_dim(), 1);
     const auto out = actor_.forward(input, act_workspace_);
@@ -248,7 +236,7 @@ int64_t Sac::run(int64_t n) {
     squashed_gaussian::sample(out, noise, bounds(c), action, log_prob);
     ++work_.actions;
     work_.flops += nn::forward_flops(actor_, 1);
-    timing_.action_inference += since(t0);
+    timing_.action_inference += seconds_since(t0);
     experience_.take(action.data(), timing_);
 
     const int64_t step = experience_.step();
@@ -278,7 +266,7 @@ void Sac::draw_batch(Eigen::MatrixXf& noise, Rng& noise_rng) {
 }
 
 void Sac::update_critics() {
-  const auto t = Clock::now();
+  const auto t = TimingClock::now();
   const SacConfig& c = config_.sac;
   const int n = c.batch_size;
   draw_batch(batch_->next_noise, target_rng_);
@@ -293,11 +281,11 @@ void Sac::update_critics() {
   work_.flops += nn::forward_flops(actor_, n) + 2 * nn::forward_flops(critic_targets_[0], n) +
                  2 * (nn::forward_flops(critics_[0], n) + nn::backward_flops(critics_[0], n, true, 0));
   ++work_.critic_updates;
-  timing_.critic_updates += since(t);
+  timing_.critic_updates += seconds_since(t);
 }
 
 void Sac::update_actor() {
-  const auto t = Clock::now();
+  const auto t = TimingClock::now();
   const SacConfig& c = config_.sac;
   Batch& b = *batch_;
   const int n = c.batch_size;
@@ -323,7 +311,7 @@ void Sac::update_actor() {
   work_.flops += nn::forward_flops(actor_, n) + 2 * nn::forward_flops(critics_[0], n) +
                  2 * nn::backward_flops(critics_[0], n, false, kActions) + nn::backward_flops(actor_, n, true, 0);
   ++work_.actor_updates;
-  timing_.actor_updates += since(t);
+  timing_.actor_updates += seconds_since(t);
 }
 
 void Sac::visit_state(const StateVisitor& visit, ReplayBuffer::Layout layout) {

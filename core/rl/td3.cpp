@@ -1,7 +1,6 @@
 #include "core/rl/td3.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -12,20 +11,9 @@
 namespace rotorlab {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 // How many samples ahead a batch gather asks for a record's memory: enough to cover a
 // memory access with the gathering of the samples between.
 constexpr int kPrefetchAhead = 8;
-
-nn::Mlp<float> make_network(int inputs, int hidden, int outputs, nn::Activation activation,
-                            nn::Activation output, Rng& rng) {
-  nn::Mlp<float> net({inputs, hidden, hidden, outputs}, activation, output);
-  auto uniform = [&rng] { return rng.uniform(); };
-  net.init(uniform);
-  return net;
-}
 
 }  // namespace
 
@@ -247,7 +235,7 @@ int64_t Td3::run(int64_t n) {
   const int64_t start = experience_.step(), end = std::min(start + n, config_.total_steps);
   while (experience_.step() < end) {
     // Explore with the online actor: a = clamp(pi(s) + N(0, sigma), -1, 1).
-    const auto t0 = Clock::now();
+    const auto t0 = TimingClock::now();
     const std::vector<float>& observation = experience_.observation_to_act_on();
     float action[4];
     const Eigen::Map<const Eigen::MatrixXf> input(observation.data(), config_.mdp.actor_observation_dim(), 1);
@@ -256,7 +244,7 @@ int64_t Td3::run(int64_t n) {
     for (float& a : action) a = std::clamp(a + exploration_sigma_ * exploration_rng_.normal(), -1.0f, 1.0f);
     ++work_.actions;
     work_.flops += nn::forward_flops(actor_, 1);
-    timing_.action_inference += since(t0);
+    timing_.action_inference += seconds_since(t0);
     experience_.take(action, timing_);
 
     const int64_t step = experience_.step();
@@ -283,7 +271,7 @@ int64_t Td3::run(int64_t n) {
 }
 
 void Td3::update_critics() {
-  auto t = Clock::now();
+  auto t = TimingClock::now();
   CriticWorker& first = *critic_workers_[0];
   CriticWorker& second = *critic_workers_[1];
   const int b = config_.td3.batch_size;
@@ -307,11 +295,11 @@ void Td3::update_critics() {
   work_.flops += first.learn_flops() + second.learn_flops();
   ++work_.critic_updates;
   for (int i = 0; i < 2; ++i) nn::polyak_update(critic_targets_[i], critics_[i], config_.td3.polyak);
-  timing_.critic_updates += since(t);
+  timing_.critic_updates += seconds_since(t);
 }
 
 void Td3::update_actor() {
-  auto t = Clock::now();
+  auto t = TimingClock::now();
   for (int64_t& j : actor_indices_) j = experience_.buffer().sample(actor_batch_rng_);
   worker_.start(&ActorHalf::run, actor_halves_[1].get());
   actor_halves_[0]->compute();
@@ -322,7 +310,7 @@ void Td3::update_actor() {
   nn::polyak_update(actor_target_, actor_, config_.td3.polyak);
   ++work_.actor_updates;
   work_.flops += actor_halves_[0]->flops() + actor_halves_[1]->flops();
-  timing_.actor_updates += since(t);
+  timing_.actor_updates += seconds_since(t);
 }
 
 void Td3::visit_state(const StateVisitor& visit, ReplayBuffer::Layout layout) {

@@ -5,6 +5,7 @@
 // whole state to checkpoints as named sections. make_trainer builds the algorithm the
 // configuration names; an algorithm is its own files, one case in make_trainer and its
 // configuration section, and nothing above this interface changes for it.
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -34,6 +35,10 @@ bool all_finite(const nn::Mlp<float>& net);
 struct TrainingTiming {
   double simulation = 0, action_inference = 0, critic_updates = 0, actor_updates = 0, curriculum = 0;
 };
+using TimingClock = std::chrono::steady_clock;
+inline double seconds_since(TimingClock::time_point t) {
+  return std::chrono::duration<double>(TimingClock::now() - t).count();
+}
 
 // What run() computed in this process (not carried by checkpoints, like the timing): the
 // exploring actor's actions, the critic updates (all critics) and actor updates, and

@@ -27,13 +27,13 @@ constexpr int kRunningElsewhere = 75;  // EX_TEMPFAIL: try again later
 constexpr int kInterrupted = 130;      // as `rotorlab train` after Ctrl-C
 
 std::atomic<pid_t> training_pid{0};
-std::atomic<int> stop_signal{0};
+std::atomic<int> task_stop_signal{0};
 
 // Hands Ctrl-C / SIGTERM on to the training, which checkpoints and exits; the task then
 // records the interruption. (Under a terminal or Slurm the training usually gets the
 // signal itself too; a second copy does no harm.)
 void forward_signal(int sig) {
-  stop_signal = sig;
+  task_stop_signal = sig;
   const pid_t pid = training_pid;
   if (pid > 0) ::kill(pid, sig);
 }
@@ -111,7 +111,7 @@ TaskOutcome attempt(const fs::path& sweep_dir, const SweepDefinition& sweep, siz
   const int code = wait_child(training_pid);
   training_pid = 0;
   if (code != 0) {
-    const bool interrupted = stop_signal != 0 || code == kInterrupted;
+    const bool interrupted = task_stop_signal != 0 || code == kInterrupted;
     const std::string reason = interrupted ? "interrupted at step " + std::to_string(last_metrics_step(f.metrics)) +
                                                  "; continues from its checkpoint"
                                            : "rotorlab train exited with code " + std::to_string(code) + "; see " +
