@@ -2,6 +2,7 @@
 // observations, action history, curriculum, determinism, and the batch.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -372,13 +373,94 @@ TEST(Determinism, SameSeedSameEpisodes) {
   EXPECT_NE(run(9), run(10));
 }
 
+// A late observation: with the state part d steps late (position and velocity d_pv), the
+// actor sees at step t what an environment without the delay, flown with the same actions
+// from the same start, showed at step t - d (the start before that); the action history is
+// never late.
+TEST(LateObservation, IsTheObservationOfThatManyStepsBefore) {
+  MdpConfig plain = noiseless();
+  MdpConfig late = plain;
+  late.observation_delay = 2;
+  late.position_velocity_delay = 5;
+  const QuadrotorModel m = crazyflie_model();
+  Environment a(m, plain), b(m, late);
+  Rng rng(4);
+  const EpisodeStart start = sample_episode_start(m, plain, rng);
+  a.reset(start);
+  b.reset(start);
+  std::vector<std::vector<float>> seen;
+  std::vector<float> obs(146), obs_late(146);
+  for (int t = 0; t < 40; ++t) {
+    a.observe(obs.data(), nullptr, rng);
+    b.observe(obs_late.data(), nullptr, rng);
+    seen.push_back(obs);
+    for (int k = 0; k < 146; ++k) {
+      const int d = k < kStateObservationDim ? observation_delay_of(late, k) : 0;
+      EXPECT_EQ(d, k < 3 || (k >= 12 && k < 15) ? 5 : (k < kStateObservationDim ? 2 : 0));
+      ASSERT_EQ(obs_late[k], seen[static_cast<size_t>(std::max(t - d, 0))][k]) << "step " << t << " value " << k;
+    }
+    const float action[4] = {0.1f * std::sin(0.2f * t), 0.05f, -0.05f, 0.02f * t - 0.3f};
+    a.step(action, plain.reward.weights.target);
+    b.step(action, plain.reward.weights.target);
+  }
+}
+
+// The steady push is a fraction of the weight on top of the drawn disturbance.
+TEST(SteadyPush, AddsThatFractionOfTheWeightToEveryEpisodesForce) {
+  MdpConfig c = noiseless();
+  c.steady_push = {0.2f, -0.1f, 0.0f};
+  const QuadrotorModel m = crazyflie_model();
+  Rng rng(5);
+  const EpisodeStart e = sample_episode_start(m, c, rng);
+  const float weight = static_cast<float>(m.mass * m.gravity.norm());
+  EXPECT_FLOAT_EQ(e.disturbance.force[0], 0.2f * weight);
+  EXPECT_FLOAT_EQ(e.disturbance.force[1], -0.1f * weight);
+  EXPECT_EQ(e.disturbance.force[2], 0.0f);
+  c.disturbances = true;  // drawn and pushed: the draw moves by exactly the push
+  Rng r1(6), r2(6);
+  MdpConfig unpushed = c;
+  unpushed.steady_push = {};
+  EXPECT_FLOAT_EQ(sample_episode_start(m, c, r1).disturbance.force[0],
+                  sample_episode_start(m, unpushed, r2).disturbance.force[0] + 0.2f * weight);
+}
+
+// A sagging battery: a held command's thrust (rotor speed squared) falls linearly over the
+// episode, by thrust_sag at its end.
+TEST(ThrustSag, AHeldCommandsThrustFallsLinearlyOverTheEpisode) {
+  MdpConfig c = noiseless();
+  c.rotor_delay = false;  // the rotor speed is the setpoint at once
+  c.thrust_sag = 0.15f;
+  c.episode_steps = 100;
+  c.short_episode_steps = 0;
+  const QuadrotorModel m = crazyflie_model();
+  Environment env(m, c);
+  Rng rng(8);
+  env.reset(sample_episode_start(m, c, rng));
+  const float action[4] = {0.2f, 0.2f, 0.2f, 0.2f};
+  const double nominal = m.rpm_min + (0.2 + 1) / 2 * (m.rpm_max - m.rpm_min);
+  for (int t = 0; t < 100; ++t) {
+    env.step(action, c.reward.weights.target);
+    const double rpm = env.state().rpm()[0];
+    EXPECT_NEAR(rpm * rpm / (nominal * nominal), 1 - 0.15 * t / 100, 1e-5) << t;
+  }
+}
+
 // Same start, same actions: the vectorised batch and the single environment agree, with
-// and without integral action (its shift is part of the observation compared).
-class BatchMatchesSingle : public ::testing::TestWithParam<float> {};
+// and without integral action (its shift is part of the observation compared), with late
+// observations and with a sagging battery.
+struct BatchCase {
+  float integral_gain;
+  int observation_delay, position_velocity_delay;
+  float thrust_sag;
+};
+class BatchMatchesSingle : public ::testing::TestWithParam<BatchCase> {};
 
 TEST_P(BatchMatchesSingle, StatesRewardsAndObservations) {
   MdpConfig c = noiseless();
-  c.position_integral_gain = GetParam();
+  c.position_integral_gain = GetParam().integral_gain;
+  c.observation_delay = GetParam().observation_delay;
+  c.position_velocity_delay = GetParam().position_velocity_delay;
+  c.thrust_sag = GetParam().thrust_sag;
   const QuadrotorModel m = crazyflie_model();
   const int n = 37;  // not a multiple of the pack width
   BatchEnvironment batch(m, c, n, 1);
@@ -414,7 +496,10 @@ TEST_P(BatchMatchesSingle, StatesRewardsAndObservations) {
     }
   }
 }
-INSTANTIATE_TEST_SUITE_P(Batch, BatchMatchesSingle, ::testing::Values(0.0f, 2.0f));
+INSTANTIATE_TEST_SUITE_P(Batch, BatchMatchesSingle,
+                         ::testing::Values(BatchCase{0.0f, 0, 0, 0.0f}, BatchCase{2.0f, 0, 0, 0.0f},
+                                           BatchCase{2.0f, 2, 0, 0.0f}, BatchCase{0.0f, 1, 5, 0.0f},
+                                           BatchCase{2.0f, 0, 0, 0.3f}));
 
 TEST(Batch, SameSeedSameNumbers) {
   const MdpConfig c;

@@ -104,11 +104,14 @@ TEST(Td3, CurriculumAdvancesAndRewardsAreRecalculated) {
   }
 }
 
-TEST(Checkpoint, ResumesBitForBitWithTheEpisodesDrawnModel) {
-  // Randomisation: the checkpoint keeps the model drawn for the episode it stops in.
+TEST(Checkpoint, ResumesBitForBitWithTheEpisodesDrawnModelAndLateObservations) {
+  // Randomisation and late observations: the checkpoint keeps the model drawn for the
+  // episode it stops in and the instants the late observation still has to show.
   TrainingConfig c = small_config(4);
   c.model = model_preset("crazyflie_brushless");
   c.mdp.randomisation = {0.2f, 0.2f, 0.2f, 0.2f, 0.2f, 0.2f, true};
+  c.mdp.observation_delay = 2;
+  c.mdp.position_velocity_delay = 3;
   Td3 straight(c);
   straight.run(6000);
   Td3 first(c);

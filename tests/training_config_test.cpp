@@ -29,6 +29,12 @@ namespace {
   X(disturbance_distribution, DisturbanceDistribution::uniform)                     \
   X(disturbance_force, 0.07f)                                                       \
   X(disturbance_torque, 0.0003f)                                                    \
+  X(observation_delay, 3)                                                           \
+  X(position_velocity_delay, 4)                                                     \
+  X(steady_push.x, 0.1f)                                                            \
+  X(steady_push.y, -0.2f)                                                           \
+  X(steady_push.z, 0.05f)                                                           \
+  X(thrust_sag, 0.1f)                                                               \
   X(position_limit, 0.9f)                                                           \
   X(linear_velocity_limit, 3.0f)                                                    \
   X(angular_velocity_limit, 30.0f)                                                  \
@@ -227,9 +233,12 @@ TEST(TrainingConfig, WritesEveryFieldItReads) {
 #undef ROTORLAB_COUNT
   // Nested objects: reward has its scale, constant, baseline and |p| weight, and weights
   // with initial/target/factor (5 weights each) and interval; randomisation its spreads;
+  // the steady push its three axes;
   // each optimiser has 5 values.
   const auto& w = j["mdp"]["reward"]["weights"];
-  EXPECT_EQ(leaves(j["mdp"]) + leaves(j["mdp"]["reward"]) + 3 + leaves(w) + leaves(j["mdp"]["randomisation"]), mdp);
+  EXPECT_EQ(leaves(j["mdp"]) + leaves(j["mdp"]["reward"]) + 3 + leaves(w) + leaves(j["mdp"]["randomisation"]) +
+                leaves(j["mdp"]["steady_push"]),
+            mdp);
   EXPECT_EQ(leaves(w["initial"]), 5);
   EXPECT_EQ(leaves(j["td3"]) + leaves(j["td3"]["actor_optimizer"]) + leaves(j["td3"]["critic_optimizer"]), td3);
 }

@@ -38,6 +38,9 @@ BatchEnvironment::BatchEnvironment(const QuadrotorModel& model, const MdpConfig&
       disturbance_(6 * static_cast<size_t>(width_), 0.0f),
       integral_(config.position_integral() ? 3 * static_cast<size_t>(width_) : 0, 0.0f),
       observation_(static_cast<size_t>(config.actor_observation_dim()) * width_, 0.0f),
+      delayed_(static_cast<size_t>(config.largest_observation_delay() > 0 ? config.largest_observation_delay() + 1 : 0) *
+                   kStateObservationDim * width_,
+               0.0f),
       noise_(static_cast<size_t>(kStateObservationDim) * width_, 0.0f),
       worst_(3 * static_cast<size_t>(width_), 0.0f),
       reward_(width_, 0.0f),
@@ -91,10 +94,18 @@ void BatchEnvironment::reset(int env, const EpisodeStart& start) {
   for (int k = kStateObservationDim; k < actor_observation_dim(); ++k) observation_[k * width_ + env] = initial;
   float column[kStateObservationDim];
   write_state_observation(start.state, column, 1);
+  if (!delayed_.empty()) {
+    // Nothing older than the start: it stands in for every late observation until then.
+    for (int k = 0; k < 3; ++k) column[k] += shift[k];
+    const size_t slot_size = static_cast<size_t>(kStateObservationDim) * width_;
+    for (size_t at = 0; at < delayed_.size(); at += slot_size)
+      for (int k = 0; k < kStateObservationDim; ++k) delayed_[at + static_cast<size_t>(k) * width_ + env] = column[k];
+    std::fill(shift, shift + 3, 0.0f);  // already in
+  }
   for (int k = 0; k < kStateObservationDim; ++k)
     observation_[k * width_ + env] =
         column[k] + (config_.observation_noise ? observation_noise_std(config_, k) * rng_.normal() : 0.0f);
-  if (config_.position_integral())
+  if (config_.position_integral() && delayed_.empty())
     for (int k = 0; k < 3; ++k) observation_[k * width_ + env] += shift[k];
 }
 
@@ -134,7 +145,13 @@ void BatchEnvironment::step_lanes(const float* actions, const RewardWeights& wei
     rotorlab::reward(weights, config_, s.position(), s.orientation()[0] * s.orientation()[0], s.linear_velocity(),
                      s.angular_velocity(), a)
         .store(&reward_[i]);
-    rk4_step(constants_, s, a, d);
+    if (config_.thrust_sag > 0) {
+      float speed[Pack::kWidth];
+      for (int j = 0; j < Pack::kWidth; ++j) speed[j] = config_.sag_speed(steps_[i + j]);
+      rk4_step(constants_, s, a, d, Pack::load(speed));
+    } else {
+      rk4_step(constants_, s, a, d);
+    }
     store_state(state, w, i, s);
     write_state_observation(s, obs + i, w);
     if (config_.position_integral()) {
@@ -173,14 +190,32 @@ void BatchEnvironment::finish_step(const float* actions) {
     for (int k = 0; k < 4; ++k)
       for (int i = 0; i < w; ++i) newest[k * w + i] = clamp_to(actions[k * w + i], -1.0f, 1.0f);
   }
+  if (!delayed_.empty()) take_late_observation();
   add_observation_noise();
   // The policy sees the position shifted by the integral action (after the noise, as the
-  // single environment does); a restarted environment's shift is zero.
-  if (config_.position_integral())
+  // single environment does); a restarted environment's shift is zero. A late observation
+  // holds the shift of its own instant already.
+  if (config_.position_integral() && delayed_.empty())
     for (int k = 0; k < 3; ++k)
       for (int i = 0; i < w; ++i) obs[k * w + i] += integral_[k * w + i];
   for (int i = 0; i < size_; ++i)
     if (terminated_[i] || truncated_[i]) restart(i);
+}
+
+// This step's state rows (with the integral's shift) into the ring, and the rows of the
+// instants each entry is late by into the observation.
+void BatchEnvironment::take_late_observation() {
+  const int w = width_;
+  const int slots = static_cast<int>(delayed_.size() / (static_cast<size_t>(kStateObservationDim) * w));
+  delayed_head_ = delayed_head_ + 1 == slots ? 0 : delayed_head_ + 1;
+  const auto row = [&](int slot, int k) { return &delayed_[(static_cast<size_t>(slot) * kStateObservationDim + k) * w]; };
+  float* obs = observation_.data();
+  for (int k = 0; k < kStateObservationDim; ++k) {
+    float* newest = row(delayed_head_, k);
+    for (int i = 0; i < w; ++i) newest[i] = obs[k * w + i] + (k < 3 && !integral_.empty() ? integral_[k * w + i] : 0.0f);
+    const float* late = row((delayed_head_ - observation_delay_of(config_, k) + slots) % slots, k);
+    std::copy_n(late, w, obs + static_cast<size_t>(k) * w);
+  }
 }
 
 void BatchEnvironment::add_observation_noise() {

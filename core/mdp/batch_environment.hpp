@@ -48,6 +48,7 @@ class BatchEnvironment {
 
  private:
   void add_observation_noise();
+  void take_late_observation();
   void restart(int env);
 
   QuadrotorModel model_;
@@ -59,6 +60,10 @@ class BatchEnvironment {
   std::vector<float> disturbance_;  // [6][width]
   std::vector<float> integral_;     // [3][width], the integral action's shift (empty without it)
   std::vector<float> observation_;  // [actor dim][width]
+  // With a late observation (MdpConfig::observation_delay): the state part (p + s, R, v, w)
+  // of the last (largest delay + 1) steps, [slot][18][width], the newest in delayed_head_.
+  std::vector<float> delayed_;
+  int delayed_head_ = 0;
   std::vector<float> noise_;        // [18][width], scratch
   std::vector<float> worst_;        // [3][width], scratch: largest |p|, |v|, |w| component
   std::vector<float> reward_;

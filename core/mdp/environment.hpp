@@ -65,6 +65,8 @@ class Environment {
 
  private:
   void push_history(const float action[4]);
+  // With a late observation: this instant's state part (p + s, R, v, w) into the ring.
+  void record_state_observation();
 
   QuadrotorModel model_;
   MdpConfig config_;
@@ -80,6 +82,10 @@ class Environment {
   // one contiguous window: observing copies once and nothing is shifted.
   std::vector<float> history_;
   int head_ = 0;
+  // With a late observation: the state part of the last (largest delay + 1) instants,
+  // 18 values each, the newest in slot delayed_head_ (empty without a delay).
+  std::vector<float> delayed_;
+  int delayed_head_ = 0;
 };
 
 }  // namespace rotorlab

@@ -42,9 +42,11 @@ EpisodeStart sample_episode_start(const QuadrotorModel& model, const MdpConfig& 
   for (int i = 0; i < 4; ++i) s.rpm()[i] = static_cast<float>(model.rpm_setpoint(0.0));
 
   const float weight = static_cast<float>(model.mass * model.gravity.norm());
+  const float push[3] = {c.steady_push.x, c.steady_push.y, c.steady_push.z};
   for (int i = 0; i < 3; ++i) {
     start.disturbance.force[i] =
         c.disturbances ? sample_disturbance(c.disturbance_distribution, weight * c.disturbance_force, rng) : 0.0f;
+    start.disturbance.force[i] += weight * push[i];
     start.disturbance.torque[i] =
         c.disturbances ? sample_disturbance(c.disturbance_distribution, weight * c.disturbance_torque, rng) : 0.0f;
   }

@@ -2,6 +2,7 @@
 // The paper's MDP as one plain configuration struct (reference §2 and §4). Defaults are
 // rotorlab's recipe, which differs from the paper's baseline (MdpConfig::paper()) in the
 // reward and the termination only; each ablation of the paper is one switch here.
+#include <cmath>
 #include <cstdint>
 
 #include "core/mdp/reward_config.hpp"
@@ -25,6 +26,15 @@ struct RandomisationConfig {
 // Factors drawn per episode: mass, inertia x, y, z, thrust curve, torque constant, motor
 // time constant, rotor positions.
 constexpr int kRandomisedFactors = 8;
+
+// A force on the airframe for the whole episode, on top of the drawn disturbance: a
+// fraction of the weight m |g| per world axis (a steady wind, a push from the side).
+struct SteadyPush {
+  float x = 0, y = 0, z = 0;
+};
+
+// The most control steps an observation may arrive late.
+constexpr int kMaxObservationDelay = 16;
 
 struct MdpConfig {
   // Ablation switches (reference §4).
@@ -55,6 +65,27 @@ struct MdpConfig {
   DisturbanceDistribution disturbance_distribution = DisturbanceDistribution::normal;
   float disturbance_force = 1.0f / 20.0f;
   float disturbance_torque = 1.0f / 10000.0f;
+
+  // A real drone's state estimate arrives late (external positioning, the estimator's own
+  // lag): the actor sees its state part (p + s, R, v, w) observation_delay control steps
+  // late, and its position and linear velocity position_velocity_delay steps late, the
+  // larger of the two for each entry. The action history is the controller's own memory,
+  // never late. Until an episode has run that long, the first observation stands in.
+  int observation_delay = 0;
+  int position_velocity_delay = 0;
+  // The rotor speed fraction a command gets at episode step `step` (thrust_sag).
+  float sag_speed(int step) const {
+    const float t = step < episode_steps ? static_cast<float>(step) / static_cast<float>(episode_steps) : 1.0f;
+    return std::sqrt(1.0f - thrust_sag * t);
+  }
+  int largest_observation_delay() const {
+    return observation_delay > position_velocity_delay ? observation_delay : position_velocity_delay;
+  }
+  SteadyPush steady_push;
+  // A sagging battery: the thrust a command gives falls linearly over the episode, to
+  // 1 - thrust_sag of its value at the last step (the rotor speed by the square root, as
+  // thrust goes with the speed squared). 0: a battery that holds.
+  float thrust_sag = 0;
 
   // Termination and truncation.
   float position_limit = 0.6f;
@@ -141,6 +172,10 @@ inline MdpConfig under_paper_conditions(const MdpConfig& trained) {
   c.disturbance_distribution = p.disturbance_distribution;
   c.disturbance_force = p.disturbance_force;
   c.disturbance_torque = p.disturbance_torque;
+  c.observation_delay = p.observation_delay;
+  c.position_velocity_delay = p.position_velocity_delay;
+  c.steady_push = p.steady_push;
+  c.thrust_sag = p.thrust_sag;
   c.position_limit = p.position_limit;
   c.linear_velocity_limit = p.linear_velocity_limit;
   c.angular_velocity_limit = p.angular_velocity_limit;

@@ -1,5 +1,7 @@
 #include "core/mdp/mdp_config_json.hpp"
 
+#include <cmath>
+
 #include "core/util/json_fields.hpp"
 
 namespace rotorlab {
@@ -49,6 +51,13 @@ void visit_fields(RandomisationConfig& c, V&& v) {
 }
 
 template <class V>
+void visit_fields(SteadyPush& p, V&& v) {
+  v("x", p.x);
+  v("y", p.y);
+  v("z", p.z);
+}
+
+template <class V>
 void visit_fields(MdpConfig& c, V&& v) {
   v("observation_noise", c.observation_noise);
   v("disturbances", c.disturbances);
@@ -68,6 +77,10 @@ void visit_fields(MdpConfig& c, V&& v) {
   v("disturbance_distribution", c.disturbance_distribution);
   v("disturbance_force", c.disturbance_force);
   v("disturbance_torque", c.disturbance_torque);
+  v("observation_delay", c.observation_delay);
+  v("position_velocity_delay", c.position_velocity_delay);
+  v("steady_push", c.steady_push);
+  v("thrust_sag", c.thrust_sag);
   v("position_limit", c.position_limit);
   v("linear_velocity_limit", c.linear_velocity_limit);
   v("angular_velocity_limit", c.angular_velocity_limit);
@@ -137,6 +150,17 @@ void validate_mdp_config(const MdpConfig& c, const std::string& where) {
   require_non_negative(where + ".position_integral_gain", c.position_integral_gain);
   require_positive(where + ".position_integral_limit", c.position_integral_limit);
   // A factor 1 - spread must stay positive: mass, inertia and time constant must.
+  for (const auto& [field, delay] : {std::pair<std::string, int>{where + ".observation_delay", c.observation_delay},
+                                     {where + ".position_velocity_delay", c.position_velocity_delay}})
+    if (delay < 0 || delay > kMaxObservationDelay)
+      field_error(field, "must be from 0 to " + std::to_string(kMaxObservationDelay) + " control steps, got " +
+                             std::to_string(delay));
+  for (const auto& [field, push] : {std::pair<std::string, float>{where + ".steady_push.x", c.steady_push.x},
+                                    {where + ".steady_push.y", c.steady_push.y},
+                                    {where + ".steady_push.z", c.steady_push.z}})
+    if (!(std::abs(push) <= 1)) field_error(field, "must be a fraction of the weight in [-1, 1], got " + std::to_string(push));
+  if (!(c.thrust_sag >= 0 && c.thrust_sag <= 0.9))
+    field_error(where + ".thrust_sag", "must be a fraction of the thrust in [0, 0.9], got " + std::to_string(c.thrust_sag));
   const RandomisationConfig& r = c.randomisation;
   for (const auto& [field, spread] : {std::pair<std::string, float>{where + ".randomisation.mass", r.mass},
                                       {where + ".randomisation.inertia", r.inertia},

@@ -3,6 +3,6 @@
 namespace rotorlab {
 
 template void rk4_step<float, float>(const DynamicsConstants<float>&, QuadrotorState<float>&, const float*,
-                                     const Disturbance<float>&);
+                                     const Disturbance<float>&, float);
 
 }  // namespace rotorlab

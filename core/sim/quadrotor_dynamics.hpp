@@ -157,14 +157,15 @@ ROTORLAB_INLINE void rk4_stages(const DynamicsConstants<S>& c, QuadrotorState<T>
 
 // One control step: actions in [-1, 1] (clamped here) become RPM setpoints held over
 // the four RK4 stages; afterwards the quaternion is renormalised and the rotor speeds
-// clamped to their range.
+// clamped to their range. `speed`: the fraction of its setpoint a command gets (below 1
+// when the battery sags, MdpConfig::thrust_sag).
 template <typename T, typename S>
 inline void rk4_step(const DynamicsConstants<S>& c, QuadrotorState<T>& s, const T action[kRotors],
-                     const Disturbance<T>& d) {
+                     const Disturbance<T>& d, T speed) {
   T sp[kRotors];
   for (int r = 0; r < kRotors; ++r) {
     const T a = clamp_to(action[r], T(-1), T(1));
-    sp[r] = c.rpm_min + (a + T(1)) * T(0.5) * T(c.rpm_max - c.rpm_min);
+    sp[r] = (c.rpm_min + (a + T(1)) * T(0.5) * T(c.rpm_max - c.rpm_min)) * speed;
     if (!c.rotor_delay) s.rpm()[r] = sp[r];
   }
   if (c.thrust_along_body_z && c.diagonal_inertia) {  // the Crazyflie
@@ -185,10 +186,16 @@ inline void rk4_step(const DynamicsConstants<S>& c, QuadrotorState<T>& s, const 
   for (int i = 0; i < 4; ++i) s.orientation()[i] *= inv_norm;
 }
 
+template <typename T, typename S>
+inline void rk4_step(const DynamicsConstants<S>& c, QuadrotorState<T>& s, const T action[kRotors],
+                     const Disturbance<T>& d) {
+  rk4_step(c, s, action, d, T(1));
+}
+
 // The single environment's step is compiled once, in quadrotor_dynamics.cpp, with the
 // flags that suit scalar code (see core/CMakeLists.txt); without this every file that
 // steps a float state would carry its own copy and the linker could pick any of them.
 extern template void rk4_step<float, float>(const DynamicsConstants<float>&, QuadrotorState<float>&,
-                                            const float*, const Disturbance<float>&);
+                                            const float*, const Disturbance<float>&, float);
 
 }  // namespace rotorlab
