@@ -20,7 +20,16 @@ add_custom_command(
   DEPENDS ${ROTORLAB_MODEL_PRESET_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_model_presets.cmake
   COMMENT "Embedding the airframe presets (models/*.json)"
   VERBATIM)
-add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES} ${ROTORLAB_MODEL_PRESET_SOURCE})
+# The flight readiness suite (configs/readiness.json) compiled in the same way: core/rl/readiness.hpp.
+set(ROTORLAB_READINESS_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/readiness_suite_file.cpp)
+add_custom_command(
+  OUTPUT ${ROTORLAB_READINESS_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ROTORLAB_READINESS_SOURCE} -DFILE=${CMAKE_SOURCE_DIR}/configs/readiness.json
+          -DSYMBOL=kReadinessSuiteText -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/configs/readiness.json ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding the flight readiness suite (configs/readiness.json)"
+  VERBATIM)
+add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES} ${ROTORLAB_MODEL_PRESET_SOURCE} ${ROTORLAB_READINESS_SOURCE})
 target_include_directories(rotorlab_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rotorlab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 

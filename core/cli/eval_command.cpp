@@ -16,6 +16,7 @@
 #include "core/rl/training_run.hpp"
 #include "core/rl/perturbed_evaluation.hpp"
 #include "core/rl/policy_export.hpp"
+#include "core/rl/readiness.hpp"
 #include "core/run/run_record.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/json_limits.hpp"
@@ -33,7 +34,8 @@ struct EvalOptions {
   std::string checkpoint, header, overrides, model;
   int episodes = 256, threads = 2;
   uint64_t seed = 12345;
-  bool as_json = false;
+  bool as_json = false, readiness = false;
+  std::string conditions;        // a readiness suite file (--conditions)
   std::vector<double> perturb;  // relative spreads
   int perturb_models = 32, perturb_episodes = 16;
 };
@@ -85,10 +87,32 @@ EvaluatedPolicy from_header(const std::string& path, const std::string& model) {
   return p;
 }
 
+// --readiness: the policy flown under every condition of the suite (readiness.hpp).
+void print_readiness(const EvalOptions& o, const EvaluatedPolicy& policy) {
+  if (!o.overrides.empty() || !o.perturb.empty())
+    throw CommandError("--readiness flies its own conditions (configs/readiness.json, or --conditions FILE): "
+                       "leave out --eval-overrides and --perturb");
+  TrainingConfig judged = policy.config;
+  if (!o.model.empty()) judged.model = model_option(o.model);
+  const ReadinessSuite suite = o.conditions.empty() ? default_readiness_suite() : load_readiness_suite(o.conditions);
+  WorkerThread helper(o.threads == 2);
+  const ReadinessReport report = run_readiness(policy.actor, judged, suite, o.episodes, o.seed, &helper);
+  if (o.as_json) {
+    nlohmann::json out = readiness_to_json(report);
+    out.update({{"step", policy.step}, {"model", judged.model.name}});
+    std::cout << out.dump() << "\n";
+    return;
+  }
+  std::printf("flight readiness of the policy after %lld steps on %s, %d episodes and the 20 s hover test per condition\n\n%s",
+              static_cast<long long>(policy.step), judged.model.name.c_str(), o.episodes,
+              readiness_table(report).c_str());
+}
+
 void run_eval(const EvalOptions& o) {
   if (o.checkpoint.empty() == o.header.empty())
     throw CommandError("eval flies a run's --checkpoint DIR or a firmware --header FILE: give one of them");
   const EvaluatedPolicy policy = o.header.empty() ? from_checkpoint(o.checkpoint) : from_header(o.header, o.model);
+  if (o.readiness || !o.conditions.empty()) return print_readiness(o, policy);
   // --eval-overrides: the same JSON as `rotorlab train --eval-overrides`.
   const auto overrides = o.overrides.empty() ? nlohmann::json::object() : read_json_file(o.overrides);
   EvaluationSetting s = evaluation_setting(policy.config, overrides);
@@ -149,6 +173,10 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--episodes", o.episodes, "Episodes")->check(whole_number(1, kMaxEvaluationEpisodes));
   cmd->add_option("--seed", o.seed, "Evaluation seed")->check(seed_number());
   cmd->add_flag("--json", o.as_json, "Print one JSON object");
+  cmd->add_flag("--readiness", o.readiness,
+                "Fly the flight readiness suite instead (configs/readiness.json: heavier, lighter, weaker, late "
+                "state, noise, a steady push) and print a table and a verdict");
+  cmd->add_option("--conditions", o.conditions, "A readiness suite file of your own (implies --readiness)");
   cmd->add_option("--threads", o.threads, kThreadsHelp)->check(whole_number(1, 2));
   cmd->add_option("--eval-overrides", o.overrides, "JSON overrides of the MDP/model to fly under (as train's)");
   cmd->add_option("--model", o.model, "Fly on this airframe: a preset or a model JSON file (default: the trained one)");

@@ -1,0 +1,200 @@
+#include "core/rl/readiness.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include "core/mdp/mdp_config_json.hpp"
+#include "core/sim/quadrotor_model_json.hpp"
+#include "core/util/json_limits.hpp"
+
+namespace rotorlab {
+
+// configs/readiness.json as text (readiness_suite_file.cpp in the build folder).
+extern const char kReadinessSuiteText[];
+
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void bad(const std::string& field, const std::string& what) {
+  throw ConfigError("readiness field \"" + field + "\": " + what, field);
+}
+
+void only_known(const json& j, const std::string& where, const std::set<std::string>& known) {
+  if (!j.is_object()) bad(where, "must be an object, got " + j.dump());
+  for (const auto& item : j.items())
+    if (!known.count(item.key())) bad(where.empty() ? item.key() : where + "." + item.key(), "unknown field");
+}
+
+double fraction(const json& j, const std::string& field, double lo, double hi) {
+  if (!j.is_number()) bad(field, "must be a number, got " + j.dump());
+  const double x = j.get<double>();
+  if (!(x >= lo && x <= hi)) bad(field, "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + j.dump());
+  return x;
+}
+
+// Multiplies every number in `j` by `factor`; how many there were.
+int scale_numbers(json& j, double factor) {
+  if (j.is_number()) {
+    j = j.get<double>() * factor;
+    return 1;
+  }
+  int n = 0;
+  if (j.is_array() || j.is_object())
+    for (auto& item : j) n += scale_numbers(item, factor);
+  return n;
+}
+
+}  // namespace
+
+ReadinessSuite readiness_suite_from_json(const json& j) {
+  only_known(j, "", {"about", "rule", "conditions"});
+  ReadinessSuite suite;
+  if (j.contains("rule")) {
+    const json& r = j["rule"];
+    only_known(r, "rule", {"min_hover_survival", "max_hover_error_xy_m"});
+    if (r.contains("min_hover_survival"))
+      suite.rule.min_hover_survival = fraction(r["min_hover_survival"], "rule.min_hover_survival", 0, 1);
+    if (r.contains("max_hover_error_xy_m"))
+      suite.rule.max_hover_error_xy_m = fraction(r["max_hover_error_xy_m"], "rule.max_hover_error_xy_m", 0, 10);
+  }
+  if (!j.contains("conditions") || !j["conditions"].is_array() || j["conditions"].empty())
+    bad("conditions", "must be a non-empty list of conditions");
+  std::set<std::string> names;
+  for (size_t i = 0; i < j["conditions"].size(); ++i) {
+    const json& c = j["conditions"][i];
+    const std::string where = "conditions[" + std::to_string(i) + "]";
+    only_known(c, where, {"name", "overrides", "scale"});
+    ReadinessCondition condition;
+    if (!c.contains("name") || !c["name"].is_string() || c["name"].get<std::string>().empty())
+      bad(where + ".name", "every condition needs a name");
+    condition.name = c["name"].get<std::string>();
+    if (!names.insert(condition.name).second) bad(where + ".name", "\"" + condition.name + "\" is named twice");
+    if (c.contains("overrides")) condition.overrides = c["overrides"];
+    if (c.contains("scale") && !c["scale"].is_object())
+      bad(where + ".scale", "must be an object of JSON pointers and factors, got " + c["scale"].dump());
+    const json scale = c.value("scale", json::object());
+    for (const auto& item : scale.items()) {
+      const std::string field = where + ".scale." + item.key();
+      if (!item.value().is_number() || !(item.value().get<double>() > 0) || !std::isfinite(item.value().get<double>()))
+        bad(field, "a factor must be a positive number, got " + item.value().dump());
+      condition.scale.emplace_back(item.key(), item.value().get<double>());
+    }
+    suite.conditions.push_back(std::move(condition));
+  }
+  return suite;
+}
+
+ReadinessSuite load_readiness_suite(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot open readiness file " + path);
+  try {
+    return readiness_suite_from_json(parse_json(in));
+  } catch (const json::exception& e) {
+    throw ConfigError("readiness file " + path + " is not valid JSON: " + e.what());
+  }
+}
+
+const ReadinessSuite& default_readiness_suite() {
+  static const ReadinessSuite suite = readiness_suite_from_json(parse_json(std::string(kReadinessSuiteText)));
+  return suite;
+}
+
+EvaluationSetting readiness_setting(const TrainingConfig& trained, const ReadinessCondition& condition) {
+  const std::string in = "readiness condition \"" + condition.name + "\": ";
+  try {
+    EvaluationSetting s = evaluation_setting(trained, condition.overrides);
+    if (condition.scale.empty()) return s;
+    json j = {{"model", model_to_json(s.model)}, {"mdp", mdp_config_to_json(s.mdp)}};
+    for (const auto& [pointer, factor] : condition.scale) {
+      json::json_pointer at;
+      try {
+        at = json::json_pointer(pointer);
+      } catch (const json::exception&) {
+        throw ConfigError(in + "scale key \"" + pointer + "\" is not a JSON pointer (e.g. \"/model/mass\")");
+      }
+      if (!j.contains(at)) throw ConfigError(in + "scale key \"" + pointer + "\" names no field of the model or MDP");
+      if (scale_numbers(j[at], factor) == 0)
+        throw ConfigError(in + "scale key \"" + pointer + "\" holds no number to scale");
+    }
+    s.model = model_from_json(j["model"]);
+    mdp_config_from_json(j["mdp"], "mdp", s.mdp);
+    validate_mdp_config(s.mdp);
+    return s;
+  } catch (const ConfigError& e) {
+    if (std::string(e.what()).rfind(in, 0) == 0) throw;
+    throw ConfigError(in + e.what(), e.field);
+  } catch (const std::invalid_argument& e) {  // the model's own checks
+    throw ConfigError(in + e.what());
+  }
+}
+
+bool passes_readiness_rule(const HoverResult& hover, const ReadinessRule& rule) {
+  return hover.episodes > 0 && hover.survival >= rule.min_hover_survival &&
+         hover.position_error_xy_m <= rule.max_hover_error_xy_m;
+}
+
+ReadinessReport run_readiness(const nn::Mlp<float>& actor, const TrainingConfig& trained, const ReadinessSuite& suite,
+                              int episodes, uint64_t seed, WorkerThread* helper,
+                              const std::function<void(int, int)>& progress) {
+  // Every condition's setting first, so a bad one fails before anything is flown.
+  std::vector<EvaluationSetting> settings;
+  for (const ReadinessCondition& c : suite.conditions) settings.push_back(readiness_setting(trained, c));
+  ReadinessReport report;
+  report.rule = suite.rule;
+  report.ready = true;
+  for (size_t i = 0; i < settings.size(); ++i) {
+    ReadinessRow row;
+    row.name = suite.conditions[i].name;
+    row.episodes = evaluate_policy(actor, settings[i].model, settings[i].mdp, episodes, seed, helper);
+    row.hover = hover_test(actor, settings[i].model, settings[i].mdp, episodes, seed + 1, kHoverTestSteps, helper);
+    row.passes = passes_readiness_rule(row.hover, suite.rule);
+    report.ready = report.ready && row.passes;
+    report.rows.push_back(std::move(row));
+    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(settings.size()));
+  }
+  return report;
+}
+
+json readiness_to_json(const ReadinessReport& report) {
+  json rows = json::array();
+  for (const ReadinessRow& r : report.rows)
+    rows.push_back({{"name", r.name},
+                    {"passes", r.passes},
+                    {"episode_length_mean", r.episodes.length_mean},
+                    {"hover_survival", r.hover.survival},
+                    // A hover test nobody survived has no error: null, not infinity.
+                    {"hover_position_error_xy_m",
+                     std::isfinite(r.hover.position_error_xy_m) ? json(r.hover.position_error_xy_m) : json(nullptr)}});
+  return {{"ready", report.ready},
+          {"rule", {{"min_hover_survival", report.rule.min_hover_survival},
+                    {"max_hover_error_xy_m", report.rule.max_hover_error_xy_m}}},
+          {"conditions", rows}};
+}
+
+std::string readiness_table(const ReadinessReport& report) {
+  std::string out = "| condition | episode length | hover survival | hover error xy (m) | passes |\n|---|---:|---:|---:|:---:|\n";
+  int failed = 0;
+  for (const ReadinessRow& r : report.rows) {
+    char line[512];
+    char error[32];
+    if (std::isfinite(r.hover.position_error_xy_m))
+      std::snprintf(error, sizeof error, "%.3f", r.hover.position_error_xy_m);
+    else
+      std::snprintf(error, sizeof error, "-");
+    std::snprintf(line, sizeof line, "| %s | %.1f | %.1f %% | %s | %s |\n", r.name.c_str(), r.episodes.length_mean,
+                  100 * r.hover.survival, error, r.passes ? "yes" : "NO");
+    out += line;
+    failed += r.passes ? 0 : 1;
+  }
+  char verdict[256];
+  std::snprintf(verdict, sizeof verdict,
+                "%s: %d of %zu conditions pass (hover survival >= %.0f %%, hover error xy <= %.3f m)\n",
+                report.ready ? "ready" : "NOT ready", static_cast<int>(report.rows.size()) - failed, report.rows.size(),
+                100 * report.rule.min_hover_survival, report.rule.max_hover_error_xy_m);
+  return out + verdict;
+}
+
+}  // namespace rotorlab

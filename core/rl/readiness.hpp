@@ -1,0 +1,75 @@
+#pragma once
+// Flight readiness: how a policy flies drones that are not the model it trained on. A real
+// Crazyflie carries a battery and decks, its motors and props age, its state estimate
+// arrives late. The suite is data (configs/readiness.json, compiled in; a user may pass their
+// own): named conditions, each flown with eval's full evaluation (its episodes and the 20 s
+// hover test) under the paper's conditions with the condition's changes, and one pass rule
+// on the hover test that every condition is held to.
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/rl/evaluation.hpp"
+#include "core/rl/training_config.hpp"
+
+namespace rotorlab {
+
+// The evaluation setting (evaluation_setting: the paper's conditions) with `overrides`
+// applied ({"mdp": {...}, "model": {...}}), then every number under each `scale` entry's
+// JSON pointer into {"model": ..., "mdp": ...} multiplied by its factor ("/model/mass": 1.2).
+struct ReadinessCondition {
+  std::string name;
+  nlohmann::json overrides = nlohmann::json::object();
+  std::vector<std::pair<std::string, double>> scale;
+};
+
+struct ReadinessRule {
+  double min_hover_survival = 0.99;
+  double max_hover_error_xy_m = 0.03;
+};
+
+struct ReadinessSuite {
+  std::vector<ReadinessCondition> conditions;
+  ReadinessRule rule;
+};
+
+// {"rule": {...}, "conditions": [{"name", "overrides", "scale"}, ...]} ("about" is a
+// comment). Throws ConfigError naming the field ("conditions[3].scale", "rule.min_hover_survival").
+ReadinessSuite readiness_suite_from_json(const nlohmann::json& j);
+ReadinessSuite load_readiness_suite(const std::string& path);
+// configs/readiness.json as shipped.
+const ReadinessSuite& default_readiness_suite();
+
+// The model and MDP a condition flies for a policy trained with `trained`. Throws ConfigError
+// naming the condition when its changes make no valid model or MDP.
+EvaluationSetting readiness_setting(const TrainingConfig& trained, const ReadinessCondition& condition);
+
+struct ReadinessRow {
+  std::string name;
+  EvaluationResult episodes;
+  HoverResult hover;
+  bool passes = false;
+};
+
+struct ReadinessReport {
+  std::vector<ReadinessRow> rows;
+  ReadinessRule rule;
+  bool ready = false;  // every condition passes
+};
+
+bool passes_readiness_rule(const HoverResult& hover, const ReadinessRule& rule);
+
+// Flies every condition (`episodes` episodes from `seed`, the hover test from seed + 1, as
+// eval does); progress(done, total) after each condition.
+ReadinessReport run_readiness(const nn::Mlp<float>& actor, const TrainingConfig& trained, const ReadinessSuite& suite,
+                              int episodes, uint64_t seed, WorkerThread* helper = nullptr,
+                              const std::function<void(int, int)>& progress = {});
+
+nlohmann::json readiness_to_json(const ReadinessReport& report);
+// A Markdown table, one row per condition, and the verdict.
+std::string readiness_table(const ReadinessReport& report);
+
+}  // namespace rotorlab
