@@ -292,7 +292,7 @@ function(rotorlab_sil_suite name run_dir)
                        RESOURCE_LOCK rotorlab_build_tree)
   # Started through `cmake -E env` because the program only exists once the build test ran
   # (ctest would otherwise warn, when listing, that it cannot find it).
-  foreach(rotorlab_sil_case policy_header_self_test matches_environment hover figure_eight)
+  foreach(rotorlab_sil_case policy_header_self_test matches_environment hover hover_one_step_late figure_eight)
     add_test(NAME firmware_${name}_${rotorlab_sil_case}
       COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:rotorlab_firmware_${name}> --gtest_filter=firmware_sil.${rotorlab_sil_case})
     set_tests_properties(firmware_${name}_${rotorlab_sil_case} PROPERTIES FIXTURES_REQUIRED firmware_${name} TIMEOUT 120)

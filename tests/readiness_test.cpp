@@ -5,6 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include "core/control/policy_controller.hpp"
+#include "core/control/tracking.hpp"
+#include "core/control/trajectory.hpp"
+#include "core/mdp/position_integral.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -48,6 +53,8 @@ TEST(Readiness, TheCompiledInSuiteIsTheShippedFile) {
   EXPECT_EQ(file.rule.min_hover_survival, 0.99);
   EXPECT_EQ(file.rule.max_hover_error_xy_m, 0.03);
   EXPECT_EQ(file.conditions.front().name, "nominal");
+  EXPECT_EQ(built_in.figure_eight_periods_s, file.figure_eight_periods_s);
+  EXPECT_EQ(file.figure_eight_periods_s, (std::vector<double>{15, 5.5, 3.5}));
 }
 
 TEST(Readiness, EachConditionChangesWhatItSays) {
@@ -86,7 +93,8 @@ TEST(Readiness, AConditionsRowIsEvalsOwnNumbersUnderItsSetting) {
   const TrainingConfig trained;
   ReadinessSuite suite = readiness_suite_from_json(
       json::parse(R"({"rule": {"min_hover_survival": 0, "max_hover_error_xy_m": 10},
-                      "conditions": [{"name": "nominal"}, {"name": "late", "overrides": {"mdp": {"observation_delay": 1}}}]})"));
+                      "conditions": [{"name": "nominal"}, {"name": "late", "overrides": {"mdp": {"observation_delay": 1}}}],
+                      "figure_eight_periods_s": [5.5]})"));
   int calls = 0;
   const ReadinessReport r = run_readiness(actor, trained, suite, 8, 99, nullptr, [&](int done, int total) {
     EXPECT_EQ(done, ++calls);
@@ -111,7 +119,14 @@ TEST(Readiness, AConditionsRowIsEvalsOwnNumbersUnderItsSetting) {
   EXPECT_TRUE(passes_readiness_rule(fell, ReadinessRule{}));
   fell.position_error_xy_m = 0.031;
   EXPECT_FALSE(passes_readiness_rule(fell, ReadinessRule{}));
+  // The figure eight as `rotorlab track` flies it: the same numbers.
+  ASSERT_EQ(r.figure_eights.size(), 1u);
+  PolicyController controller(actor, s.mdp.actor_observation_dim(), training_clip(s.mdp), position_integral(s.mdp, s.model.dt));
+  const TrackingResult t = track(s.model, s.mdp, LissajousTrajectory(5.5), controller, TrackingConditions{});
+  EXPECT_EQ(r.figure_eights[0].lost_control, t.crashed);
+  EXPECT_EQ(r.figure_eights[0].rmse_m, t.rmse_m);
   const json j = readiness_to_json(r);
+  EXPECT_EQ(j["figure_eight"][0]["period_s"], 5.5);
   EXPECT_EQ(j["conditions"].size(), 2u);
   EXPECT_EQ(j["conditions"][1]["name"], "late");
   EXPECT_NE(readiness_table(r).find("| late |"), std::string::npos);
@@ -124,6 +139,9 @@ TEST(Readiness, BadSuiteFilesAreRefusedNamingTheField) {
   EXPECT_NE(error_of(json::parse(R"({"conditions": [{"name": "a"}, {"name": "a"}]})")).find("named twice"), std::string::npos);
   EXPECT_NE(error_of(json::parse(R"({"conditions": [{"name": "a", "scale": {"/model/mass": -1}}]})"))
                 .find("\"conditions[0].scale./model/mass\": a factor must be a positive number"),
+            std::string::npos);
+  EXPECT_NE(error_of(json::parse(R"({"figure_eight_periods_s": [15, -1], "conditions": [{"name": "a"}]})"))
+                .find("\"figure_eight_periods_s[1]\": must be from 0.5"),
             std::string::npos);
   EXPECT_NE(error_of(json::parse(R"({"rule": {"min_hover_survival": 2}, "conditions": [{"name": "a"}]})"))
                 .find("\"rule.min_hover_survival\": must be from 0"),
@@ -159,10 +177,12 @@ TEST(EvalCommand, ReadinessPrintsEveryConditionAndAVerdict) {
       << out;
   const json j = json::parse(out);
   EXPECT_EQ(j["conditions"].size(), default_readiness_suite().conditions.size());
+  EXPECT_EQ(j["figure_eight"].size(), 3u);
   EXPECT_FALSE(j["ready"].get<bool>());  // 1500 steps do not fly
   EXPECT_EQ(j["step"], 1500);
   ASSERT_EQ(rotorlab_cli_test::run("eval --checkpoint " + (base / "run").string() + " --readiness --episodes 4", &out), 0);
   EXPECT_NE(out.find("| state 2 steps late |"), std::string::npos) << out;
+  EXPECT_NE(out.find("| period 3.5 s |"), std::string::npos) << out;
   EXPECT_NE(out.find("NOT ready: "), std::string::npos) << out;
   std::ofstream(base / "mine.json") << R"({"conditions": [{"name": "heavy", "scale": {"/model/mass": "lots"}}]})";
   EXPECT_NE(rotorlab_cli_test::run("eval --checkpoint " + (base / "run").string() + " --conditions " +

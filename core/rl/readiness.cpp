@@ -5,7 +5,11 @@
 #include <fstream>
 #include <set>
 
+#include "core/control/policy_controller.hpp"
+#include "core/control/tracking.hpp"
+#include "core/control/trajectory.hpp"
 #include "core/mdp/mdp_config_json.hpp"
+#include "core/mdp/position_integral.hpp"
 #include "core/sim/quadrotor_model_json.hpp"
 #include "core/util/json_limits.hpp"
 
@@ -50,7 +54,7 @@ int scale_numbers(json& j, double factor) {
 }  // namespace
 
 ReadinessSuite readiness_suite_from_json(const json& j) {
-  only_known(j, "", {"about", "rule", "conditions"});
+  only_known(j, "", {"about", "rule", "conditions", "figure_eight_periods_s"});
   ReadinessSuite suite;
   if (j.contains("rule")) {
     const json& r = j["rule"];
@@ -59,6 +63,13 @@ ReadinessSuite readiness_suite_from_json(const json& j) {
       suite.rule.min_hover_survival = fraction(r["min_hover_survival"], "rule.min_hover_survival", 0, 1);
     if (r.contains("max_hover_error_xy_m"))
       suite.rule.max_hover_error_xy_m = fraction(r["max_hover_error_xy_m"], "rule.max_hover_error_xy_m", 0, 10);
+  }
+  if (j.contains("figure_eight_periods_s")) {
+    const json& periods = j["figure_eight_periods_s"];
+    if (!periods.is_array()) bad("figure_eight_periods_s", "must be a list of periods in s, got " + periods.dump());
+    for (size_t i = 0; i < periods.size(); ++i)
+      suite.figure_eight_periods_s.push_back(
+          fraction(periods[i], "figure_eight_periods_s[" + std::to_string(i) + "]", 0.5, 600));
   }
   if (!j.contains("conditions") || !j["conditions"].is_array() || j["conditions"].empty())
     bad("conditions", "must be a non-empty list of conditions");
@@ -155,6 +166,13 @@ ReadinessReport run_readiness(const nn::Mlp<float>& actor, const TrainingConfig&
     report.rows.push_back(std::move(row));
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(settings.size()));
   }
+  const EvaluationSetting nominal = evaluation_setting(trained, json::object());
+  for (double period : suite.figure_eight_periods_s) {
+    PolicyController controller(actor, nominal.mdp.actor_observation_dim(), training_clip(nominal.mdp),
+                                position_integral(nominal.mdp, nominal.model.dt));
+    const TrackingResult t = track(nominal.model, nominal.mdp, LissajousTrajectory(period), controller, TrackingConditions{});
+    report.figure_eights.push_back({period, t.rmse_m, t.crashed});
+  }
   return report;
 }
 
@@ -168,10 +186,16 @@ json readiness_to_json(const ReadinessReport& report) {
                     // A hover test nobody survived has no error: null, not infinity.
                     {"hover_position_error_xy_m",
                      std::isfinite(r.hover.position_error_xy_m) ? json(r.hover.position_error_xy_m) : json(nullptr)}});
+  json eights = json::array();
+  for (const FigureEightRow& f : report.figure_eights)
+    eights.push_back({{"period_s", f.period_s},
+                      {"rmse_m", f.lost_control ? json(nullptr) : json(f.rmse_m)},
+                      {"lost_control", f.lost_control}});
   return {{"ready", report.ready},
           {"rule", {{"min_hover_survival", report.rule.min_hover_survival},
                     {"max_hover_error_xy_m", report.rule.max_hover_error_xy_m}}},
-          {"conditions", rows}};
+          {"conditions", rows},
+          {"figure_eight", eights}};
 }
 
 std::string readiness_table(const ReadinessReport& report) {
@@ -188,6 +212,18 @@ std::string readiness_table(const ReadinessReport& report) {
                   100 * r.hover.survival, error, r.passes ? "yes" : "NO");
     out += line;
     failed += r.passes ? 0 : 1;
+  }
+  if (!report.figure_eights.empty()) {
+    out += "\n| figure eight (1 m, four cycles) | RMSE (m) |\n|---|---:|\n";
+    for (const FigureEightRow& f : report.figure_eights) {
+      char line[128];
+      if (f.lost_control)
+        std::snprintf(line, sizeof line, "| period %.1f s | lost control |\n", f.period_s);
+      else
+        std::snprintf(line, sizeof line, "| period %.1f s | %.3f |\n", f.period_s, f.rmse_m);
+      out += line;
+    }
+    out += "\n";
   }
   char verdict[256];
   std::snprintf(verdict, sizeof verdict,

@@ -4,7 +4,8 @@
 // arrives late. The suite is data (configs/readiness.json, compiled in; a user may pass their
 // own): named conditions, each flown with eval's full evaluation (its episodes and the 20 s
 // hover test) under the paper's conditions with the condition's changes, and one pass rule
-// on the hover test that every condition is held to.
+// on the hover test that every condition is held to; and the figure eight at a few periods
+// (what a user sees on the page's figure-eight buttons), reported without a rule.
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -34,6 +35,7 @@ struct ReadinessRule {
 struct ReadinessSuite {
   std::vector<ReadinessCondition> conditions;
   ReadinessRule rule;
+  std::vector<double> figure_eight_periods_s;  // flown as `rotorlab track` flies them (four cycles, 1 m)
 };
 
 // {"rule": {...}, "conditions": [{"name", "overrides", "scale"}, ...]} ("about" is a
@@ -54,8 +56,15 @@ struct ReadinessRow {
   bool passes = false;
 };
 
+struct FigureEightRow {
+  double period_s = 0;
+  double rmse_m = 0;  // infinite when control was lost
+  bool lost_control = false;
+};
+
 struct ReadinessReport {
   std::vector<ReadinessRow> rows;
+  std::vector<FigureEightRow> figure_eights;
   ReadinessRule rule;
   bool ready = false;  // every condition passes
 };
@@ -63,13 +72,14 @@ struct ReadinessReport {
 bool passes_readiness_rule(const HoverResult& hover, const ReadinessRule& rule);
 
 // Flies every condition (`episodes` episodes from `seed`, the hover test from seed + 1, as
-// eval does); progress(done, total) after each condition.
+// eval does), then the figure eights on the nominal setting; progress(done, total) after
+// each condition.
 ReadinessReport run_readiness(const nn::Mlp<float>& actor, const TrainingConfig& trained, const ReadinessSuite& suite,
                               int episodes, uint64_t seed, WorkerThread* helper = nullptr,
                               const std::function<void(int, int)>& progress = {});
 
 nlohmann::json readiness_to_json(const ReadinessReport& report);
-// A Markdown table, one row per condition, and the verdict.
+// Markdown tables, one row per condition and per figure eight, and the verdict.
 std::string readiness_table(const ReadinessReport& report);
 
 }  // namespace rotorlab

@@ -3,7 +3,8 @@
 # (`rotorlab train --seed N --steps 300001`, plus --config FILE if given), flies each with
 # `rotorlab eval --readiness --json` (configs/readiness.json, or --conditions FILE) and prints
 # one Markdown row per condition with each seed's hover error xy (m, or "fell" when the hover
-# survival is under the rule's) and how many seeds pass it, then the seeds that pass every one.
+# survival is under the rule's) and how many seeds pass it, the figure eights' RMSE, then the
+# seeds that pass every condition.
 # Trained runs are kept in --out and reused.
 #   tests/bench/readiness_seeds.sh [--seeds 1-10] [--steps 300001] [--config FILE] [--conditions FILE] [--out DIR] [--bin PATH]
 set -euo pipefail
@@ -50,6 +51,12 @@ for i, name in enumerate(names):
         cell = f"fell ({100 * c['hover_survival']:.1f} %)" if fell else f"{c['hover_position_error_xy_m']:.3f}"
         cells.append(cell if c["passes"] else f"**{cell}**")
     print(f"| {name} | " + " | ".join(cells) + f" | {passing}/{len(seeds)} |")
+for i, f in enumerate(runs[seeds[0]].get("figure_eight", [])):
+    cells = []
+    for s in seeds:
+        g = runs[s]["figure_eight"][i]
+        cells.append("lost control" if g["lost_control"] else f"{g['rmse_m']:.3f}")
+    print(f"| figure eight, period {f['period_s']:g} s (RMSE, m; no rule) | " + " | ".join(cells) + " | |")
 ready = [s for s in seeds if runs[s]["ready"]]
 print(f"\nrule: hover survival >= {100 * rule['min_hover_survival']:.0f} %, hover error xy <= {rule['max_hover_error_xy_m']} m "
       f"(bold: fails); seeds that pass every condition: {len(ready)}/{len(seeds)}")

@@ -159,6 +159,7 @@ struct Scenario {
   bool noise = true;        // the MDP's observation noise, when the run was trained with it
   bool disturbance = true;  // the MDP's disturbance magnitudes, when the run was trained with them
   int policy_hz = 500;      // the firmware's rate; the loop runs at twice this
+  double state_delay_s = 0; // the estimate reaches the controller this late (a real estimator's lag)
 };
 
 struct Flight {
@@ -235,9 +236,16 @@ Flight fly(const Scenario& sc) {
   Flight flight;
   double sum_sq = 0, sum_last = 0, sum_abs_z = 0;
   long samples = 0, samples_last = 0;
+  // The readings of the last `late` ticks: the controller gets the oldest (the first one
+  // until the flight is that old).
+  const long late = std::lround(sc.state_delay_s / period);
+  std::vector<rotorlab_state_t> readings(static_cast<size_t>(late + 1));
   for (long tick = 0; tick < ticks; ++tick) {
     input.now_us = static_cast<uint32_t>(std::lround(tick * period * 1e6));
-    input.state = estimator_reading(s, mdp.observation_noise && sc.noise ? &mdp : nullptr, &rng);
+    const rotorlab_state_t now = estimator_reading(s, mdp.observation_noise && sc.noise ? &mdp : nullptr, &rng);
+    if (tick == 0) std::fill(readings.begin(), readings.end(), now);
+    readings[static_cast<size_t>(tick % (late + 1))] = now;
+    input.state = readings[static_cast<size_t>((tick + 1) % (late + 1))];
     if (tick % std::lround(0.05 / period) == 0) rotorlab_controller_trigger(&controller, input.now_us);
     rotorlab_output_t out;
     rotorlab_controller_step(&controller, &input, &out);
@@ -437,6 +445,20 @@ TEST(firmware_sil, hover) {
   EXPECT_FALSE(trained.crashed);
   EXPECT_LT(std::abs(f.mean_error_last_10s_m - trained.mean_error_last_10s_m), kAgreementBoundM)
       << "the firmware flies differently from the Environment the policy was trained in";
+}
+
+// The same hover with the state estimate one control step (10 ms at the training's 100 Hz)
+// late, as a real Crazyflie's estimator delivers it: the policy trained without the delay
+// must still hold it (the readiness suite's "state 1 step late", here through the firmware).
+TEST(firmware_sil, hover_one_step_late) {
+  Scenario sc = perturbed_hover();
+  sc.name = "hover_one_step_late";
+  sc.state_delay_s = run_config().model.dt;
+  const Flight f = fly(sc);
+  EXPECT_FALSE(f.crashed) << f.why << " at " << f.crash_time_s << " s";
+  EXPECT_LT(f.mean_error_last_10s_m, kHoverMeanErrorBoundM);
+  EXPECT_EQ(f.deadline_misses, 0u);
+  EXPECT_EQ(f.policy_calls, 10000u);
 }
 
 // One cycle of the firmware's own figure-eight mode, the paper's slow cycle (T = 15 s, scale
