@@ -410,6 +410,13 @@ TEST(PolicyHeader, RejectsNamesThatWouldBreakTheCommentAndAnEmptyRpmRange) {
   info.algorithm = "sac */ int x;";
   expect_invalid(info, "algorithm");
   info = random_policy(PolicyActivation::fast_tanh, 14);
+  info.notes = {"fine", "ends */ the comment"};
+  expect_invalid(info, "notes");
+  info.notes = {"a\nnew line"};
+  expect_invalid(info, "notes");
+  info.notes = std::vector<std::string>(rotorlab::kMaxPolicyHeaderNotes + 1, "x");
+  expect_invalid(info, "notes");
+  info = random_policy(PolicyActivation::fast_tanh, 14);
   info.rpm_min = 22000;
   expect_invalid(info, "rpm_min, rpm_max");
 }
@@ -433,9 +440,14 @@ TEST(PolicyHeader, ReadsBackWhatItWroteAndRefusesAnEditedOrCutHeader) {
     info.steps = 123457;
     info.position_integral_gain = 0.25f;
     info.position_integral_limit = 0.3f;
+    info.algorithm = "sac";
+    info.notes = {"| condition | passes |", "| nominal | yes |", "ready: 1 of 1 conditions pass"};
     const std::string text = rotorlab::write_policy_header(info);
+    EXPECT_NE(text.find("\n * | nominal | yes |\n"), std::string::npos);
     const PolicyHeaderInfo back = rotorlab::read_policy_header(text);
     EXPECT_EQ(rotorlab::write_policy_header(back), text);
+    EXPECT_EQ(back.notes, info.notes);
+    EXPECT_EQ(back.algorithm, "sac");
     EXPECT_EQ(back.seed, info.seed);
     EXPECT_EQ(back.steps, info.steps);
     EXPECT_EQ(back.airframe, info.airframe);

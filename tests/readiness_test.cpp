@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "core/util/json_limits.hpp"
@@ -98,7 +99,7 @@ TEST(Readiness, AConditionsRowIsEvalsOwnNumbersUnderItsSetting) {
   int calls = 0;
   const ReadinessReport r = run_readiness(actor, trained, suite, 8, 99, nullptr, [&](int done, int total) {
     EXPECT_EQ(done, ++calls);
-    EXPECT_EQ(total, 2);
+    EXPECT_EQ(total, 3);  // two conditions and a figure eight
   });
   ASSERT_EQ(r.rows.size(), 2u);
   const EvaluationSetting s = evaluation_setting(trained, json::object());
@@ -190,6 +191,16 @@ TEST(EvalCommand, ReadinessPrintsEveryConditionAndAVerdict) {
                                    &out),
             0);
   EXPECT_NE(out.find("\"conditions[0].scale./model/mass\": a factor must be a positive number"), std::string::npos) << out;
+  // export --readiness: the table in the header's comment, and the header still reads back.
+  ASSERT_EQ(rotorlab_cli_test::run("export --checkpoint " + (base / "run").string() + " --readiness --out " +
+                                   (base / "p.h").string(), &out),
+            0)
+      << out;
+  std::ifstream in(base / "p.h");
+  const std::string header((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(header.find("\n * | state 2 steps late | "), std::string::npos);
+  EXPECT_NE(header.find("\n * NOT ready: "), std::string::npos);
+  ASSERT_EQ(rotorlab_cli_test::run("eval --header " + (base / "p.h").string() + " --episodes 4 --json", &out), 0) << out;
   EXPECT_NE(rotorlab_cli_test::run("eval --checkpoint " + (base / "run").string() + " --readiness --perturb 0.1", &out), 0);
   EXPECT_NE(out.find("leave out --eval-overrides and --perturb"), std::string::npos) << out;
   fs::remove_all(base);

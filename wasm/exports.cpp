@@ -20,6 +20,11 @@
 //   rl_rollout_sampled(session, drones, steps, seed) / rl_rollout(session, starts, ...)
 //       -> float buffer: drones lengths, then frames (see session.hpp)
 //   rl_figure_eight(session, period, scale, cycles, seed) -> JSON (rmse, rmse_xy, crashed), float buffer
+//   rl_readiness_start(session) -> job (the readiness suite on the kept policy, readiness.hpp);
+//   rl_readiness_advance(job) -> done (one condition or figure eight per call);
+//   rl_readiness_progress(job) -> pieces flown; rl_readiness_total(job);
+//   rl_readiness_result(job) -> JSON; rl_readiness_to_header(session, job): the header's
+//   comment carries its table from then on; rl_readiness_destroy(job)
 //   rl_export_header(session) -> text
 //   rl_bench_gemm(repeats) -> JSON: the matrix kernels on the recipe's shapes beside this
 //       module's own FMA peak (core/rl/gemm_benchmark.hpp)
@@ -45,6 +50,7 @@
 
 using rotorlab::FlightCheck;
 using rotorlab::PolicyEvaluation;
+using rotorlab::ReadinessRun;
 using rotorlab::web::TrainerSession;
 
 namespace {
@@ -285,6 +291,22 @@ EMSCRIPTEN_KEEPALIVE const char* rl_figure_eight(TrainerSession* s, double perio
 
 EMSCRIPTEN_KEEPALIVE const float* rl_floats() { return g_floats.data(); }
 EMSCRIPTEN_KEEPALIVE int rl_floats_size() { return static_cast<int>(g_floats.size()); }
+
+EMSCRIPTEN_KEEPALIVE ReadinessRun* rl_readiness_start(TrainerSession* s) {
+  return guarded([&] { return s->start_readiness().release(); }, nullptr);
+}
+EMSCRIPTEN_KEEPALIVE int rl_readiness_advance(ReadinessRun* job) {
+  return guarded([&] { return job->advance() ? 1 : 0; }, -1);
+}
+EMSCRIPTEN_KEEPALIVE int rl_readiness_progress(ReadinessRun* job) { return job->done_pieces(); }
+EMSCRIPTEN_KEEPALIVE int rl_readiness_total(ReadinessRun* job) { return job->total(); }
+EMSCRIPTEN_KEEPALIVE const char* rl_readiness_result(ReadinessRun* job) {
+  return finite_json(rotorlab::readiness_to_json(job->report()));
+}
+EMSCRIPTEN_KEEPALIVE void rl_readiness_to_header(TrainerSession* s, ReadinessRun* job) {
+  s->set_header_notes(rotorlab::readiness_notes(job->report()));
+}
+EMSCRIPTEN_KEEPALIVE void rl_readiness_destroy(ReadinessRun* job) { delete job; }
 
 EMSCRIPTEN_KEEPALIVE const char* rl_export_header(TrainerSession* s) {
   return guarded([&] { return text(s->export_header()); }, nullptr);

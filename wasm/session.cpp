@@ -10,6 +10,7 @@
 #include "core/mdp/environment.hpp"
 #include "core/mdp/observation.hpp"
 #include "core/rl/checkpoint.hpp"
+#include "core/rl/flight_check.hpp"
 #include "core/rl/policy_export.hpp"
 #include "core/util/json_limits.hpp"
 
@@ -121,8 +122,15 @@ FigureEightFlight TrainerSession::figure_eight(const FigureEightOptions& o) cons
   return r;
 }
 
+std::unique_ptr<ReadinessRun> TrainerSession::start_readiness() {
+  return std::make_unique<ReadinessRun>(run_.kept_policy(), trainer_->config(), default_readiness_suite(),
+                                        kFlightCheckEpisodes, kFlightCheckSeed, &trainer_->helper());
+}
+
 std::string TrainerSession::export_header() const {
-  return write_policy_header(policy_header_info(*trainer_, run_.kept_policy(), run_.kept_step()));
+  PolicyHeaderInfo info = policy_header_info(*trainer_, run_.kept_policy(), run_.kept_step());
+  info.notes = header_notes_;
+  return write_policy_header(info);
 }
 
 std::string TrainerSession::checkpoint() { return checkpoint_bytes(*trainer_); }

@@ -10,6 +10,7 @@
 
 #include "core/mdp/initial_state.hpp"
 #include "core/rl/evaluation.hpp"
+#include "core/rl/readiness.hpp"
 #include "core/rl/trainer.hpp"
 #include "core/rl/training_config.hpp"
 #include "core/rl/training_run.hpp"
@@ -94,6 +95,11 @@ class TrainerSession {
   Rollout rollout(const std::vector<EpisodeStart>& starts, int steps, uint64_t seed) const;
   FigureEightFlight figure_eight(const FigureEightOptions& options) const;
 
+  // The flight readiness suite (configs/readiness.json) on the kept policy, in pieces.
+  std::unique_ptr<ReadinessRun> start_readiness();
+  // The lines the header's comment block carries from now on (readiness_notes).
+  void set_header_notes(std::vector<std::string> notes) { header_notes_ = std::move(notes); }
+
   // The kept policy's header (TrainingRun::kept_policy: a run that never flew keeps its best).
   std::string export_header() const;
   std::string checkpoint();
@@ -102,6 +108,7 @@ class TrainerSession {
   explicit TrainerSession(std::unique_ptr<Trainer> trainer);
   std::unique_ptr<Trainer> trainer_;
   TrainingRun run_;
+  std::vector<std::string> header_notes_;
 };
 
 

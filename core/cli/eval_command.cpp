@@ -197,11 +197,21 @@ void add_eval_command(CLI::App& app) {
 void add_export_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("export", "Write the policy as a firmware-ready C header");
   static std::string checkpoint, out;
+  static bool readiness = false;
   cmd->add_option("--checkpoint", checkpoint, "Run directory or checkpoint file")->required();
   cmd->add_option("--out", out, "Header file to write")->required();
+  cmd->add_flag("--readiness", readiness,
+                "Fly the flight readiness suite first and write its table and verdict into the header's comment");
   cmd->callback([] {
     check_replaceable(out, "--out", "policy header", kPolicyHeaderStart);
-    write_file_atomically(out, export_policy_header(*load_checkpoint(checkpoint_file(checkpoint).string())));
+    const auto trainer = load_checkpoint(checkpoint_file(checkpoint).string());
+    PolicyHeaderInfo info = policy_header_info(*trainer);
+    if (readiness) {
+      WorkerThread helper(true);
+      info.notes = readiness_notes(run_readiness(trainer->policy(), trainer->config(), default_readiness_suite(),
+                                                 kFlightCheckEpisodes, kFlightCheckSeed, &helper));
+    }
+    write_file_atomically(out, write_policy_header(info));
   });
 }
 

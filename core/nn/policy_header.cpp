@@ -79,6 +79,16 @@ void validate(const PolicyHeaderInfo& info) {
   if (info.airframe.empty()) fail("airframe is empty");
   validate_name("airframe", info.airframe);
   validate_name("algorithm", info.algorithm);
+  if (info.notes.size() > static_cast<size_t>(kMaxPolicyHeaderNotes))
+    fail("notes: at most " + std::to_string(kMaxPolicyHeaderNotes) + " lines, got " + std::to_string(info.notes.size()));
+  for (const std::string& note : info.notes) {
+    // Inside the comment block: nothing that ends it or starts a line of its own.
+    bool printable = note.size() <= 300 && note.rfind("Network: ", 0) != 0 && note.find("*/") == std::string::npos;
+    for (char c : note) printable = printable && c >= 0x20 && c < 0x7f;
+    if (!printable)
+      fail("notes: a line must be printable ASCII of at most 300 characters without \"*/\" (got \"" +
+           note.substr(0, 60) + "\")");
+  }
   if (!(std::isfinite(info.rpm_min) && std::isfinite(info.rpm_max) && info.rpm_min >= 0 && info.rpm_max > info.rpm_min))
     fail("rpm_min, rpm_max must be finite with 0 <= rpm_min < rpm_max (got " + std::to_string(info.rpm_min) + ", " +
          std::to_string(info.rpm_max) + ")");
@@ -194,6 +204,7 @@ void write_comment_block(std::ostream& out, const PolicyHeaderInfo& info, long p
          " * Training run: ";
   if (!info.algorithm.empty()) out << info.algorithm << ", ";
   out << "seed " << info.seed << ", " << info.steps << " steps, airframe \"" << info.airframe << "\".\n";
+  for (const std::string& note : info.notes) out << " * " << note << "\n";
   out << " * Network: ";
   out << info.layers.front().inputs;
   for (const PolicyHeaderLayer& layer : info.layers) out << " -> " << layer.outputs;
@@ -490,6 +501,20 @@ PolicyHeaderInfo read_policy_header(const std::string& text) {
   const std::string seed = define_value(text, "ROTORLAB_POLICY_SEED");
   info.seed = std::strtoull(seed.c_str(), nullptr, 10);
   info.steps = define_integer(text, "ROTORLAB_POLICY_STEPS", 0, std::numeric_limits<long long>::max());
+  // The lines between the training run's and the network's (headers written before notes have none).
+  {
+    const std::size_t run = text.find("\n * Training run: ");
+    const std::size_t first = run == std::string::npos ? run : text.find('\n', run + 1);
+    const std::size_t network = text.find("\n * Network: ");
+    if (first != std::string::npos && network != std::string::npos && first <= network)
+      for (std::size_t at = first; at < network && static_cast<int>(info.notes.size()) <= kMaxPolicyHeaderNotes;) {
+        const std::size_t end = text.find('\n', at + 1);
+        const std::string line = text.substr(at + 1, end - at - 1);
+        if (line.rfind(" * ", 0) != 0) unreadable("its comment block has a line that is not part of it");
+        info.notes.push_back(line.substr(3));
+        at = end;
+      }
+  }
   // Headers written before the algorithm was recorded have none.
   if (text.find("\n#define ROTORLAB_POLICY_ALGORITHM ") != std::string::npos)
     info.algorithm = define_string(text, "ROTORLAB_POLICY_ALGORITHM");

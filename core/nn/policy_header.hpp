@@ -35,6 +35,9 @@ struct PolicyHeaderInfo {
   uint64_t seed = 0;
   int64_t steps = 0;
   std::string algorithm;     // what trained it, the configuration's name ("td3", "sac"); may be empty
+  // Lines for the comment block after the training run's (e.g. the flight readiness table):
+  // printable ASCII, no "*/", at most kMaxPolicyHeaderNotes lines of 300 characters.
+  std::vector<std::string> notes;
   std::string airframe;      // the model's name, e.g. "crazyflie_brushless"; letters, digits, '_', '-', '.'
   float rpm_min = 0, rpm_max = 21702;  // the model's rotor speed range: a = -1 and a = 1 command these
   PolicyActivation activation = PolicyActivation::fast_tanh;
@@ -46,6 +49,8 @@ struct PolicyHeaderInfo {
   std::vector<float> test_observation;    // a real observation ...
   std::vector<float> test_action;         // ... and the trainer's own action for it
 };
+
+constexpr int kMaxPolicyHeaderNotes = 100;
 
 // Renders the header. Validates first (dimensions chain, array sizes, finite values, the
 // test pair agreeing with the network) and throws std::invalid_argument naming the field.

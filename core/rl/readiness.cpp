@@ -147,33 +147,51 @@ bool passes_readiness_rule(const HoverResult& hover, const ReadinessRule& rule) 
          hover.position_error_xy_m <= rule.max_hover_error_xy_m;
 }
 
+ReadinessRun::ReadinessRun(const nn::Mlp<float>& actor, const TrainingConfig& trained, const ReadinessSuite& suite,
+                           int episodes, uint64_t seed, WorkerThread* helper)
+    : actor_(actor),
+      suite_(suite),
+      nominal_(evaluation_setting(trained, json::object())),
+      episodes_(episodes),
+      seed_(seed),
+      helper_(helper) {
+  for (const ReadinessCondition& c : suite.conditions) settings_.push_back(readiness_setting(trained, c));
+  report_.rule = suite.rule;
+  report_.ready = true;
+}
+
+bool ReadinessRun::advance() {
+  if (done()) return true;
+  const size_t i = static_cast<size_t>(done_);
+  if (i < settings_.size()) {
+    const EvaluationSetting& s = settings_[i];
+    ReadinessRow row;
+    row.name = suite_.conditions[i].name;
+    row.episodes = evaluate_policy(actor_, s.model, s.mdp, episodes_, seed_, helper_);
+    row.hover = hover_test(actor_, s.model, s.mdp, episodes_, seed_ + 1, kHoverTestSteps, helper_);
+    row.passes = passes_readiness_rule(row.hover, suite_.rule);
+    report_.ready = report_.ready && row.passes;
+    report_.rows.push_back(std::move(row));
+  } else {
+    const double period = suite_.figure_eight_periods_s[i - settings_.size()];
+    PolicyController controller(actor_, nominal_.mdp.actor_observation_dim(), training_clip(nominal_.mdp),
+                                position_integral(nominal_.mdp, nominal_.model.dt));
+    const TrackingResult t = track(nominal_.model, nominal_.mdp, LissajousTrajectory(period), controller, TrackingConditions{});
+    report_.figure_eights.push_back({period, t.rmse_m, t.crashed});
+  }
+  ++done_;
+  return done();
+}
+
 ReadinessReport run_readiness(const nn::Mlp<float>& actor, const TrainingConfig& trained, const ReadinessSuite& suite,
                               int episodes, uint64_t seed, WorkerThread* helper,
                               const std::function<void(int, int)>& progress) {
-  // Every condition's setting first, so a bad one fails before anything is flown.
-  std::vector<EvaluationSetting> settings;
-  for (const ReadinessCondition& c : suite.conditions) settings.push_back(readiness_setting(trained, c));
-  ReadinessReport report;
-  report.rule = suite.rule;
-  report.ready = true;
-  for (size_t i = 0; i < settings.size(); ++i) {
-    ReadinessRow row;
-    row.name = suite.conditions[i].name;
-    row.episodes = evaluate_policy(actor, settings[i].model, settings[i].mdp, episodes, seed, helper);
-    row.hover = hover_test(actor, settings[i].model, settings[i].mdp, episodes, seed + 1, kHoverTestSteps, helper);
-    row.passes = passes_readiness_rule(row.hover, suite.rule);
-    report.ready = report.ready && row.passes;
-    report.rows.push_back(std::move(row));
-    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(settings.size()));
+  ReadinessRun run(actor, trained, suite, episodes, seed, helper);
+  while (!run.done()) {
+    run.advance();
+    if (progress) progress(run.done_pieces(), run.total());
   }
-  const EvaluationSetting nominal = evaluation_setting(trained, json::object());
-  for (double period : suite.figure_eight_periods_s) {
-    PolicyController controller(actor, nominal.mdp.actor_observation_dim(), training_clip(nominal.mdp),
-                                position_integral(nominal.mdp, nominal.model.dt));
-    const TrackingResult t = track(nominal.model, nominal.mdp, LissajousTrajectory(period), controller, TrackingConditions{});
-    report.figure_eights.push_back({period, t.rmse_m, t.crashed});
-  }
-  return report;
+  return run.report();
 }
 
 json readiness_to_json(const ReadinessReport& report) {
@@ -231,6 +249,19 @@ std::string readiness_table(const ReadinessReport& report) {
                 report.ready ? "ready" : "NOT ready", static_cast<int>(report.rows.size()) - failed, report.rows.size(),
                 100 * report.rule.min_hover_survival, report.rule.max_hover_error_xy_m);
   return out + verdict;
+}
+
+std::vector<std::string> readiness_notes(const ReadinessReport& report) {
+  std::vector<std::string> lines;
+  const std::string table = readiness_table(report);
+  size_t at = 0;
+  while (at < table.size()) {
+    const size_t end = table.find('\n', at);
+    const std::string line = table.substr(at, end - at);
+    if (!line.empty()) lines.push_back(line);
+    at = end == std::string::npos ? table.size() : end + 1;
+  }
+  return lines;
 }
 
 }  // namespace rotorlab

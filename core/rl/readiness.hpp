@@ -71,9 +71,35 @@ struct ReadinessReport {
 
 bool passes_readiness_rule(const HoverResult& hover, const ReadinessRule& rule);
 
+// The suite in pieces, one condition or figure eight per advance() (for a driver with a time
+// budget, the browser's worker), the same numbers as run_readiness. Every condition's
+// setting is made at construction, so a bad one throws before anything is flown. It keeps
+// a copy of the actor.
+class ReadinessRun {
+ public:
+  ReadinessRun(const nn::Mlp<float>& actor, const TrainingConfig& trained, const ReadinessSuite& suite, int episodes,
+               uint64_t seed, WorkerThread* helper = nullptr);
+  bool advance();  // flies the next piece; true once all are flown
+  bool done() const { return done_ == total(); }
+  int done_pieces() const { return done_; }
+  int total() const { return static_cast<int>(settings_.size() + suite_.figure_eight_periods_s.size()); }
+  const ReadinessReport& report() const { return report_; }
+
+ private:
+  nn::Mlp<float> actor_;
+  ReadinessSuite suite_;
+  std::vector<EvaluationSetting> settings_;
+  EvaluationSetting nominal_;
+  int episodes_;
+  uint64_t seed_;
+  WorkerThread* helper_;
+  int done_ = 0;
+  ReadinessReport report_;
+};
+
 // Flies every condition (`episodes` episodes from `seed`, the hover test from seed + 1, as
 // eval does), then the figure eights on the nominal setting; progress(done, total) after
-// each condition.
+// each piece.
 ReadinessReport run_readiness(const nn::Mlp<float>& actor, const TrainingConfig& trained, const ReadinessSuite& suite,
                               int episodes, uint64_t seed, WorkerThread* helper = nullptr,
                               const std::function<void(int, int)>& progress = {});
@@ -81,5 +107,7 @@ ReadinessReport run_readiness(const nn::Mlp<float>& actor, const TrainingConfig&
 nlohmann::json readiness_to_json(const ReadinessReport& report);
 // Markdown tables, one row per condition and per figure eight, and the verdict.
 std::string readiness_table(const ReadinessReport& report);
+// The same as lines for a policy header's comment block (policy_header.hpp, notes).
+std::vector<std::string> readiness_notes(const ReadinessReport& report);
 
 }  // namespace rotorlab

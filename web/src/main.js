@@ -23,6 +23,7 @@ import { checkHeader, CHECKPOINT_TYPE, HEADER_TYPE, readFileBytes, saveFile } fr
 import { checkText, finishedText } from './flight-status.js';
 import { errorText } from './protocol.js';
 import { moduleDescription } from './module-choice.js';
+import { readinessVerdict, renderReadiness } from './readiness-table.js';
 import { FlightScene } from './scene.js';
 import { ALGORITHMS, RECIPES, algorithmOf, checkpointFileName, defaultSettings, headerFileName, recipeOf, trainingConfig } from './settings.js';
 import { eta, formatBytes, formatDuration, formatGflops, formatRate, formatSteps } from './stats.js';
@@ -133,6 +134,32 @@ client.on('finished', (m) => {
   $('stat-eta').textContent = '0 s';
   setStatus(finishedText(m));
   refreshControls();
+  flyReadiness();
+});
+
+// Once a run has ended: the readiness suite in the worker, its progress, then its table.
+async function flyReadiness() {
+  const run = page.finishedAt;
+  page.readiness = null;
+  $('readiness').hidden = false;
+  $('readiness-progress').hidden = false;
+  $('readiness-progress').value = 0;
+  $('readiness-table').replaceChildren();
+  $('readiness-verdict').textContent = 'Flying the readiness suite…';
+  try {
+    const r = await client.request('readiness');
+    if (page.finishedAt !== run) return;  // a newer run took the page meanwhile
+    page.readiness = r.report;
+    renderReadiness($('readiness-table'), r.report);
+    $('readiness-verdict').textContent = readinessVerdict(r.report);
+    $('readiness-progress').hidden = true;
+  } catch (e) {
+    if (page.finishedAt === run) $('readiness-verdict').textContent = `The readiness suite could not fly: ${errorText(e)}`;
+  }
+}
+
+client.on('readiness-progress', (m) => {
+  $('readiness-progress').value = m.total ? m.done / m.total : 0;
 });
 
 client.on('error', (m) => fail(m.message));
@@ -174,6 +201,8 @@ $('start').addEventListener('click', () => {
   page.checks = [];
   $('stat-check').textContent = '–';
   page.finishedAt = null;
+  page.readiness = null;
+  $('readiness').hidden = true;
   page.hasRun = true;
   page.seed = settings.seed;
   const airframe = typeof settings.airframe === 'string' ? settings.airframe : settings.airframe.name;
@@ -198,6 +227,9 @@ $('pause').addEventListener('click', () => {
 $('reset').addEventListener('click', () => {
   showError('');
   page.hasRun = false;
+  page.finishedAt = null;
+  page.readiness = null;
+  $('readiness').hidden = true;
   page.evaluations = [];
   page.checks = [];
   $('stat-check').textContent = '–';

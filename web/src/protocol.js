@@ -5,7 +5,7 @@
 // Page -> worker: commands. Those with an `id` are requests and get exactly one
 // `reply` with the same id ({ok: true, result} or {ok: false, error}).
 // Worker -> page: `ready`, `state`, `progress`, `evaluation`, `flight-check`, `finished`,
-// `error`, `reply`.
+// `readiness-progress`, `error`, `reply`.
 
 export const STATES = Object.freeze(['idle', 'running', 'paused', 'finished']);
 
@@ -17,6 +17,7 @@ const COMMANDS = {
   rollout: { id: 'number', drones: 'number', steps: 'number', seed: 'number', starts: 'object?' },
   'figure-eight': { id: 'number', period: 'number', scale: 'number', cycles: 'number' },
   'export-header': { id: 'number' },
+  readiness: { id: 'number' },
   'check-model': { id: 'number', model: 'object' },
   'save-checkpoint': { id: 'number' },
   'load-checkpoint': { id: 'number', bytes: 'object' },
@@ -31,6 +32,7 @@ const EVENTS = {
   evaluation: { step: 'number', lengthMean: 'number', lengthStd: 'number', returnMean: 'number', returnStd: 'number' },
   'flight-check': { step: 'number', flies: 'boolean', lengthMean: 'number', elapsed: 'number' },
   finished: { step: 'number', elapsed: 'number', flight: 'object?' },
+  'readiness-progress': { done: 'number', total: 'number' },
   error: { message: 'string' },
   reply: { id: 'number', ok: 'boolean' },
 };

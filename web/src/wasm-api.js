@@ -238,3 +238,35 @@ export class FlightCheckJob {
     this.handle = 0;
   }
 }
+
+// The flight readiness suite on the kept policy (core/rl/readiness.hpp), one condition or
+// figure eight per advance(); toHeader() puts its table into the header's comment from then on.
+export class ReadinessJob {
+  constructor(trainer) {
+    this.m = trainer.m;
+    this.trainer = trainer;
+    this.handle = this.m._rl_readiness_start(trainer.handle);
+    if (!this.handle) throw new Error(lastError(this.m));
+  }
+  advance() {
+    const r = this.m._rl_readiness_advance(this.handle);
+    if (r < 0) throw new Error(lastError(this.m));
+    return r === 1;
+  }
+  get done() {
+    return this.m._rl_readiness_progress(this.handle);
+  }
+  get total() {
+    return this.m._rl_readiness_total(this.handle);
+  }
+  result() {
+    return json(this.m, this.m._rl_readiness_result(this.handle));
+  }
+  toHeader() {
+    this.m._rl_readiness_to_header(this.trainer.handle, this.handle);
+  }
+  destroy() {
+    if (this.handle) this.m._rl_readiness_destroy(this.handle);
+    this.handle = 0;
+  }
+}

@@ -5,7 +5,7 @@ import { ChunkSizer, RateMeter } from './chunking.js';
 import { errorText, event, replyError, replyOk, transferables, validateCommand } from './protocol.js';
 import { moduleNames } from './module-choice.js';
 import { canResume } from './run-control.js';
-import { EvaluationJob, FlightCheckJob, moduleConstants, WasmTrainer } from './wasm-api.js';
+import { EvaluationJob, FlightCheckJob, moduleConstants, ReadinessJob, WasmTrainer } from './wasm-api.js';
 
 const DEFAULT_EVALUATION = { episodes: 32, seed: 12345 }; // every evaluation_interval steps (the module's)
 const PROGRESS_INTERVAL_MS = 100;
@@ -18,6 +18,7 @@ let state = 'idle';
 let evaluation = null; // {interval, episodes, seed, untilFlying} of the current run
 let job = null; // {job: EvaluationJob, step}
 let check = null; // {job: FlightCheckJob, step}: the full flight check after a curve that passed the screen
+let readiness = null; // ReadinessJob: the readiness suite flying after the run ended
 let elapsedMs = 0; // training time, pauses excluded
 let sliceStart = 0;
 let lastProgress = 0;
@@ -191,6 +192,17 @@ const yieldToMessages = () =>
     channel.port2.postMessage(0);
   });
 
+// One turn of the message queue on a channel of its own (the training loop keeps its own).
+const yieldTurn = () =>
+  new Promise((resolve) => {
+    const c = new MessageChannel();
+    c.port1.onmessage = () => {
+      c.port1.close();
+      resolve();
+    };
+    c.port2.postMessage(0);
+  });
+
 async function loop() {
   if (looping) return;
   looping = true;
@@ -213,6 +225,8 @@ async function loop() {
 }
 
 function destroySession() {
+  if (readiness) readiness.destroy();
+  readiness = null;
   if (job) job.job.destroy();
   job = null;
   if (check) check.job.destroy();
@@ -281,6 +295,29 @@ const handlers = {
   async 'check-model'(m) {
     await ensureModule();
     return { model: WasmTrainer.checkModel(module, m.model) };
+  },
+  // The flight readiness suite on the kept policy, one condition per turn of the message
+  // queue (a new run or a reset in between ends it); its table goes into the header.
+  async readiness() {
+    const s = requireSession();
+    if (readiness) throw new Error('the readiness suite is already flying');
+    const mine = new ReadinessJob(s);
+    readiness = mine;
+    try {
+      while (!mine.advance()) {
+        post(event('readiness-progress', { done: mine.done, total: mine.total }));
+        await yieldTurn();
+        if (readiness !== mine) throw new Error('the run was replaced before its readiness suite ended');
+      }
+      post(event('readiness-progress', { done: mine.done, total: mine.total }));
+      mine.toHeader();
+      return { report: mine.result(), step: s.keptStep };
+    } finally {
+      if (readiness === mine) {
+        mine.destroy();
+        readiness = null;
+      }
+    }
   },
   'export-header'() {
     const s = requireSession();

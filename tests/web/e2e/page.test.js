@@ -268,10 +268,31 @@ describe('browser trainer page', () => {
     expect(s.step).toBeLessThan(300000);
     expect(s.checks[s.checks.length - 1].flies).toBe(true);
     expect(await page.textContent('#stat-check')).toMatch(/: flies \(episode length/);
+    // The readiness suite flies in the worker once the run has ended: every row filled within 30 s.
+    await page.waitForFunction(() => window.__rotorlab.page.readiness !== null && window.__rotorlab.page.readiness !== undefined, null, {
+      timeout: 30000,
+      polling: 250,
+    });
+    const report = await page.evaluate(() => window.__rotorlab.page.readiness);
+    const rows = await page.$$eval('#readiness-table tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((td) => td.textContent)));
+    expect(rows).toHaveLength(report.conditions.length + report.figure_eight.length);
+    expect(report.conditions.length).toBe(15);
+    for (const row of rows.slice(0, report.conditions.length)) for (const cell of row) expect(cell).not.toBe('');
+    expect(await page.textContent('#readiness-verdict')).toMatch(/^(Ready|NOT ready): \d+ of 15 conditions pass/);
     const [download] = await Promise.all([page.waitForEvent('download'), button('Download policy header').click()]);
     const file = path.join(dir, download.suggestedFilename());
     await download.saveAs(file);
     expect(download.suggestedFilename()).toBe(`rotorlab_policy_crazyflie_seed1_${Math.round(s.step / 1000)}k.h`);
+    // The header's comment carries the same numbers as the page's table.
+    const header = fs.readFileSync(file, 'utf8');
+    for (const c of report.conditions) {
+      const line = header.split('\n').find((l) => l.startsWith(` * | ${c.name} | `));
+      expect(line).toBeDefined();
+      expect(line).toContain(`| ${(100 * c.hover_survival).toFixed(1)} % |`);
+      if (c.hover_position_error_xy_m !== null) expect(line).toContain(`| ${c.hover_position_error_xy_m.toFixed(3)} |`);
+      expect(line).toMatch(c.passes ? / yes \|$/ : / NO \|$/);
+    }
+    expect(header).toMatch(/\n \* (ready|NOT ready): \d+ of 15 conditions pass/);
     // The file that would go onto the drone, flown by the native core: the same verdict.
     const rotorlab = path.join(path.dirname(new URL(import.meta.url).pathname), '../../../build/rotorlab');
     const r = spawnSync(rotorlab, ['eval', '--header', file, '--json'], { encoding: 'utf8' });
