@@ -20,7 +20,8 @@
 //   rl_rollout_sampled(session, drones, steps, seed) / rl_rollout(session, starts, ...)
 //       -> float buffer: drones lengths, then frames (see session.hpp)
 //   rl_figure_eight(session, period, scale, cycles, seed) -> JSON (rmse, rmse_xy, crashed), float buffer
-//   rl_readiness_start(session) -> job (the readiness suite on the kept policy, readiness.hpp);
+//   rl_readiness_start(session, suite json or "") -> job | 0 (the readiness suite on the kept
+//   policy, readiness.hpp; "": configs/readiness.json);
 //   rl_readiness_advance(job) -> done (one condition or figure eight per call);
 //   rl_readiness_progress(job) -> pieces flown; rl_readiness_total(job);
 //   rl_readiness_result(job) -> JSON; rl_readiness_to_header(session, job): the header's
@@ -292,8 +293,8 @@ EMSCRIPTEN_KEEPALIVE const char* rl_figure_eight(TrainerSession* s, double perio
 EMSCRIPTEN_KEEPALIVE const float* rl_floats() { return g_floats.data(); }
 EMSCRIPTEN_KEEPALIVE int rl_floats_size() { return static_cast<int>(g_floats.size()); }
 
-EMSCRIPTEN_KEEPALIVE ReadinessRun* rl_readiness_start(TrainerSession* s) {
-  return guarded([&] { return s->start_readiness().release(); }, nullptr);
+EMSCRIPTEN_KEEPALIVE ReadinessRun* rl_readiness_start(TrainerSession* s, const char* suite_json) {
+  return guarded([&] { return s->start_readiness(suite_json ? suite_json : "").release(); }, nullptr);
 }
 EMSCRIPTEN_KEEPALIVE int rl_readiness_advance(ReadinessRun* job) {
   return guarded([&] { return job->advance() ? 1 : 0; }, -1);

@@ -122,9 +122,17 @@ FigureEightFlight TrainerSession::figure_eight(const FigureEightOptions& o) cons
   return r;
 }
 
-std::unique_ptr<ReadinessRun> TrainerSession::start_readiness() {
-  return std::make_unique<ReadinessRun>(run_.kept_policy(), trainer_->config(), default_readiness_suite(),
-                                        kFlightCheckEpisodes, kFlightCheckSeed, &trainer_->helper());
+std::unique_ptr<ReadinessRun> TrainerSession::start_readiness(const std::string& suite_json) {
+  ReadinessSuite suite = default_readiness_suite();
+  if (!suite_json.empty()) {
+    try {
+      suite = readiness_suite_from_json(parse_json(suite_json));
+    } catch (const nlohmann::json::exception& e) {
+      throw ConfigError(std::string("the readiness file is not valid JSON: ") + e.what());
+    }
+  }
+  return std::make_unique<ReadinessRun>(run_.kept_policy(), trainer_->config(), suite, kFlightCheckEpisodes,
+                                        kFlightCheckSeed, &trainer_->helper());
 }
 
 std::string TrainerSession::export_header() const {

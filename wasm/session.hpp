@@ -95,8 +95,9 @@ class TrainerSession {
   Rollout rollout(const std::vector<EpisodeStart>& starts, int steps, uint64_t seed) const;
   FigureEightFlight figure_eight(const FigureEightOptions& options) const;
 
-  // The flight readiness suite (configs/readiness.json) on the kept policy, in pieces.
-  std::unique_ptr<ReadinessRun> start_readiness();
+  // The flight readiness suite on the kept policy, in pieces: `suite_json` a suite file's
+  // text (readiness.hpp), empty for configs/readiness.json. Throws ConfigError naming the field.
+  std::unique_ptr<ReadinessRun> start_readiness(const std::string& suite_json);
   // The lines the header's comment block carries from now on (readiness_notes).
   void set_header_notes(std::vector<std::string> notes) { header_notes_ = std::move(notes); }
 

@@ -134,29 +134,52 @@ client.on('finished', (m) => {
   $('stat-eta').textContent = '0 s';
   setStatus(finishedText(m));
   refreshControls();
+  page.readiness = null;
+  $('readiness-table').replaceChildren();
   flyReadiness();
 });
 
 // Once a run has ended: the readiness suite in the worker, its progress, then its table.
-async function flyReadiness() {
+// `suite` ({name, text}): a user's own file instead of the shipped one; one the core refuses
+// is answered in words and the table already shown stays.
+async function flyReadiness(suite = null) {
   const run = page.finishedAt;
-  page.readiness = null;
+  const before = $('readiness-verdict').textContent;
   $('readiness').hidden = false;
   $('readiness-progress').hidden = false;
   $('readiness-progress').value = 0;
-  $('readiness-table').replaceChildren();
-  $('readiness-verdict').textContent = 'Flying the readiness suite…';
+  $('readiness-verdict').textContent = suite ? `Flying the conditions of ${suite.name}…` : 'Flying the readiness suite…';
   try {
-    const r = await client.request('readiness');
-    if (page.finishedAt !== run) return;  // a newer run took the page meanwhile
+    const r = await client.request('readiness', suite ? { suite: suite.text } : {});
+    if (page.finishedAt !== run) return; // a newer run took the page meanwhile
     page.readiness = r.report;
     renderReadiness($('readiness-table'), r.report);
     $('readiness-verdict').textContent = readinessVerdict(r.report);
-    $('readiness-progress').hidden = true;
   } catch (e) {
-    if (page.finishedAt === run) $('readiness-verdict').textContent = `The readiness suite could not fly: ${errorText(e)}`;
+    if (page.finishedAt !== run) return;
+    $('readiness-verdict').textContent = before;
+    if (suite) fail(`The readiness file was refused: ${errorText(e)}`);
+    else $('readiness-verdict').textContent = `The readiness suite could not fly: ${errorText(e)}`;
+  } finally {
+    if (page.finishedAt === run) $('readiness-progress').hidden = true;
   }
 }
+
+$('readiness-file-button').addEventListener('click', () => $('readiness-file').click());
+$('readiness-file').addEventListener('change', async (e) => {
+  const file = e.target.files[0];
+  e.target.value = '';
+  if (!file || !page.finishedAt) return;
+  const text = await file.text();
+  try {
+    JSON.parse(text);
+  } catch {
+    fail(`The readiness file was refused: ${file.name} is not JSON`);
+    return;
+  }
+  showError('');
+  flyReadiness({ name: file.name, text });
+});
 
 client.on('readiness-progress', (m) => {
   $('readiness-progress').value = m.total ? m.done / m.total : 0;

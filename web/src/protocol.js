@@ -17,7 +17,7 @@ const COMMANDS = {
   rollout: { id: 'number', drones: 'number', steps: 'number', seed: 'number', starts: 'object?' },
   'figure-eight': { id: 'number', period: 'number', scale: 'number', cycles: 'number' },
   'export-header': { id: 'number' },
-  readiness: { id: 'number' },
+  readiness: { id: 'number', suite: 'string?' },
   'check-model': { id: 'number', model: 'object' },
   'save-checkpoint': { id: 'number' },
   'load-checkpoint': { id: 'number', bytes: 'object' },

@@ -242,10 +242,11 @@ export class FlightCheckJob {
 // The flight readiness suite on the kept policy (core/rl/readiness.hpp), one condition or
 // figure eight per advance(); toHeader() puts its table into the header's comment from then on.
 export class ReadinessJob {
-  constructor(trainer) {
+  // suite: a readiness file's text, '' for the shipped one; a bad one throws the core's words.
+  constructor(trainer, suite = '') {
     this.m = trainer.m;
     this.trainer = trainer;
-    this.handle = this.m._rl_readiness_start(trainer.handle);
+    this.handle = withString(this.m, suite, (ptr) => this.m._rl_readiness_start(trainer.handle, ptr));
     if (!this.handle) throw new Error(lastError(this.m));
   }
   advance() {

@@ -298,10 +298,10 @@ const handlers = {
   },
   // The flight readiness suite on the kept policy, one condition per turn of the message
   // queue (a new run or a reset in between ends it); its table goes into the header.
-  async readiness() {
+  async readiness(m) {
     const s = requireSession();
     if (readiness) throw new Error('the readiness suite is already flying');
-    const mine = new ReadinessJob(s);
+    const mine = new ReadinessJob(s, m.suite || '');
     readiness = mine;
     try {
       while (!mine.advance()) {

@@ -300,6 +300,25 @@ describe('browser trainer page', () => {
     expect(JSON.parse(r.stdout).flies).toBe(true);
   });
 
+  test('a readiness file of your own is flown, and a bad one is refused in words with the table kept', async () => {
+    // The default run above has ended with the shipped suite's table.
+    const shipped = await page.evaluate(() => window.__rotorlab.page.readiness.conditions.length);
+    const bad = path.join(dir, 'mine_bad.json');
+    fs.writeFileSync(bad, JSON.stringify({ conditions: [{ name: 'heavy', scale: { '/model/mass': 'lots' } }] }));
+    await page.setInputFiles('#readiness-file', bad);
+    await page.waitForFunction(() => /The readiness file was refused/.test(document.getElementById('error').textContent), null, { timeout: 20000 });
+    expect(await page.textContent('#error')).toMatch(
+      'The readiness file was refused: readiness field "conditions[0].scale./model/mass": a factor must be a positive number, got "lots"',
+    );
+    expect(await page.$$eval('#readiness-table tbody tr', (trs) => trs.length)).toBeGreaterThanOrEqual(shipped);
+    const good = path.join(dir, 'mine.json');
+    fs.writeFileSync(good, JSON.stringify({ conditions: [{ name: 'a bit heavy', scale: { '/model/mass': 1.05 } }] }));
+    await page.setInputFiles('#readiness-file', good);
+    await page.waitForFunction(() => window.__rotorlab.page.readiness?.conditions.length === 1, null, { timeout: 30000 });
+    expect(await page.$$eval('#readiness-table tbody tr', (trs) => trs.map((tr) => tr.cells[0].textContent))).toEqual(['a bit heavy']);
+    expect(await page.textContent('#readiness-verdict')).toMatch(/of 1 conditions pass/);
+  });
+
   // Loads the page with `query`, checks which module it chose, trains 2000 steps to the end;
   // returns the evaluations.
   const trainsWithModule = async (query, module) => {
