@@ -39,10 +39,26 @@ TEST(TrackCommand, OneFlightWritesItsPathAndErrors) {
   std::istringstream csv(read(dir / "flight.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "seed,t,x,y,z,x_ref,y_ref,z_ref");
+  EXPECT_EQ(line, "seed,t,x,y,z,qw,qx,qy,qz,rpm1,rpm2,rpm3,rpm4,x_ref,y_ref,z_ref");
   int rows = 0;
-  while (std::getline(csv, line)) ++rows;
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::vector<double> v;
+    std::istringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
+    ASSERT_EQ(v.size(), 16u) << line;
+    EXPECT_NEAR(v[5] * v[5] + v[6] * v[6] + v[7] * v[7] + v[8] * v[8], 1.0, 1e-4) << line;  // a unit quaternion
+    for (int r = 9; r < 13; ++r) EXPECT_TRUE(v[r] >= 0 && v[r] <= 21702.5) << line;        // the Crazyflie's RPM range
+  }
   EXPECT_EQ(rows, 2 * (1 + 200 + 1500));  // 2 seeds x (the start, 2 s settling, one 15 s cycle at 100 Hz)
+  // A flight CSV of an earlier rotorlab (no attitude, no rotors) is replaced; another file is not.
+  std::ofstream(dir / "old.csv") << "seed,t,x,y,z,x_ref,y_ref,z_ref\n1,0.00,0,0,0,0,0,0\n";
+  EXPECT_EQ(run("track --controller geometric --trajectory lissajous:15 --cycles 1 --log " + (dir / "old.csv").string(), &out), 0)
+      << out;
+  std::ofstream(dir / "notes.txt") << "my notes\n";
+  EXPECT_NE(run("track --controller geometric --trajectory lissajous:15 --cycles 1 --log " + (dir / "notes.txt").string(), &out),
+            0);
+  EXPECT_EQ(read(dir / "notes.txt"), "my notes\n");
 
   std::ofstream(dir / "points.txt") << "0 0 0 0\n2 0.3 0 0\n4 0 0.3 0\n";
   ASSERT_EQ(run("track --controller pid --trajectory waypoints:" + (dir / "points.txt").string(), &out), 0) << out;

@@ -63,16 +63,23 @@ std::unique_ptr<Trajectory> parse_trajectory(const TrackOptions& o) {
   throw CommandError("unknown trajectory \"" + spec + "\" (expected lissajous:T, hover, waypoints:FILE or steps:FILE)");
 }
 
-const char* const kFlightsCsvHeader = "seed,t,x,y,z,x_ref,y_ref,z_ref\n";
+// The flight log: per step, the time (s, negative while settling), position (m), attitude
+// (quaternion w x y z, body to world), rotor speeds (RPM) and the setpoint (m).
+const char* const kFlightLogHeader = "seed,t,x,y,z,qw,qx,qy,qz,rpm1,rpm2,rpm3,rpm4,x_ref,y_ref,z_ref\n";
+// What every flight CSV rotorlab wrote starts with (earlier ones had no attitude or rotors),
+// so --log may replace one.
+const char* const kFlightLogStart = "seed,t,x,y,z,";
 
 std::string flights_csv(const FlightSummary& summary) {
   std::ostringstream out;
-  out << kFlightsCsvHeader;
-  char line[160];
+  out << kFlightLogHeader;
+  char line[320];
   for (size_t k = 0; k < summary.flights.size(); ++k)
     for (const TrackingSample& s : summary.flights[k].samples) {
-      std::snprintf(line, sizeof line, "%zu,%.2f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n", k + 1, s.time_s, s.position.x(),
-                    s.position.y(), s.position.z(), s.reference.x(), s.reference.y(), s.reference.z());
+      std::snprintf(line, sizeof line, "%zu,%.2f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.1f,%.1f,%.1f,%.1f,%.5f,%.5f,%.5f\n",
+                    k + 1, s.time_s, s.position.x(), s.position.y(), s.position.z(), s.orientation[0],
+                    s.orientation[1], s.orientation[2], s.orientation[3], s.rpm[0], s.rpm[1], s.rpm[2], s.rpm[3],
+                    s.reference.x(), s.reference.y(), s.reference.z());
       out << line;
     }
   return out.str();
@@ -80,7 +87,7 @@ std::string flights_csv(const FlightSummary& summary) {
 
 void run_single(const TrackOptions& o) {
   if (o.controller.empty()) throw CommandError("--controller is required (or --table / --plot)");
-  if (!o.out.empty()) check_replaceable(o.out, "--out", "flight CSV", kFlightsCsvHeader);
+  if (!o.out.empty()) check_replaceable(o.out, "--log", "flight log", kFlightLogStart);
   Pilot pilot = parse_pilot(o.controller, o.gains);
   if (!o.model.empty()) pilot.model = model_option(o.model);
   const auto trajectory = parse_trajectory(o);
@@ -158,7 +165,8 @@ void add_track_command(CLI::App& app) {
   cmd->add_option_function<double>("--velocity-clip", [](double x) { o.clip.velocity_m_s = x; },
                                    "Policy velocity offset clip per axis, m/s (default 2)")
       ->check(number_in(1e-3, 1e3));
-  cmd->add_option("--out", o.out, "CSV of the flown trajectory (seed, t, position, reference)");
+  cmd->add_option("--log,--out", o.out,
+                  "Flight log CSV: seed, t, position, attitude (qw qx qy qz), rotor speeds (rpm1-4), setpoint");
   cmd->add_flag("--json", o.json, "Print one JSON object");
   cmd->add_flag("--table", o.table, "Fly every controller on the figure eight at each period and print the table");
   cmd->add_option("--policy", o.policies, "Trained run directories for --table / --plot")->expected(1, -1);
