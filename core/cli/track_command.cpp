@@ -87,7 +87,7 @@ std::string flights_csv(const FlightSummary& summary) {
 
 void run_single(const TrackOptions& o) {
   if (o.controller.empty()) throw CommandError("--controller is required (or --table / --plot)");
-  if (!o.out.empty()) check_replaceable(o.out, "--log", "flight log", kFlightLogStart);
+  if (!o.out.empty()) check_replaceable(o.out, "--log", "flight CSV", kFlightLogStart);
   Pilot pilot = parse_pilot(o.controller, o.gains);
   if (!o.model.empty()) pilot.model = model_option(o.model);
   const auto trajectory = parse_trajectory(o);
