@@ -96,6 +96,11 @@ TEST(Readiness, AConditionsRowIsEvalsOwnNumbersUnderItsSetting) {
       json::parse(R"({"rule": {"min_hover_survival": 0, "max_hover_error_xy_m": 10},
                       "conditions": [{"name": "nominal"}, {"name": "late", "overrides": {"mdp": {"observation_delay": 1}}}],
                       "figure_eight_periods_s": [5.5]})"));
+  // In pieces: not ready before every condition is flown, whatever the first one gave.
+  ReadinessRun pieces(actor, trained, suite, 8, 99);
+  EXPECT_FALSE(pieces.report().ready);
+  pieces.advance();
+  EXPECT_FALSE(pieces.report().ready);
   int calls = 0;
   const ReadinessReport r = run_readiness(actor, trained, suite, 8, 99, nullptr, [&](int done, int total) {
     EXPECT_EQ(done, ++calls);
@@ -138,6 +143,10 @@ TEST(Readiness, BadSuiteFilesAreRefusedNamingTheField) {
   EXPECT_NE(error_of(json::parse(R"({"conditions": [{"nmae": "x"}]})")).find("\"conditions[0].nmae\": unknown field"),
             std::string::npos);
   EXPECT_NE(error_of(json::parse(R"({"conditions": [{"name": "a"}, {"name": "a"}]})")).find("named twice"), std::string::npos);
+  // A name that would break the table or the header's comment.
+  EXPECT_NE(error_of(json::parse(R"({"conditions": [{"name": "x | y"}]})")).find("\"conditions[0].name\": a name is printable ASCII"),
+            std::string::npos);
+  EXPECT_NE(error_of(json::parse(R"({"conditions": [{"name": "end */ here"}]})")).find("without '|' or \"*/\""), std::string::npos);
   EXPECT_NE(error_of(json::parse(R"({"conditions": [{"name": "a", "scale": {"/model/mass": -1}}]})"))
                 .find("\"conditions[0].scale./model/mass\": a factor must be a positive number"),
             std::string::npos);

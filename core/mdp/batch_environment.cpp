@@ -100,7 +100,6 @@ void BatchEnvironment::reset(int env, const EpisodeStart& start) {
     const size_t slot_size = static_cast<size_t>(kStateObservationDim) * width_;
     for (size_t at = 0; at < delayed_.size(); at += slot_size)
       for (int k = 0; k < kStateObservationDim; ++k) delayed_[at + static_cast<size_t>(k) * width_ + env] = column[k];
-    std::fill(shift, shift + 3, 0.0f);  // already in
   }
   for (int k = 0; k < kStateObservationDim; ++k)
     observation_[k * width_ + env] =

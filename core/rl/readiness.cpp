@@ -1,5 +1,6 @@
 #include "core/rl/readiness.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -32,7 +33,7 @@ void only_known(const json& j, const std::string& where, const std::set<std::str
     if (!known.count(item.key())) bad(where.empty() ? item.key() : where + "." + item.key(), "unknown field");
 }
 
-double fraction(const json& j, const std::string& field, double lo, double hi) {
+double number_in(const json& j, const std::string& field, double lo, double hi) {
   if (!j.is_number()) bad(field, "must be a number, got " + j.dump());
   const double x = j.get<double>();
   if (!(x >= lo && x <= hi)) bad(field, "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + j.dump());
@@ -60,16 +61,16 @@ ReadinessSuite readiness_suite_from_json(const json& j) {
     const json& r = j["rule"];
     only_known(r, "rule", {"min_hover_survival", "max_hover_error_xy_m"});
     if (r.contains("min_hover_survival"))
-      suite.rule.min_hover_survival = fraction(r["min_hover_survival"], "rule.min_hover_survival", 0, 1);
+      suite.rule.min_hover_survival = number_in(r["min_hover_survival"], "rule.min_hover_survival", 0, 1);
     if (r.contains("max_hover_error_xy_m"))
-      suite.rule.max_hover_error_xy_m = fraction(r["max_hover_error_xy_m"], "rule.max_hover_error_xy_m", 0, 10);
+      suite.rule.max_hover_error_xy_m = number_in(r["max_hover_error_xy_m"], "rule.max_hover_error_xy_m", 0, 10);
   }
   if (j.contains("figure_eight_periods_s")) {
     const json& periods = j["figure_eight_periods_s"];
     if (!periods.is_array()) bad("figure_eight_periods_s", "must be a list of periods in s, got " + periods.dump());
     for (size_t i = 0; i < periods.size(); ++i)
       suite.figure_eight_periods_s.push_back(
-          fraction(periods[i], "figure_eight_periods_s[" + std::to_string(i) + "]", 0.5, 600));
+          number_in(periods[i], "figure_eight_periods_s[" + std::to_string(i) + "]", 0.5, 600));
   }
   if (!j.contains("conditions") || !j["conditions"].is_array() || j["conditions"].empty())
     bad("conditions", "must be a non-empty list of conditions");
@@ -82,6 +83,12 @@ ReadinessSuite readiness_suite_from_json(const json& j) {
     if (!c.contains("name") || !c["name"].is_string() || c["name"].get<std::string>().empty())
       bad(where + ".name", "every condition needs a name");
     condition.name = c["name"].get<std::string>();
+    // The name lands in a Markdown table and in the header's comment block.
+    bool printable = condition.name.size() <= 80 && condition.name.find('|') == std::string::npos &&
+                     condition.name.find("*/") == std::string::npos;
+    for (char ch : condition.name) printable = printable && ch >= 0x20 && ch < 0x7f;
+    if (!printable)
+      bad(where + ".name", "a name is printable ASCII of at most 80 characters without '|' or \"*/\", got " + c["name"].dump());
     if (!names.insert(condition.name).second) bad(where + ".name", "\"" + condition.name + "\" is named twice");
     if (c.contains("overrides")) condition.overrides = c["overrides"];
     if (c.contains("scale") && !c["scale"].is_object())
@@ -157,7 +164,6 @@ ReadinessRun::ReadinessRun(const nn::Mlp<float>& actor, const TrainingConfig& tr
       helper_(helper) {
   for (const ReadinessCondition& c : suite.conditions) settings_.push_back(readiness_setting(trained, c));
   report_.rule = suite.rule;
-  report_.ready = true;
 }
 
 bool ReadinessRun::advance() {
@@ -170,8 +176,10 @@ bool ReadinessRun::advance() {
     row.episodes = evaluate_policy(actor_, s.model, s.mdp, episodes_, seed_, helper_);
     row.hover = hover_test(actor_, s.model, s.mdp, episodes_, seed_ + 1, kHoverTestSteps, helper_);
     row.passes = passes_readiness_rule(row.hover, suite_.rule);
-    report_.ready = report_.ready && row.passes;
     report_.rows.push_back(std::move(row));
+    // Ready once every condition is flown and passed.
+    report_.ready = report_.rows.size() == settings_.size() &&
+                    std::all_of(report_.rows.begin(), report_.rows.end(), [](const ReadinessRow& r) { return r.passes; });
   } else {
     const double period = suite_.figure_eight_periods_s[i - settings_.size()];
     PolicyController controller(actor_, nominal_.mdp.actor_observation_dim(), training_clip(nominal_.mdp),

@@ -66,7 +66,7 @@ struct ReadinessReport {
   std::vector<ReadinessRow> rows;
   std::vector<FigureEightRow> figure_eights;
   ReadinessRule rule;
-  bool ready = false;  // every condition passes
+  bool ready = false;  // every condition flown, and every one passes
 };
 
 bool passes_readiness_rule(const HoverResult& hover, const ReadinessRule& rule);
