@@ -395,13 +395,59 @@ TEST(LateObservation, IsTheObservationOfThatManyStepsBefore) {
     b.observe(obs_late.data(), nullptr, rng);
     seen.push_back(obs);
     for (int k = 0; k < 146; ++k) {
-      const int d = k < kStateObservationDim ? observation_delay_of(late, k) : 0;
+      const int d = k < kStateObservationDim ? observation_delay_of(late.fixed_observation_delay(), k) : 0;
       EXPECT_EQ(d, k < 3 || (k >= 12 && k < 15) ? 5 : (k < kStateObservationDim ? 2 : 0));
       ASSERT_EQ(obs_late[k], seen[static_cast<size_t>(std::max(t - d, 0))][k]) << "step " << t << " value " << k;
     }
     const float action[4] = {0.1f * std::sin(0.2f * t), 0.05f, -0.05f, 0.02f * t - 0.3f};
     a.step(action, plain.reward.weights.target);
     b.step(action, plain.reward.weights.target);
+  }
+}
+
+// Random delays: every episode draws each delay uniformly from 0 to the configured one,
+// and the environment flies the drawn one (the same observations as a fixed delay of
+// those steps); without them nothing is drawn, so other runs keep their random streams.
+TEST(RandomObservationDelay, DrawsEveryDelayUpToTheConfiguredOnesAndFliesTheDrawnOne) {
+  MdpConfig c = noiseless();
+  c.observation_delay = 2;
+  c.position_velocity_delay = 5;
+  const QuadrotorModel m = crazyflie_model();
+  Rng a(7), b(7);
+  const EpisodeStart plain = sample_episode_start(m, c, a);
+  EXPECT_FALSE(plain.delay.has_value());
+  c.random_observation_delay = true;
+  const EpisodeStart drawn = sample_episode_start(m, c, b);
+  ASSERT_TRUE(drawn.delay.has_value());
+  for (int k = 0; k < QuadrotorState<float>::kSize; ++k) EXPECT_EQ(drawn.state[k], plain.state[k]);  // drawn last
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(drawn.disturbance.force[k], plain.disturbance.force[k]);
+  std::vector<int> state_counts(3, 0), pv_counts(6, 0);
+  for (int i = 0; i < 3000; ++i) {
+    const ObservationDelay d = *sample_episode_start(m, c, b).delay;
+    ASSERT_TRUE(d.state >= 0 && d.state <= 2 && d.position_velocity >= 0 && d.position_velocity <= 5);
+    ++state_counts[d.state];
+    ++pv_counts[d.position_velocity];
+  }
+  for (int n : state_counts) EXPECT_NEAR(n, 1000, 150);
+  for (int n : pv_counts) EXPECT_NEAR(n, 500, 120);
+
+  MdpConfig fixed = noiseless();
+  fixed.observation_delay = 1;
+  fixed.position_velocity_delay = 3;
+  Environment random_env(m, c), fixed_env(m, fixed);
+  EpisodeStart start = drawn;
+  start.delay = ObservationDelay{1, 3};
+  random_env.reset(start);
+  start.delay.reset();
+  fixed_env.reset(start);
+  std::vector<float> x(146), y(146);
+  for (int t = 0; t < 30; ++t) {
+    random_env.observe(x.data(), nullptr, a);
+    fixed_env.observe(y.data(), nullptr, a);
+    ASSERT_EQ(x, y) << "step " << t;
+    const float action[4] = {0.1f * std::sin(0.3f * t), -0.05f, 0.05f, 0.01f * t};
+    random_env.step(action, c.reward.weights.target);
+    fixed_env.step(action, c.reward.weights.target);
   }
 }
 
@@ -447,11 +493,12 @@ TEST(ThrustSag, AHeldCommandsThrustFallsLinearlyOverTheEpisode) {
 
 // Same start, same actions: the vectorised batch and the single environment agree, with
 // and without integral action (its shift is part of the observation compared), with late
-// observations and with a sagging battery.
+// observations (fixed, and drawn per episode) and with a sagging battery.
 struct BatchCase {
   float integral_gain;
   int observation_delay, position_velocity_delay;
   float thrust_sag;
+  bool random_delay = false;
 };
 class BatchMatchesSingle : public ::testing::TestWithParam<BatchCase> {};
 
@@ -461,6 +508,7 @@ TEST_P(BatchMatchesSingle, StatesRewardsAndObservations) {
   c.observation_delay = GetParam().observation_delay;
   c.position_velocity_delay = GetParam().position_velocity_delay;
   c.thrust_sag = GetParam().thrust_sag;
+  c.random_observation_delay = GetParam().random_delay;
   const QuadrotorModel m = crazyflie_model();
   const int n = 37;  // not a multiple of the pack width
   BatchEnvironment batch(m, c, n, 1);
@@ -499,7 +547,13 @@ TEST_P(BatchMatchesSingle, StatesRewardsAndObservations) {
 INSTANTIATE_TEST_SUITE_P(Batch, BatchMatchesSingle,
                          ::testing::Values(BatchCase{0.0f, 0, 0, 0.0f}, BatchCase{2.0f, 0, 0, 0.0f},
                                            BatchCase{2.0f, 2, 0, 0.0f}, BatchCase{0.0f, 1, 5, 0.0f},
-                                           BatchCase{2.0f, 0, 0, 0.3f}));
+                                           BatchCase{2.0f, 0, 0, 0.3f}, BatchCase{2.0f, 2, 5, 0.0f, true}),
+                         [](const ::testing::TestParamInfo<BatchCase>& info) {
+                           const BatchCase& b = info.param;
+                           return "integral" + std::to_string(static_cast<int>(b.integral_gain)) + "_delay" +
+                                  std::to_string(b.observation_delay) + "_" + std::to_string(b.position_velocity_delay) +
+                                  (b.random_delay ? "_random" : "") + "_sag" + std::to_string(static_cast<int>(10 * b.thrust_sag));
+                         });
 
 TEST(Batch, SameSeedSameNumbers) {
   const MdpConfig c;

@@ -112,17 +112,20 @@ TEST(Checkpoint, ResumesBitForBitWithTheEpisodesDrawnModelAndLateObservations) {
   c.mdp.randomisation = {0.2f, 0.2f, 0.2f, 0.2f, 0.2f, 0.2f, true};
   c.mdp.observation_delay = 2;
   c.mdp.position_velocity_delay = 3;
-  Td3 straight(c);
-  straight.run(6000);
-  Td3 first(c);
-  first.run(3500);
-  const std::string path = testing::TempDir() + "/checkpoint_randomised_" + std::to_string(::getpid());
-  save_checkpoint(first, path);
-  auto resumed = load_checkpoint(path);
-  resumed->run(2500);
-  EXPECT_EQ(parameters(as_td3(*resumed).actor()), parameters(straight.actor()));
-  EXPECT_EQ(parameters(as_td3(*resumed).actor_target()), parameters(straight.actor_target()));
-  std::remove(path.c_str());
+  for (const bool random_delay : {false, true}) {  // and the delays each episode drew
+    c.mdp.random_observation_delay = random_delay;
+    Td3 straight(c);
+    straight.run(6000);
+    Td3 first(c);
+    first.run(3500);
+    const std::string path = testing::TempDir() + "/checkpoint_randomised_" + std::to_string(::getpid());
+    save_checkpoint(first, path);
+    auto resumed = load_checkpoint(path);
+    resumed->run(2500);
+    EXPECT_EQ(parameters(as_td3(*resumed).actor()), parameters(straight.actor())) << random_delay;
+    EXPECT_EQ(parameters(as_td3(*resumed).actor_target()), parameters(straight.actor_target())) << random_delay;
+    std::remove(path.c_str());
+  }
 }
 
 TEST(Checkpoint, ResumesBitForBit) {

@@ -31,6 +31,7 @@ namespace {
   X(disturbance_torque, 0.0003f)                                                    \
   X(observation_delay, 3)                                                           \
   X(position_velocity_delay, 4)                                                     \
+  X(random_observation_delay, true)                                                 \
   X(steady_push.x, 0.1f)                                                            \
   X(steady_push.y, -0.2f)                                                           \
   X(steady_push.z, 0.05f)                                                           \

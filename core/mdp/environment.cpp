@@ -20,7 +20,8 @@ Environment::Environment(const QuadrotorModel& model, const MdpConfig& config)
       delayed_(config.largest_observation_delay() > 0
                    ? static_cast<size_t>(config.largest_observation_delay() + 1) * kStateObservationDim
                    : 0,
-               0.0f) {
+               0.0f),
+      delay_(config.fixed_observation_delay()) {
   for (int i = 0; i < kStateObservationDim; ++i) noise_std_[i] = observation_noise_std(config, i);
   factors_.fill(1.0f);
 }
@@ -39,6 +40,7 @@ void Environment::reset(Rng& rng) {
 void Environment::reset(const EpisodeStart& start) {
   state_ = start.state;
   disturbance_ = start.disturbance;
+  delay_ = start.delay.value_or(config_.fixed_observation_delay());
   // The first observation is a control step too: its error is integrated before it is shown.
   std::fill(integral_shift_, integral_shift_ + 3, 0.0f);
   if (config_.position_integral())
@@ -79,7 +81,7 @@ void Environment::observe(float* actor, float* critic, Rng& rng) const {
   } else {
     const int slots = static_cast<int>(delayed_.size()) / kStateObservationDim;
     for (int i = 0; i < kStateObservationDim; ++i) {
-      const int slot = (delayed_head_ - observation_delay_of(config_, i) + slots) % slots;
+      const int slot = (delayed_head_ - observation_delay_of(delay_, i) + slots) % slots;
       actor[i] = delayed_[static_cast<size_t>(slot) * kStateObservationDim + i];
     }
   }
@@ -140,6 +142,7 @@ void Environment::for_each_state(const std::function<void(void*, size_t)>& visit
     visit(delayed_.data(), delayed_.size() * sizeof(float));
     visit(&delayed_head_, sizeof delayed_head_);
   }
+  if (config_.random_observation_delay) visit(&delay_, sizeof delay_);
   if (config_.randomisation.any()) {
     visit(factors_.data(), sizeof factors_);
     apply_model_factors(model_, factors_, episode_model_);  // after a load: the loaded draw

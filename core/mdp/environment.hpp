@@ -86,6 +86,7 @@ class Environment {
   // 18 values each, the newest in slot delayed_head_ (empty without a delay).
   std::vector<float> delayed_;
   int delayed_head_ = 0;
+  ObservationDelay delay_;  // this episode's
 };
 
 }  // namespace rotorlab

@@ -50,6 +50,10 @@ EpisodeStart sample_episode_start(const QuadrotorModel& model, const MdpConfig& 
     start.disturbance.torque[i] =
         c.disturbances ? sample_disturbance(c.disturbance_distribution, weight * c.disturbance_torque, rng) : 0.0f;
   }
+  if (c.random_observation_delay) {
+    const auto upto = [&](int most) { return std::min(static_cast<int>(rng.uniform() * static_cast<float>(most + 1)), most); };
+    start.delay = ObservationDelay{upto(c.observation_delay), upto(c.position_velocity_delay)};
+  }
   return start;
 }
 

@@ -36,6 +36,13 @@ struct SteadyPush {
 // The most control steps an observation may arrive late.
 constexpr int kMaxObservationDelay = 16;
 
+// How many control steps late an episode's actor sees its state part and, on top, its
+// position and linear velocity (MdpConfig::observation_delay, position_velocity_delay).
+struct ObservationDelay {
+  int state = 0, position_velocity = 0;
+  int largest() const { return state > position_velocity ? state : position_velocity; }
+};
+
 struct MdpConfig {
   // Ablation switches (reference §4).
   bool observation_noise = true;
@@ -73,6 +80,11 @@ struct MdpConfig {
   // never late. Until an episode has run that long, the first observation stands in.
   int observation_delay = 0;
   int position_velocity_delay = 0;
+  // A real estimator's lag is not one number: with this, each episode draws its delays
+  // uniformly from 0 up to the two above, so one policy learns to fly them all (the
+  // action history shows how late its own commands come back).
+  bool random_observation_delay = false;
+  ObservationDelay fixed_observation_delay() const { return {observation_delay, position_velocity_delay}; }
   // The rotor speed fraction a command gets at episode step `step` (thrust_sag).
   float sag_speed(int step) const {
     const float t = step < episode_steps ? static_cast<float>(step) / static_cast<float>(episode_steps) : 1.0f;
@@ -174,6 +186,7 @@ inline MdpConfig under_paper_conditions(const MdpConfig& trained) {
   c.disturbance_torque = p.disturbance_torque;
   c.observation_delay = p.observation_delay;
   c.position_velocity_delay = p.position_velocity_delay;
+  c.random_observation_delay = p.random_observation_delay;
   c.steady_push = p.steady_push;
   c.thrust_sag = p.thrust_sag;
   c.position_limit = p.position_limit;

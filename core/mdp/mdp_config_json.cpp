@@ -79,6 +79,7 @@ void visit_fields(MdpConfig& c, V&& v) {
   v("disturbance_torque", c.disturbance_torque);
   v("observation_delay", c.observation_delay);
   v("position_velocity_delay", c.position_velocity_delay);
+  v("random_observation_delay", c.random_observation_delay);
   v("steady_push", c.steady_push);
   v("thrust_sag", c.thrust_sag);
   v("position_limit", c.position_limit);

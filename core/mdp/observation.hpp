@@ -28,11 +28,11 @@ inline void write_state_observation(const QuadrotorState<T>& s, Out* out, std::p
   for (int i = 0; i < kStateObservationDim; ++i) put(out + i * stride, values[i]);
 }
 
-// How many control steps late the actor sees state value i (MdpConfig::observation_delay):
-// position (0..2) and linear velocity (12..14) also take position_velocity_delay.
-inline int observation_delay_of(const MdpConfig& c, int i) {
+// How many control steps late the actor sees state value i under an episode's delay:
+// position (0..2) and linear velocity (12..14) also take the position-velocity delay.
+inline int observation_delay_of(const ObservationDelay& d, int i) {
   const bool position_or_velocity = i < 3 || (i >= 12 && i < 15);
-  return position_or_velocity ? c.largest_observation_delay() : c.observation_delay;
+  return position_or_velocity ? d.largest() : d.state;
 }
 
 // Standard deviation of the actor's observation noise for each of the 18 state values.
