@@ -16,6 +16,8 @@ add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURC
 add_test(NAME include_layers_catch_a_back_edge COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_layers.py --self-test)
 # The README's architecture section names every file of core/.
 add_test(NAME readme_lists_core COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_lists_core.py ${CMAKE_SOURCE_DIR})
+# The manual's relative links (README.md, docs/*.md, firmware/README.md) lead to a file and section.
+add_test(NAME docs_links COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_links.py ${CMAKE_SOURCE_DIR})
 
 if(ROTORLAB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
