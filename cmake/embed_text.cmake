@@ -1,5 +1,5 @@
 # Writes OUT, a C++ source defining `extern const char SYMBOL[]` as the text of FILE, so a data
-# file shipped with the project (configs/readiness.json) is the very text every build
+# file shipped with the project (configs/readiness.json, configs/tracking.json) is the very text every build
 # (native, WebAssembly) reads, with no data folder to find at run time. Run by core/CMakeLists.txt.
 foreach(variable OUT FILE SYMBOL)
   if(NOT DEFINED ${variable})

@@ -29,7 +29,18 @@ add_custom_command(
   DEPENDS ${CMAKE_SOURCE_DIR}/configs/readiness.json ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding the flight readiness suite (configs/readiness.json)"
   VERBATIM)
-add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES} ${ROTORLAB_MODEL_PRESET_SOURCE} ${ROTORLAB_READINESS_SOURCE})
+# The tracking recipe (configs/tracking.json) likewise, so the page offers the shipped file's
+# very text: training_config.hpp's tracking_training_config.
+set(ROTORLAB_TRACKING_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/tracking_config_file.cpp)
+add_custom_command(
+  OUTPUT ${ROTORLAB_TRACKING_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ROTORLAB_TRACKING_SOURCE} -DFILE=${CMAKE_SOURCE_DIR}/configs/tracking.json
+          -DSYMBOL=kTrackingConfigText -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/configs/tracking.json ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding the tracking recipe (configs/tracking.json)"
+  VERBATIM)
+add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES} ${ROTORLAB_MODEL_PRESET_SOURCE} ${ROTORLAB_READINESS_SOURCE}
+            ${ROTORLAB_TRACKING_SOURCE})
 target_include_directories(rotorlab_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rotorlab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 

@@ -129,3 +129,10 @@ TEST(ShippedConfigs, RandomisedIsTheRecipeWithEveryParameterDrawnWithin20Percent
   EXPECT_FLOAT_EQ(c.mdp.randomisation.mass, 0.2f);
   EXPECT_TRUE(c.mdp.critic_sees_model());
 }
+
+TEST(ShippedConfigs, TheTrackingRecipeCompiledInIsTheShippedFile) {
+  const TrainingConfig shipped = rotorlab::load_training_config_file(kConfigs + "tracking.json");
+  EXPECT_EQ(rotorlab::training_config_to_json(rotorlab::tracking_training_config()),
+            rotorlab::training_config_to_json(shipped));
+  EXPECT_NE(rotorlab::training_config_to_json(shipped), rotorlab::training_config_to_json(TrainingConfig{}));
+}

@@ -1,8 +1,9 @@
 // The C interface JavaScript calls (web/src/wasm-api.js wraps it). Small and explicit:
 //   rl_constants() -> JSON: dt, episode_steps (of an evaluation: the page's curves and
 //       flights; training episodes may be shorter), frame_values, start_values,
-//       default_total_steps, evaluation_interval, paper_config (the paper's training
-//       configuration's mdp and td3; the page reads these, not copies)
+//       default_total_steps, evaluation_interval, paper_config and tracking_config (the
+//       paper's training configuration's and the tracking recipe's mdp and td3; the page
+//       reads these, not copies)
 //   rl_threads()                               rl_last_error()
 //   rl_create(config json) -> session | 0      rl_destroy(session)
 //   rl_set_schedule(session, n, until_flying)  rl_train(session, n) -> 1 at an evaluation
@@ -115,11 +116,11 @@ EMSCRIPTEN_KEEPALIVE const char* rl_bench_gemm(int repeats) {
 }
 EMSCRIPTEN_KEEPALIVE int rl_threads() { return kThreads ? 1 : 0; }
 EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
-  // The paper's preset as the page offers it: what a run changes (MDP and TD3), so the
-  // page's seed and airframe stay its own.
-  const auto paper_sections = [] {
-    const nlohmann::json paper = rotorlab::training_config_to_json(rotorlab::paper_training_config());
-    return nlohmann::json{{"mdp", paper["mdp"]}, {"td3", paper["td3"]}};
+  // The paper's preset and the tracking recipe as the page offers them: what a run changes
+  // (MDP and TD3), so the page's seed and airframe stay its own.
+  const auto sections = [](const rotorlab::TrainingConfig& c) {
+    const nlohmann::json j = rotorlab::training_config_to_json(c);
+    return nlohmann::json{{"mdp", j["mdp"]}, {"td3", j["td3"]}};
   };
   const rotorlab::TrainingConfig defaults;
   // The airframe presets (models/*.json) for the page's picker, each as the core writes it.
@@ -133,7 +134,8 @@ EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
                              {"start_values", rotorlab::web::kStartValues},
                              {"default_total_steps", rotorlab::web::kDefaultTotalSteps},
                              {"evaluation_interval", rotorlab::kDefaultEvaluationInterval},
-                             {"paper_config", paper_sections()}}
+                             {"paper_config", sections(rotorlab::paper_training_config())},
+                             {"tracking_config", sections(rotorlab::tracking_training_config())}}
                   .dump());
 }
 

@@ -282,6 +282,10 @@ void validate(const TrainingConfig& c) {
                        "activation to every layer");
 }
 
+extern const char kTrackingConfigText[];
+
+TrainingConfig tracking_training_config() { return training_config_from_json(parse_json(std::string(kTrackingConfigText))); }
+
 TrainingConfig load_training_config_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError("cannot open config file " + path);

@@ -50,6 +50,10 @@ inline TrainingConfig paper_training_config() {
   return c;
 }
 
+// The tracking recipe: configs/tracking.json (compiled in) over the defaults. It tracks
+// the fast figure eights the recipe loses (docs/results.md, "Tracking at 3.5 s").
+TrainingConfig tracking_training_config();
+
 // A configuration field that cannot be (json_fields.hpp): names the field as a dotted path
 // ("mdp.action_history"), so a caller can point into its own file (the sweep file's lines).
 using ConfigError = FieldError;

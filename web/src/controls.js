@@ -67,10 +67,14 @@ function airframeKeyOf(model) {
   return CUSTOM;
 }
 
-// The recipe picker's options, and the line under it that says what the chosen one is.
-export function buildRecipeChoice(select) {
+// The recipe picker's options, and the line under it that says what the chosen one is;
+// `onPick(recipe)` when the user picks one (not when a checkpoint's settings are shown).
+export function buildRecipeChoice(select, onPick) {
   for (const r of RECIPES) select.append(new Option(r.label, r.key));
-  select.addEventListener('change', showRecipe);
+  select.addEventListener('change', () => {
+    showRecipe();
+    onPick(RECIPES.find((x) => x.key === select.value));
+  });
 }
 
 function showRecipe() {

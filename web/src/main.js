@@ -48,7 +48,12 @@ const page = {
 };
 
 buildAblationInputs($('ablations'));
-buildRecipeChoice($('setting-recipe'));
+// A recipe brings its stop rule (settings.js RECIPES' run), the others the page's defaults.
+buildRecipeChoice($('setting-recipe'), (recipe) => {
+  const run = recipe.run ?? { totalSteps: page.defaults.totalSteps, untilFlying: true };
+  $('setting-total-steps').value = String(run.totalSteps);
+  $('setting-until-flying').checked = run.untilFlying;
+});
 buildAlgorithmChoice($('setting-algorithm'));
 const query = new URLSearchParams(location.search);
 const scene = new FlightScene($('scene'), {

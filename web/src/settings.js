@@ -1,15 +1,32 @@
 // The run settings the page offers, their defaults and how they become the trainer's
 // TrainingConfig JSON (core/rl/training_config.hpp). Pure functions: tested in Jest.
 
-// What a run trains from: the core's defaults (rotorlab's recipe) or the paper's training
-// configuration (the module's constants.paper_config, configs/paper.json).
+// What a run trains from: the core's defaults (rotorlab's recipe), the paper's training
+// configuration (the module's constants.paper_config, configs/paper.json) or the tracking
+// recipe (constants.tracking_config, configs/tracking.json). `run`: the stop rule picking
+// the recipe sets (the tracking recipe's policies are judged on the figure eight, and its
+// harder training episodes end sooner than the hover flight check asks, so it trains a
+// fixed budget).
 export const RECIPES = Object.freeze([
   {
     key: 'rotorlab',
     label: "rotorlab's recipe",
-    about: "the paper's MDP with exploration noise 0.5, a pull towards the setpoint (|p| in the reward), integral action on the position error, episodes that end at 2 m/s and mostly short (0.25 s) training episodes",
+    about: "the paper's MDP with exploration noise 0.5, a pull towards the setpoint (|p| in the reward), integral action on the position error, episodes that end at 2 m/s and mostly short (0.25 s) training episodes; it hovers within millimetres and tracks the slow figure eight",
+    config: null,
   },
-  { key: 'paper', label: "The paper's training configuration", about: 'as published: exploration noise 0.1, the squared position cost only' },
+  {
+    key: 'paper',
+    label: "The paper's training configuration",
+    about: 'as published: exploration noise 0.1, the squared position cost only',
+    config: 'paper_config',
+  },
+  {
+    key: 'tracking',
+    label: 'The tracking recipe',
+    about: "rotorlab's recipe trained for the fast figure eights: a steady force up to 0.3 of the weight, starts up to 1.5 m/s, no exploration-noise decay; it trains a fixed 1M steps (minutes) instead of stopping once it hovers",
+    config: 'tracking_config',
+    run: { totalSteps: 1000000, untilFlying: false },
+  },
 ]);
 
 // The training algorithms (core/rl/trainer.hpp's make_trainer). SAC squashes its actions
@@ -87,7 +104,8 @@ export function parseSettings(values, defaults) {
 // changes is named (on top of the paper's preset for that recipe); the core fills in the
 // rest with its defaults.
 export function trainingConfig(settings, constants) {
-  const base = settings.recipe === 'paper' ? constants.paper_config : { mdp: {}, td3: {} };
+  const preset = RECIPES.find((r) => r.key === settings.recipe).config;
+  const base = preset ? constants[preset] : { mdp: {}, td3: {} };
   const mdp = { ...base.mdp };
   for (const a of ABLATIONS) mdp[a.key] = settings[a.key];
   // The core takes a preset's name or a complete model for "model".
@@ -101,13 +119,16 @@ export function algorithmOf(config) {
   return config.algorithm ?? 'td3';
 }
 
-// The recipe a TrainingConfig (a loaded checkpoint's) was trained with: the paper's if it
+// The recipe a TrainingConfig (a loaded checkpoint's) was trained with: a preset's if it
 // has the preset's values apart from what the page sets itself, else rotorlab's.
 export function recipeOf(config, constants) {
   const own = new Set(ABLATIONS.map((a) => a.key));
-  const same = (section) =>
-    Object.entries(constants.paper_config[section]).every(([k, v]) => own.has(k) || JSON.stringify(config[section][k]) === JSON.stringify(v));
-  return same('mdp') && same('td3') ? 'paper' : 'rotorlab';
+  const matches = (preset) =>
+    ['mdp', 'td3'].every((section) =>
+      Object.entries(preset[section]).every(([k, v]) => own.has(k) || JSON.stringify(config[section][k]) === JSON.stringify(v)),
+    );
+  const found = RECIPES.find((r) => r.config && constants[r.config] && matches(constants[r.config]));
+  return found ? found.key : 'rotorlab';
 }
 
 // "300k", "1.5M", "12345".

@@ -3,7 +3,11 @@ import { ABLATIONS, ALGORITHMS, RECIPES, algorithmOf, defaultSettings, parseSett
 // The run length is the trainer module's (tests/web/unit/wasm.test.js checks its value).
 // The paper's preset as the module exports it (constants.paper_config; a few fields here,
 // tests/web/unit/wasm.test.js checks the module's).
-const CONSTANTS = { default_total_steps: 300000, paper_config: { mdp: { reward: { constant: 2, position_norm_weight: 0 }, curriculum: true }, td3: { exploration_noise: 0.1 } } };
+const CONSTANTS = {
+  default_total_steps: 300000,
+  paper_config: { mdp: { reward: { constant: 2, position_norm_weight: 0 }, curriculum: true }, td3: { exploration_noise: 0.1 } },
+  tracking_config: { mdp: { reward: { constant: 3, position_norm_weight: 5 }, disturbance_force: 0.3, curriculum: true }, td3: { exploration_noise: 0.5, exploration_noise_decay: false } },
+};
 const DEFAULTS = defaultSettings(CONSTANTS);
 
 describe('settings', () => {
@@ -47,7 +51,7 @@ describe('settings', () => {
     expect(c.mdp).toEqual({ reward: { constant: 2, position_norm_weight: 0 }, observation_noise: true, disturbances: true, asymmetric_critic: true, action_history: 32, curriculum: false, rotor_delay: true });
     expect(c.td3).toEqual({ exploration_noise: 0.1 });
     expect(c.total_steps).toBe(100000);
-    expect(RECIPES.map((r) => r.key)).toEqual(['rotorlab', 'paper']);
+    expect(RECIPES.map((r) => r.key)).toEqual(['rotorlab', 'paper', 'tracking']);
   });
 
   test('a loaded configuration is recognised as the paper preset or the recipe', () => {
@@ -55,6 +59,17 @@ describe('settings', () => {
     expect(recipeOf(paper, CONSTANTS)).toBe('paper');
     const recipe = { mdp: { ...paper.mdp, reward: { constant: 3, position_norm_weight: 5 } }, td3: { ...paper.td3, exploration_noise: 0.5 } };
     expect(recipeOf(recipe, CONSTANTS)).toBe('rotorlab');
+    const tracking = trainingConfig(parseSettings({ recipe: 'tracking', rotor_delay: false }, DEFAULTS), CONSTANTS);
+    expect(recipeOf(tracking, CONSTANTS)).toBe('tracking');
+    expect(recipeOf({ ...tracking, mdp: { ...tracking.mdp, disturbance_force: 0.05 } }, CONSTANTS)).toBe('rotorlab');
+  });
+
+  test('the tracking recipe trains from its preset and brings its own stop rule: a fixed 1M steps', () => {
+    const c = trainingConfig(parseSettings({ recipe: 'tracking' }, DEFAULTS), CONSTANTS);
+    expect(c.mdp.disturbance_force).toBe(0.3);
+    expect(c.td3).toEqual({ exploration_noise: 0.5, exploration_noise_decay: false });
+    expect(RECIPES.find((r) => r.key === 'tracking').run).toEqual({ totalSteps: 1000000, untilFlying: false });
+    expect(RECIPES.find((r) => r.key === 'rotorlab').run).toBeUndefined(); // the page's defaults
   });
 
   test('SAC trains the same MDP, with the tanh its squashed actions need; a checkpoint says its algorithm', () => {
@@ -70,7 +85,7 @@ describe('settings', () => {
   });
 
   test('bad values are refused in words naming the field', () => {
-    expect(() => parseSettings({ recipe: 'fast' }, DEFAULTS)).toThrow('Recipe must be one of rotorlab, paper (got "fast")');
+    expect(() => parseSettings({ recipe: 'fast' }, DEFAULTS)).toThrow('Recipe must be one of rotorlab, paper, tracking (got "fast")');
     expect(() => parseSettings({ algorithm: 'ppo' }, DEFAULTS)).toThrow('Algorithm must be one of td3, sac (got "ppo")');
     expect(() => parseSettings({ seed: 'abc' }, DEFAULTS)).toThrow('Seed must be a whole number (got "abc")');
     expect(() => parseSettings({ seed: '-1' }, DEFAULTS)).toThrow('Seed must be between 0');
