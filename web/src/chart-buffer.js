@@ -70,3 +70,18 @@ export function addEvaluation(buffers, e, episodeSteps) {
   });
   buffers.ret.push(e.step, { mean: e.returnMean, low: e.returnMean - e.returnStd, high: e.returnMean + e.returnStd });
 }
+
+// Curves on one x axis, as uPlot draws several runs together: `base` is [x[], ...columns]
+// (a SeriesBuffer's data()), each overlay {x[], y[]} a curve of its own steps. Returns
+// [X[], ...base columns, ...one column per overlay] over the union X of the steps, with
+// null where a curve has no point (its series spans those gaps).
+export function joinCurves(base, overlays) {
+  const [bx, ...columns] = base;
+  const xs = [...new Set([...bx, ...overlays.flatMap((o) => o.x)])].sort((a, b) => a - b);
+  const column = (x, y) => {
+    if (x.length !== y.length) throw new RangeError(`a curve needs as many values as steps (${y.length} for ${x.length})`);
+    const at = new Map(x.map((step, i) => [step, y[i]]));
+    return xs.map((step) => (at.has(step) ? at.get(step) : null));
+  };
+  return [xs, ...columns.map((c) => column(bx, c)), ...overlays.map((o) => column(o.x, o.y))];
+}

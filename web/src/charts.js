@@ -1,8 +1,11 @@
 // The live learning curves (uPlot): evaluation episode length and return against steps,
-// the mean as a line, mean +- one standard deviation as a band.
+// the mean as a line, mean +- one standard deviation as a band; finished runs' means can
+// be overlaid as dashed lines (setOverlays).
 import uPlot from 'uplot';
 
-import { addEvaluation, evaluationBuffers } from './chart-buffer.js';
+import { addEvaluation, evaluationBuffers, joinCurves } from './chart-buffer.js';
+
+const LIVE_SERIES = 4; // step, mean, -1 sd, +1 sd: overlays come after them
 
 function steps(v) {
   return v >= 1000 ? `${Math.round(v / 1000)}k` : String(Math.round(v));
@@ -40,6 +43,7 @@ export class LearningCurves {
     this.ret = new uPlot(options('Evaluation return', 'return', '#f2994a', w, 190), this.buffers.ret.data(), returnEl);
     this.total = 0;
     this.episodeSteps = 0;
+    this.overlays = [];
     if (typeof ResizeObserver !== 'undefined') {
       this.observer = new ResizeObserver(() => this.resize());
       this.observer.observe(lengthEl);
@@ -63,32 +67,57 @@ export class LearningCurves {
     this.redraw();
   }
 
-  // One redraw per chart: data and scales set inside a batch.
+  // Finished runs' mean curves over the live ones: [{label, color, length: {x, y}, ret: {x, y}}]
+  // (run-list.js overlays()); [] takes them away.
+  setOverlays(overlays) {
+    this.overlays = overlays;
+    this.redraw();
+  }
+
+  // The chart's series after the live ones are the overlays' (rebuilt when they change;
+  // called inside a batch, so nothing draws before the data has their columns).
+  syncSeries(u) {
+    const labels = this.overlays.map((o) => o.label);
+    const drawn = u.series.slice(LIVE_SERIES).map((s) => s.label);
+    if (JSON.stringify(drawn) === JSON.stringify(labels)) return;
+    while (u.series.length > LIVE_SERIES) u.delSeries(LIVE_SERIES);
+    for (const o of this.overlays) u.addSeries({ label: o.label, stroke: o.color, width: 1.5, dash: [6, 4], spanGaps: true, points: { show: false } });
+  }
+
+  // One redraw per chart: series, data and scales set inside a batch.
   redraw() {
-    const total = this.total;
-    const ret = this.buffers.ret;
+    const length = joinCurves(this.buffers.length.data(), this.overlays.map((o) => o.length));
+    const ret = joinCurves(this.buffers.ret.data(), this.overlays.map((o) => o.ret));
+    const xMax = Math.max(this.total, ...length[0]);
     this.length.batch(() => {
-      this.length.setData(this.buffers.length.data(), false);
-      this.length.setScale('x', { min: 0, max: total });
+      this.syncSeries(this.length);
+      this.length.setData(length, false);
+      this.length.setScale('x', { min: 0, max: xMax });
       if (this.episodeSteps) this.length.setScale('y', { min: 0, max: this.episodeSteps * 1.04 });
     });
-    let low = Infinity;
-    let high = 0;
-    for (let i = 0; i < ret.length; ++i) {
-      if (ret.columns[1][i] != null) low = Math.min(low, ret.columns[1][i]);
-      if (ret.columns[2][i] != null) high = Math.max(high, ret.columns[2][i]);
-    }
+    // The return axis spans the live band and every overlay.
+    const bound = (columns, pick, start) => columns.reduce((b, c) => c.reduce((m, v) => (v == null ? m : pick(m, v)), b), start);
+    const overlaid = ret.slice(LIVE_SERIES);
+    const low = bound([ret[2], ...overlaid], Math.min, Infinity);
+    const high = bound([ret[3], ...overlaid], Math.max, 0);
     this.ret.batch(() => {
-      this.ret.setData(ret.data(), false);
-      this.ret.setScale('x', { min: 0, max: total });
+      this.syncSeries(this.ret);
+      this.ret.setData(ret, false);
+      this.ret.setScale('x', { min: 0, max: xMax });
       if (Number.isFinite(low)) this.ret.setScale('y', { min: low, max: high });
     });
   }
 
-  clear() {
+  // The live curves become `evaluations` (evaluation events) at once: [] clears them.
+  show(evaluations) {
     this.buffers.length.clear();
     this.buffers.ret.clear();
+    for (const e of evaluations) addEvaluation(this.buffers, e, this.episodeSteps);
     this.redraw();
+  }
+
+  clear() {
+    this.show([]);
   }
 
   points() {

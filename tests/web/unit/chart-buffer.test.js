@@ -1,4 +1,4 @@
-import { addEvaluation, evaluationBuffers, SeriesBuffer } from '../../../web/src/chart-buffer.js';
+import { addEvaluation, evaluationBuffers, joinCurves, SeriesBuffer } from '../../../web/src/chart-buffer.js';
 
 describe('SeriesBuffer', () => {
   test('collects columns in the shape uPlot draws', () => {
@@ -48,5 +48,27 @@ describe('SeriesBuffer', () => {
     expect(buffers.ret.data()).toEqual([[10000], [-100], [-110], [-90]]);
     addEvaluation(buffers, { step: 20000, lengthMean: 190, lengthStd: 40, returnMean: -100, returnStd: 10 }, 200);
     expect(buffers.length.data()[3]).toEqual([500, 200]);
+  });
+});
+
+describe('joinCurves', () => {
+  test('puts overlaid runs on the union of the steps, null where a curve has no point', () => {
+    const base = [
+      [1000, 2000],
+      [1, 2],
+      [0, 1],
+    ];
+    expect(joinCurves(base, [{ x: [500, 2000], y: [7, 8] }, { x: [], y: [] }])).toEqual([
+      [500, 1000, 2000],
+      [null, 1, 2],
+      [null, 0, 1],
+      [7, null, 8],
+      [null, null, null],
+    ]);
+    expect(joinCurves(base, [])).toEqual(base);
+  });
+
+  test('a curve with more values than steps is refused in words', () => {
+    expect(() => joinCurves([[1], [1]], [{ x: [1], y: [1, 2] }])).toThrow('a curve needs as many values as steps (2 for 1)');
   });
 });
