@@ -110,6 +110,16 @@ export function recipeOf(config, constants) {
   return same('mdp') && same('td3') ? 'paper' : 'rotorlab';
 }
 
+// What the page calls a TrainingConfig's run (a loaded checkpoint's, a finished run's):
+// {recipe, algorithm, airframe} labels.
+export function configLabels(config, constants) {
+  return {
+    recipe: RECIPES.find((r) => r.key === recipeOf(config, constants)).label,
+    algorithm: ALGORITHMS.find((a) => a.key === algorithmOf(config)).label,
+    airframe: typeof config.model === 'string' ? config.model : config.model.name,
+  };
+}
+
 // "300k", "1.5M", "12345".
 export function stepsLabel(steps) {
   if (steps >= 1e6 && steps % 1e5 === 0) return `${steps / 1e6}M`;

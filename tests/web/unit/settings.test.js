@@ -1,4 +1,4 @@
-import { ABLATIONS, ALGORITHMS, RECIPES, algorithmOf, defaultSettings, parseSettings, recipeOf, trainingConfig } from '../../../web/src/settings.js';
+import { ABLATIONS, ALGORITHMS, RECIPES, algorithmOf, configLabels, defaultSettings, parseSettings, recipeOf, trainingConfig } from '../../../web/src/settings.js';
 
 // The run length is the trainer module's (tests/web/unit/wasm.test.js checks its value).
 // The paper's preset as the module exports it (constants.paper_config; a few fields here,
@@ -55,6 +55,16 @@ describe('settings', () => {
     expect(recipeOf(paper, CONSTANTS)).toBe('paper');
     const recipe = { mdp: { ...paper.mdp, reward: { constant: 3, position_norm_weight: 5 } }, td3: { ...paper.td3, exploration_noise: 0.5 } };
     expect(recipeOf(recipe, CONSTANTS)).toBe('rotorlab');
+  });
+
+  test("a configuration's labels: recipe, algorithm and the airframe's name (a preset's or a file's model)", () => {
+    const paper = trainingConfig(parseSettings({ recipe: 'paper', algorithm: 'sac' }, DEFAULTS), CONSTANTS);
+    expect(configLabels(paper, CONSTANTS)).toEqual({ recipe: "The paper's training configuration", algorithm: 'SAC', airframe: 'crazyflie' });
+    expect(configLabels({ ...trainingConfig(DEFAULTS, CONSTANTS), model: { name: 'big' } }, CONSTANTS)).toEqual({
+      recipe: "rotorlab's recipe",
+      algorithm: 'TD3',
+      airframe: 'big',
+    });
   });
 
   test('SAC trains the same MDP, with the tanh its squashed actions need; a checkpoint says its algorithm', () => {
