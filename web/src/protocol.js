@@ -31,7 +31,7 @@ const EVENTS = {
   progress: { step: 'number', total: 'number', stepsPerSecond: 'number', elapsed: 'number' },
   evaluation: { step: 'number', lengthMean: 'number', lengthStd: 'number', returnMean: 'number', returnStd: 'number' },
   'flight-check': { step: 'number', flies: 'boolean', lengthMean: 'number', elapsed: 'number' },
-  finished: { step: 'number', elapsed: 'number', flight: 'object?' },
+  finished: { step: 'number', elapsed: 'number', flight: 'object?', config: 'object', keptStep: 'number', header: 'string?', checkpoint: 'object?' },
   'readiness-progress': { done: 'number', total: 'number' },
   error: { message: 'string' },
   reply: { id: 'number', ok: 'boolean' },

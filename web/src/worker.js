@@ -131,6 +131,22 @@ function checkEvent(step, r) {
   });
 }
 
+// What the page keeps of a run that has just finished (its run list, run-list.js), sent
+// with the event so that no later command can take the session first: the configuration,
+// the header as exported now and the checkpoint that flies it again. One the module
+// cannot make (memory) leaves the run listed without it, saying why.
+function runRecord() {
+  const record = { config: session.config(), keptStep: session.keptStep, header: null, checkpoint: null };
+  try {
+    record.header = session.exportHeader();
+    record.checkpoint = session.checkpoint();
+  } catch (e) {
+    if (isTrap(e)) throw e;
+    record.keepError = errorText(e);
+  }
+  return record;
+}
+
 // One slice of work: a piece of the pending flight check or evaluation, or a chunk of training.
 function slice() {
   const t0 = performance.now();
@@ -178,6 +194,7 @@ function slice() {
       elapsed: elapsedMs / 1000,
       untilFlying: evaluation.untilFlying,
       flight: session.flight(),
+      ...runRecord(),
     }));
   }
 }
@@ -311,7 +328,8 @@ const handlers = {
       }
       post(event('readiness-progress', { done: mine.done, total: mine.total }));
       mine.toHeader();
-      return { report: mine.result(), step: s.keptStep };
+      // The header with the table, for the run list to download again.
+      return { report: mine.result(), step: s.keptStep, header: s.exportHeader() };
     } finally {
       if (readiness === mine) {
         mine.destroy();

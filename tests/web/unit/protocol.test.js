@@ -24,6 +24,13 @@ describe('protocol', () => {
     expect(() => validateEvent({ type: 'reply', id: 1, ok: false })).toThrow('error message');
   });
 
+  test("a finished run's event carries what the run list keeps of it", () => {
+    const finished = { step: 3000, elapsed: 1, flight: null, config: { seed: 1 }, keptStep: 3000, header: '#ifndef', checkpoint: new Uint8Array(4) };
+    expect(event('finished', finished).keptStep).toBe(3000);
+    expect(event('finished', { ...finished, header: null, checkpoint: null }).header).toBeNull(); // the module could not make them
+    expect(() => event('finished', { ...finished, config: undefined })).toThrow('event "finished" needs field "config"');
+  });
+
   test('knows which commands are requests', () => {
     expect(isRequest('export-header')).toBe(true);
     expect(isRequest('load-checkpoint')).toBe(true);
