@@ -24,8 +24,10 @@ import { checkText, finishedText } from './flight-status.js';
 import { errorText } from './protocol.js';
 import { moduleDescription } from './module-choice.js';
 import { readinessVerdict, renderReadiness } from './readiness-table.js';
+import { RunList } from './run-list.js';
+import { renderRunList } from './run-list-view.js';
 import { FlightScene } from './scene.js';
-import { ALGORITHMS, RECIPES, algorithmOf, checkpointFileName, defaultSettings, headerFileName, recipeOf, trainingConfig } from './settings.js';
+import { ALGORITHMS, RECIPES, checkpointFileName, configLabels, defaultSettings, headerFileName, trainingConfig } from './settings.js';
 import { eta, formatBytes, formatDuration, formatGflops, formatRate, formatSteps } from './stats.js';
 import { TrainerClient } from './trainer-client.js';
 
@@ -45,7 +47,11 @@ const page = {
   rolloutSeed: 1000,
   rolloutPending: false,
   trackingPending: false,
+  runId: null, // the run list's number of the run the worker's session is (null: none listed)
+  readinessRun: null, // the run whose readiness suite is flying
+  starts: 0, // Start and Reset presses: a reply that arrives after one is stale
 };
+const runs = new RunList();
 
 buildAblationInputs($('ablations'));
 buildRecipeChoice($('setting-recipe'));
@@ -130,20 +136,86 @@ client.on('flight-check', (m) => {
 });
 
 client.on('finished', (m) => {
-  page.finishedAt = m;
+  const { config, keptStep, header, checkpoint, keepError, ...finished } = m;
+  page.finishedAt = finished;
   $('stat-eta').textContent = '0 s';
   setStatus(finishedText(m));
   refreshControls();
+  keepRun({ config, keptStep, header, checkpoint, keepError, finished, evaluations: page.evaluations });
   page.readiness = null;
   $('readiness-table').replaceChildren();
   flyReadiness();
 });
+
+// The run list: every finished run stays in it (run-list.js says how many), whatever the
+// page does next; a record it refuses is said in words and the page goes on.
+function keepRun(record) {
+  try {
+    page.runId = runs.add(record, page.constants).id;
+  } catch (e) {
+    page.runId = null;
+    fail(`This run could not be listed: ${errorText(e)}`);
+  }
+  drawRuns();
+}
+
+function drawRuns() {
+  renderRunList($('runs'), runs, { overlay: overlayRun, refly: reflyRun, download: downloadRun });
+  curves.setOverlays(runs.overlays());
+}
+
+function overlayRun(id, on) {
+  runs.setOverlay(id, on);
+  curves.setOverlays(runs.overlays());
+}
+
+// The header as the run last had it (with its readiness table), under the name it had.
+function downloadRun(id) {
+  try {
+    const h = runs.headerDownload(id);
+    saveFile(h.name, checkHeader(h.text), HEADER_TYPE);
+    page.lastDownload = h.name;
+  } catch (e) {
+    fail(`Could not download the header of run ${id}: ${errorText(e)}`);
+  }
+}
+
+// A listed run's checkpoint becomes the worker's session again: its policy flies the
+// drones (however the scene flies them) and its curve is the live one. Refused in words
+// while a run trains or its readiness suite flies (run-list.js reflyRefusal).
+async function reflyRun(id) {
+  const refusal = runs.reflyRefusal(id, { state: page.state, readinessFlying: page.readinessRun !== null });
+  if (refusal) {
+    fail(refusal);
+    return;
+  }
+  showError('');
+  const run = runs.get(id);
+  const starts = page.starts;
+  try {
+    // Copied to the worker, not moved: the list keeps the bytes for the next time.
+    const r = await client.request('load-checkpoint', { bytes: run.checkpoint });
+    if (page.starts !== starts) return; // Start or Reset was pressed meanwhile
+    adoptRun(r, run.evaluations);
+    page.finishedAt = { step: r.step, total: r.total, reflown: id };
+    if (run.readiness) {
+      renderReadiness($('readiness-table'), run.readiness);
+      $('readiness-verdict').textContent = readinessVerdict(run.readiness);
+      $('readiness').hidden = false;
+    }
+    setStatus(`Re-flying run ${id} (${run.algorithm}, ${run.airframe}, seed ${run.seed}): its policy flies the drones again`);
+  } catch (e) {
+    fail(`Could not re-fly run ${id}: ${errorText(e)}`);
+  }
+}
 
 // Once a run has ended: the readiness suite in the worker, its progress, then its table.
 // `suite` ({name, text}): a user's own file instead of the shipped one; one the core refuses
 // is answered in words and the table already shown stays.
 async function flyReadiness(suite = null) {
   const run = page.finishedAt;
+  const listed = page.runId;
+  page.readinessRun = run;
   const before = $('readiness-verdict').textContent;
   $('readiness').hidden = false;
   $('readiness-progress').hidden = false;
@@ -155,12 +227,14 @@ async function flyReadiness(suite = null) {
     page.readiness = r.report;
     renderReadiness($('readiness-table'), r.report);
     $('readiness-verdict').textContent = readinessVerdict(r.report);
+    if (listed !== null && listed === page.runId) runs.setReadiness(listed, r.header, r.report);
   } catch (e) {
     if (page.finishedAt !== run) return;
     $('readiness-verdict').textContent = before;
     if (suite) fail(`The readiness file was refused: ${errorText(e)}`);
     else $('readiness-verdict').textContent = `The readiness suite could not fly: ${errorText(e)}`;
   } finally {
+    if (page.readinessRun === run) page.readinessRun = null;
     if (page.finishedAt === run) $('readiness-progress').hidden = true;
   }
 }
@@ -220,6 +294,8 @@ $('start').addEventListener('click', () => {
     fail(`Bad settings: ${errorText(e)}`);
     return;
   }
+  page.starts += 1;
+  page.runId = null;
   page.evaluations = [];
   page.checks = [];
   $('stat-check').textContent = '–';
@@ -249,6 +325,8 @@ $('pause').addEventListener('click', () => {
 
 $('reset').addEventListener('click', () => {
   showError('');
+  page.starts += 1;
+  page.runId = null;
   page.hasRun = false;
   page.finishedAt = null;
   page.readiness = null;
@@ -333,35 +411,45 @@ onFileChosen('airframe-file', async (file) => {
   }
 });
 
+// The worker's session is now a loaded one (a checkpoint file, or a listed run flown
+// again, whose curve is `evaluations`): the form, labels, progress and drones follow it.
+function adoptRun(r, evaluations = []) {
+  writeSettings(r.config, page.constants);
+  airframeKey = $('setting-airframe').value;
+  drawAirframe();
+  const l = configLabels(r.config, page.constants);
+  page.recipeLabel = `${l.recipe}, ${l.algorithm}, ${l.airframe}`;
+  page.hasRun = true;
+  page.runId = null;
+  page.seed = r.config.seed;
+  page.step = r.step;
+  page.evaluations = [...evaluations];
+  page.checks = [];
+  $('stat-check').textContent = '–';
+  page.finishedAt = null;
+  page.readiness = null;
+  $('readiness').hidden = true;
+  curves.setTotal(r.total);
+  curves.show(evaluations);
+  scene.reset();
+  $('stat-steps').textContent = formatSteps(r.step, r.total);
+  $('progress').value = r.step / r.total;
+  refreshControls();
+  requestFlights();
+}
+
 $('load-checkpoint').addEventListener('click', () => $('checkpoint-file').click());
 onFileChosen('checkpoint-file', async (file) => {
   try {
     const bytes = await readFileBytes(file);
     setStatus(`Loading ${file.name}…`);
     const r = await client.request('load-checkpoint', { bytes }, { transfer: true });
-    writeSettings(r.config, page.constants);
-    airframeKey = $('setting-airframe').value;
-    drawAirframe();
-    const algorithmLabel = ALGORITHMS.find((a) => a.key === algorithmOf(r.config)).label;
-    page.recipeLabel = `${RECIPES.find((x) => x.key === recipeOf(r.config, page.constants)).label}, ${algorithmLabel}, ${r.config.model.name}`;
-    page.hasRun = true;
-    page.seed = r.config.seed;
-    page.step = r.step;
-    page.evaluations = [];
-  page.checks = [];
-  $('stat-check').textContent = '–';
-    curves.setTotal(r.total);
-    curves.clear();
-    scene.reset();
-    $('stat-steps').textContent = formatSteps(r.step, r.total);
-    $('progress').value = r.step / r.total;
+    adoptRun(r);
     setStatus(
       r.step >= r.total
         ? `Loaded ${file.name}: a finished run of ${r.step.toLocaleString('en-US')} steps`
         : `Loaded ${file.name} at step ${r.step.toLocaleString('en-US')}: press Resume to continue`,
     );
-    refreshControls();
-    requestFlights();
   } catch (e) {
     fail(errorText(e).startsWith('Could not load') ? errorText(e) : `Could not load the checkpoint: ${errorText(e)}`);
     setStatus(STATUS[page.state]());
@@ -409,5 +497,6 @@ setInterval(() => {
 }, 500);
 
 // For the browser tests and the benchmark.
-window.__rotorlab = { page, scene, curves, client, requestFlights, fps: () => scene.fps() };
+window.__rotorlab = { page, scene, curves, client, runs, requestFlights, fps: () => scene.fps() };
 refreshControls();
+drawRuns();
