@@ -5,8 +5,8 @@
 import { configLabels, headerFileName } from './settings.js';
 import { formatBytes, formatDuration, formatSteps } from './stats.js';
 
-// Memory. A run's curve and header take a few hundred kB; its checkpoint holds the replay
-// buffer (about 260 bytes a step: 78 MB for the paper's 300k steps). The list keeps the
+// Memory. A run's curve and header take about 250 kB; its checkpoint holds the replay
+// buffer (about 230 bytes a step on 450 kB: 70 MB for the paper's 300k steps). The list keeps the
 // newest MAX_RUNS runs (an older one leaves the list, which counts it in `dropped`) and
 // checkpoints up to CHECKPOINT_BUDGET bytes in all: beyond it the oldest runs lose theirs
 // first (they stay listed, with curve and header, but cannot be re-flown). The newest run

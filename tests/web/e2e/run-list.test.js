@@ -163,4 +163,16 @@ describe('compare runs', () => {
     expect(again.text).toBe(firstHeader[1].text);
     expect(await page.isHidden('#error')).toBe(true);
   });
+
+  test('a damaged entry is refused in words, and the session and the other runs stay', async () => {
+    await page.evaluate(() => {
+      window.__rotorlab.runs.get(1).checkpoint = new TextEncoder().encode('ROTORLAB-CHECKPOINT\n but cut short');
+    });
+    await button('Re-fly run 1').click();
+    await page.waitForFunction(() => /Could not re-fly run 1/.test(document.getElementById('error').textContent), null, { timeout: 20000 });
+    expect(await page.textContent('#error')).toMatch('Could not re-fly run 1: Could not load the checkpoint');
+    expect(await page.textContent('#status')).toMatch('Re-flying run 2'); // the session it had
+    expect(await flyFigureEight()).toEqual(figureEight[2]);
+    expect((await listed()).map((i) => i.run)).toEqual([2, 1]);
+  });
 });
