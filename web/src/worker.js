@@ -187,6 +187,8 @@ function slice() {
   }
   if (session.finished && !job && !check) {
     post(progressEvent());
+    // Made before the state changes, so the page gets `finished` right after it.
+    const record = runRecord();
     setState('finished');
     post(event('finished', {
       step: session.step,
@@ -194,7 +196,7 @@ function slice() {
       elapsed: elapsedMs / 1000,
       untilFlying: evaluation.untilFlying,
       flight: session.flight(),
-      ...runRecord(),
+      ...record,
     }));
   }
 }
