@@ -185,6 +185,26 @@ describe('browser trainer page', () => {
     expect(await page.isHidden('#error')).toBe(true);
   });
 
+  test('offers the tracking recipe with its own stop rule, trains from it, and says which recipe tracks which speed', async () => {
+    await page.selectOption('#setting-recipe', 'tracking');
+    expect(await page.inputValue('#setting-total-steps')).toBe('1000000');
+    expect(await page.isChecked('#setting-until-flying')).toBe(false);
+    expect(await page.textContent('#recipe-about')).toMatch('fixed 1M steps');
+    expect(await page.textContent('#tracking-recipes')).toMatch(/tracking recipe[\s\S]*3\.5 s[\s\S]*keeping control/);
+    await page.fill('#setting-seed', '1');
+    await page.fill('#setting-total-steps', '2000');
+    await page.fill('#setting-eval-interval', '1000');
+    await button('Start training').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 60000 });
+    // The finished run is listed under the recipe it trained with (read back from its config).
+    expect(await page.textContent('#runs .run-items li:first-child')).toMatch('The tracking recipe');
+    await page.selectOption('#setting-recipe', 'rotorlab'); // back to the page's own rule
+    expect(await page.inputValue('#setting-total-steps')).toBe('300000');
+    expect(await page.isChecked('#setting-until-flying')).toBe(true);
+    await button('Reset').click();
+    await page.waitForFunction(() => window.__rotorlab.page.state === 'idle', null, { timeout: 10000 });
+  });
+
   test('trains the Brushless preset end to end, drawn at its size, and downloads a header naming it', async () => {
     await button('Reset').click();
     await page.waitForFunction(() => window.__rotorlab.page.state === 'idle', null, { timeout: 10000 });

@@ -15,7 +15,7 @@ describe('WebAssembly trainer', () => {
   });
 
   test("exports the core's constants the page reads", () => {
-    const { paper_config: paper, model_presets: presets, ...constants } = moduleConstants(m);
+    const { paper_config: paper, tracking_config: tracking, model_presets: presets, ...constants } = moduleConstants(m);
     expect(constants).toEqual({
       dt: 0.01,
       episode_steps: 500,
@@ -30,6 +30,12 @@ describe('WebAssembly trainer', () => {
     expect(paper.mdp.linear_velocity_limit).toBe(1000);
     expect(paper.td3.exploration_noise).toBeCloseTo(0.1, 6);
     expect(Object.keys(paper)).toEqual(['mdp', 'td3']);
+    // The tracking recipe (configs/tracking.json over the defaults, checked in ctest).
+    expect(tracking.mdp.disturbance_distribution).toBe('uniform');
+    expect(tracking.mdp.disturbance_force).toBeCloseTo(0.3, 6);
+    expect(tracking.mdp.initial_linear_velocity).toBe(1.5);
+    expect(tracking.td3.exploration_noise_decay).toBe(false);
+    expect(Object.keys(tracking)).toEqual(['mdp', 'td3']);
     // The airframe presets (models/*.json) for the page's picker.
     expect(Object.keys(presets)).toEqual(['crazyflie', 'crazyflie_brushless']);
     expect(presets.crazyflie_brushless.mass).toBe(0.04338);
