@@ -1,7 +1,8 @@
 // The training configurations the project ships: configs/paper.json is the paper's training
 // configuration (reference §2-3, the values of the parameter reference); the built-in
 // defaults are rotorlab's recipe and differ from it only where MdpConfig::paper() and
-// Td3Config::paper() say; configs/tracking.json changes only what the README says;
+// Td3Config::paper() say; configs/tracking.json and configs/late_state.json change only
+// what the README says;
 // configs/sac.json trains the recipe's MDP with SAC.
 #include <gtest/gtest.h>
 
@@ -116,6 +117,19 @@ TEST(ShippedConfigs, TrackingIsTheRecipeForFasterFlight) {
   EXPECT_EQ(c.mdp.disturbance_distribution, rotorlab::DisturbanceDistribution::uniform);
   EXPECT_FLOAT_EQ(c.mdp.initial_linear_velocity, 1.5f);
   EXPECT_FLOAT_EQ(c.mdp.full_episode_fraction, 0.2f);
+}
+
+TEST(ShippedConfigs, LateStateIsTheRecipeTrainedWithDelaysDrawnPerEpisodeAndTwiceTheForce) {
+  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "late_state.json");
+  std::set<std::string> changed;
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
+  EXPECT_EQ(changed, (std::set<std::string>{"mdp.observation_delay", "mdp.position_velocity_delay",
+                                            "mdp.random_observation_delay", "mdp.disturbance_force"}));
+  // The suite's late conditions (configs/readiness.json) are within what it draws.
+  EXPECT_EQ(c.mdp.observation_delay, 2);
+  EXPECT_EQ(c.mdp.position_velocity_delay, 5);
+  EXPECT_TRUE(c.mdp.random_observation_delay);
+  EXPECT_FLOAT_EQ(c.mdp.disturbance_force, 2 * TrainingConfig{}.mdp.disturbance_force);
 }
 
 TEST(ShippedConfigs, RandomisedIsTheRecipeWithEveryParameterDrawnWithin20Percent) {
