@@ -30,16 +30,20 @@ PolicyController::PolicyController(const nn::Mlp<float>& actor, int observation_
     throw std::invalid_argument("tracking clip must be positive");
 }
 
-void PolicyController::act(const float* observation, const TrajectoryPoint& reference, float action[4]) {
-  std::copy(observation, observation + input_.size(), input_.data());
-  // The integral runs on the unclipped offset (the limit bounds it), as the firmware's does.
+void write_tracking_input(const float* observation, int observation_dim, const TrajectoryPoint& reference,
+                          const TrackingClip& clip, const PositionIntegral& integral, float shift[3], float* input) {
+  std::copy(observation, observation + observation_dim, input);
   float offset[3];
   for (int i = 0; i < 3; ++i) offset[i] = static_cast<float>(observation[i] - reference.position[i]);
-  write_tracking_offsets(input_.data(), reference, clip_);
-  if (integral_.on()) {
-    advance_position_integral(integral_, offset, shift_);
-    for (int i = 0; i < 3; ++i) input_.data()[i] += shift_[i];
+  write_tracking_offsets(input, reference, clip);
+  if (integral.on()) {
+    advance_position_integral(integral, offset, shift);
+    for (int i = 0; i < 3; ++i) input[i] += shift[i];
   }
+}
+
+void PolicyController::act(const float* observation, const TrajectoryPoint& reference, float action[4]) {
+  write_tracking_input(observation, static_cast<int>(input_.size()), reference, clip_, integral_, shift_, input_.data());
   const auto out = actor_.forward(input_, workspace_);
   for (int i = 0; i < 4; ++i) action[i] = out(i, 0);
 }

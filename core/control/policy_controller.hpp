@@ -30,6 +30,14 @@ TrackingClip training_clip(const MdpConfig& mdp);
 // Replaces the position and velocity of an actor observation with the clipped offsets.
 void write_tracking_offsets(float* observation, const TrajectoryPoint& reference, const TrackingClip& clip);
 
+// The network's input for flying toward `reference`: the observation (`observation_dim`
+// values) with the clipped offsets and, with integral action, the shift advanced by one
+// control step on the unclipped offset (the limit bounds it, as the firmware's does) and
+// added. One column of the policy's batch: the tracker's single drone, or a live flight's
+// every drone, fed the same way.
+void write_tracking_input(const float* observation, int observation_dim, const TrajectoryPoint& reference,
+                          const TrackingClip& clip, const PositionIntegral& integral, float shift[3], float* input);
+
 class PolicyController : public Controller {
  public:
   // `observation_dim` must be the actor's input size (the MDP's actor observation);

@@ -10,6 +10,34 @@
 
 namespace rotorlab {
 
+MdpConfig tracking_mdp(const MdpConfig& mdp) {
+  MdpConfig flight = mdp;
+  flight.position_limit = INFINITY;
+  flight.episode_steps = INT_MAX;
+  flight.position_integral_gain = 0;
+  return flight;
+}
+
+EpisodeStart level_start(const QuadrotorModel& model, const MdpConfig& flight, Rng& rng, const Eigen::Vector3d& position,
+                         const Eigen::Vector4d& orientation, bool disturbances) {
+  EpisodeStart start = sample_episode_start(model, flight, rng);  // rotor speeds and the disturbance draw
+  if (!disturbances) start.disturbance = {};
+  auto& s = start.state;
+  const Eigen::Vector4d q = orientation.normalized();
+  s.set(s.position(), {float(position.x()), float(position.y()), float(position.z())});
+  s.set(s.orientation(), {float(q[0]), float(q[1]), float(q[2]), float(q[3])});
+  s.set(s.linear_velocity(), {0, 0, 0});
+  s.set(s.angular_velocity(), {0, 0, 0});
+  return start;
+}
+
+bool lost_from(const QuadrotorState<float>& state, const Eigen::Vector3d& reference, double crash_distance_m) {
+  for (float x : state.values)
+    if (!std::isfinite(x)) return true;
+  const float* p = state.position();
+  return !((Eigen::Vector3d(p[0], p[1], p[2]) - reference).norm() <= crash_distance_m);
+}
+
 TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Trajectory& trajectory,
                      Controller& controller, const TrackingConditions& conditions) {
   if (!(conditions.settle_s >= 0) || !(conditions.crash_distance_m > 0))
@@ -24,23 +52,12 @@ TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Tr
     std::snprintf(why, sizeof why, "the flight (%g s of trajectory and %g s of settling) is longer than the limit of %g s",
                   duration, conditions.settle_s, kMaxFlightSeconds);
   if (*why) throw std::invalid_argument(why);
-  MdpConfig flight = mdp;
-  flight.position_limit = INFINITY;  // the trajectory leaves the training box; crashes are judged here
-  flight.episode_steps = INT_MAX;
-  flight.position_integral_gain = 0;  // the controller integrates the offset to the reference
+  const MdpConfig flight = tracking_mdp(mdp);
   Environment env(model, flight);
   Rng rng(conditions.seed);
 
-  EpisodeStart start = sample_episode_start(model, flight, rng);  // for the disturbance draw
-  if (!conditions.disturbances) start.disturbance = {};
-  auto& s = start.state;
   const TrajectoryPoint first = trajectory.at(0);
-  const Eigen::Vector4d q = conditions.initial_orientation.normalized();
-  s.set(s.position(), {float(first.position.x()), float(first.position.y()), float(first.position.z())});
-  s.set(s.orientation(), {float(q[0]), float(q[1]), float(q[2]), float(q[3])});
-  s.set(s.linear_velocity(), {0, 0, 0});
-  s.set(s.angular_velocity(), {0, 0, 0});
-  env.reset(start);
+  env.reset(level_start(model, flight, rng, first.position, conditions.initial_orientation, conditions.disturbances));
   controller.reset();
 
   const int settle = static_cast<int>(std::lround(conditions.settle_s / model.dt));
@@ -72,9 +89,7 @@ TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Tr
     const Eigen::Vector3d position(p[0], p[1], p[2]);
     record(next, reference);
     const Eigen::Vector3d error = position - reference;
-    bool finite = true;
-    for (float x : env.state().values) finite &= std::isfinite(x);
-    if (!finite || !(error.norm() <= conditions.crash_distance_m)) {
+    if (lost_from(env.state(), reference, conditions.crash_distance_m)) {
       result.crashed = true;
       result.crash_time_s = next;
       result.rmse_m = result.rmse_xy_m = INFINITY;

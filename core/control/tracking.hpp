@@ -13,6 +13,7 @@
 
 #include "core/control/controller.hpp"
 #include "core/control/trajectory.hpp"
+#include "core/mdp/initial_state.hpp"
 #include "core/mdp/mdp_config.hpp"
 #include "core/sim/quadrotor_model.hpp"
 
@@ -44,6 +45,22 @@ struct TrackingResult {
   double crash_time_s = 0;  // trajectory time of the crash
   double rmse_m = 0, rmse_xy_m = 0;  // over the trajectory's duration; infinite after a crash
 };
+
+// The MDP a tracking flight runs (track, the live flight): no position box (the reference
+// leaves the training box; a drone is judged lost by its distance to it), no episode end,
+// and no integral action in the environment (the controller integrates the offset to the
+// reference instead).
+MdpConfig tracking_mdp(const MdpConfig& mdp);
+
+// A tracking flight's start: level in `orientation` (w x y z, normalised here) at rest at
+// `position`, rotor speeds as `sample_episode_start` draws them, and its disturbance only
+// when `disturbances` is set.
+EpisodeStart level_start(const QuadrotorModel& model, const MdpConfig& flight, Rng& rng, const Eigen::Vector3d& position,
+                         const Eigen::Vector4d& orientation, bool disturbances);
+
+// A drone is lost once its state is not finite or it is farther than `crash_distance_m`
+// from its reference.
+bool lost_from(const QuadrotorState<float>& state, const Eigen::Vector3d& reference, double crash_distance_m);
 
 TrackingResult track(const QuadrotorModel& model, const MdpConfig& mdp, const Trajectory& trajectory,
                      Controller& controller, const TrackingConditions& conditions);

@@ -52,6 +52,9 @@ class Environment {
 
   const QuadrotorState<float>& state() const { return state_; }
   const Disturbance<float>& disturbance() const { return disturbance_; }
+  // Replaces the disturbance from the next step on (a live flight's push: a gust or a spin
+  // for a few steps, then back to none), leaving the rest of the episode as it is.
+  void set_disturbance(const Disturbance<float>& d) { disturbance_ = d; }
   // The integral action's position shift (zero without it), position_integral.hpp.
   const float* integral_shift() const { return integral_shift_; }
   int steps() const { return steps_; }
