@@ -20,6 +20,13 @@
 //   rl_rollout_sampled(session, drones, steps, seed) / rl_rollout(session, starts, ...)
 //       -> float buffer: drones lengths, then frames (see session.hpp)
 //   rl_figure_eight(session, period, scale, cycles, seed) -> JSON (rmse, rmse_xy, crashed), float buffer
+//   rl_live_start(session, drones, spacing, seed) -> 1 | 0: the current policy flying live
+//   toward a setpoint (core/control/live_flight.hpp); rl_live_stop(session);
+//   rl_live_setpoint(session, x, y, z) -> 1 | 0; rl_live_push(session, drone, velocity (3),
+//   angular velocity (3), seconds) -> 1 | 0; rl_live_advance(session, steps) -> 1 | 0;
+//   rl_live_frame(session) -> floats (kLiveHeaderValues + drones x kLiveDroneValues, session.hpp)
+//   | 0, in a buffer of the flight's own; rl_live_log(session) -> 1 | 0, the log in the float
+//   buffer (drones x samples x kLiveLogRowValues, drone-major)
 //   rl_readiness_start(session, suite json or "") -> job | 0 (the readiness suite on the kept
 //   policy, readiness.hpp; "": configs/readiness.json);
 //   rl_readiness_advance(job) -> done (one condition or figure eight per call);
@@ -100,6 +107,11 @@ const char* finite_json(nlohmann::json j) {
 
 const char* evaluation_json(const rotorlab::EvaluationResult& r) { return finite_json(rotorlab::evaluation_to_json(r)); }
 
+rotorlab::LiveFlight& live_of(TrainerSession* s) {
+  if (!s->live()) throw std::logic_error("no live flight: start one first");
+  return *s->live();
+}
+
 }  // namespace
 
 extern "C" {
@@ -131,6 +143,17 @@ EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
                              {"episode_steps", rotorlab::under_paper_conditions(defaults.mdp).episode_steps},
                              {"frame_values", rotorlab::web::kFrameValues},
                              {"start_values", rotorlab::web::kStartValues},
+                             {"live", {{"header_values", rotorlab::web::kLiveHeaderValues},
+                                       {"drone_values", rotorlab::web::kLiveDroneValues},
+                                       {"log_row_values", rotorlab::web::kLiveLogRowValues},
+                                       {"max_drones", rotorlab::kMaxLiveDrones},
+                                       {"max_spacing", rotorlab::kMaxLiveSpacing},
+                                       {"setpoint_limit", rotorlab::kLiveSetpointLimit},
+                                       {"setpoint_speed", rotorlab::kLiveSetpointSpeed},
+                                       {"max_push_speed", rotorlab::kMaxPushSpeed},
+                                       {"max_push_spin", rotorlab::kMaxPushSpin},
+                                       {"max_push_seconds", rotorlab::kMaxPushSeconds},
+                                       {"log_steps", rotorlab::kLiveLogSteps}}},
                              {"default_total_steps", rotorlab::web::kDefaultTotalSteps},
                              {"evaluation_interval", rotorlab::kDefaultEvaluationInterval},
                              {"paper_config", paper_sections()}}
@@ -288,6 +311,55 @@ EMSCRIPTEN_KEEPALIVE const char* rl_figure_eight(TrainerSession* s, double perio
                         .dump());
       },
       nullptr);
+}
+
+EMSCRIPTEN_KEEPALIVE int rl_live_start(TrainerSession* s, int drones, double spacing, double seed) {
+  return guarded(
+      [&] {
+        s->start_live(drones, spacing, static_cast<uint64_t>(seed));
+        return 1;
+      },
+      0);
+}
+EMSCRIPTEN_KEEPALIVE void rl_live_stop(TrainerSession* s) { s->stop_live(); }
+
+EMSCRIPTEN_KEEPALIVE int rl_live_setpoint(TrainerSession* s, double x, double y, double z) {
+  return guarded(
+      [&] {
+        live_of(s).set_setpoint({x, y, z});
+        return 1;
+      },
+      0);
+}
+EMSCRIPTEN_KEEPALIVE int rl_live_push(TrainerSession* s, int drone, double vx, double vy, double vz, double wx, double wy,
+                                      double wz, double seconds) {
+  return guarded(
+      [&] {
+        live_of(s).push(drone, {vx, vy, vz}, {wx, wy, wz}, seconds);
+        return 1;
+      },
+      0);
+}
+// At most 10 s of flight per call: the caller owes real time, not a backlog.
+EMSCRIPTEN_KEEPALIVE int rl_live_advance(TrainerSession* s, int steps) {
+  return guarded(
+      [&] {
+        if (steps < 0 || steps > 1000) throw std::invalid_argument("live flight: advance 0 to 1000 steps at a time");
+        live_of(s).advance(steps);
+        return 1;
+      },
+      0);
+}
+EMSCRIPTEN_KEEPALIVE const float* rl_live_frame(TrainerSession* s) {
+  return guarded([&] { return s->live_frame().data(); }, static_cast<const float*>(nullptr));
+}
+EMSCRIPTEN_KEEPALIVE int rl_live_log(TrainerSession* s) {
+  return guarded(
+      [&] {
+        g_floats = s->live_log();
+        return 1;
+      },
+      0);
 }
 
 EMSCRIPTEN_KEEPALIVE const float* rl_floats() { return g_floats.data(); }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "core/control/policy_controller.hpp"
@@ -120,6 +121,50 @@ FigureEightFlight TrainerSession::figure_eight(const FigureEightOptions& o) cons
     for (int i = 0; i < 3; ++i) r.reference[static_cast<size_t>(k) * 3 + i] = s.reference[i];
   }
   return r;
+}
+
+void TrainerSession::start_live(int drones, double spacing_m, uint64_t seed) {
+  live_ = std::make_unique<LiveFlight>(trainer_->model(), trainer_->mdp(), trainer_->policy(), drones, spacing_m, seed);
+  live_frame_.assign(static_cast<size_t>(kLiveHeaderValues + drones * kLiveDroneValues), 0.0f);
+}
+
+const std::vector<float>& TrainerSession::live_frame() {
+  if (!live_) throw std::logic_error("no live flight: start one first");
+  const LiveFlight& f = *live_;
+  float* out = live_frame_.data();
+  out[0] = static_cast<float>(f.time());
+  for (int i = 0; i < 3; ++i) {
+    out[1 + i] = static_cast<float>(f.setpoint()[i]);
+    out[4 + i] = static_cast<float>(f.centre()[i]);
+  }
+  out[7] = static_cast<float>(f.drones());
+  out += kLiveHeaderValues;
+  for (int d = 0; d < f.drones(); ++d, out += kLiveDroneValues) {
+    write_frame(f.state(d), out);
+    const Eigen::Vector3d r = f.reference(d);
+    for (int i = 0; i < 3; ++i) out[kFrameValues + i] = static_cast<float>(r[i]);
+    const PushOutcome& push = f.push_outcome(d);
+    out[kFrameValues + 3] = f.lost(d) ? 1.0f : 0.0f;
+    out[kFrameValues + 4] = static_cast<float>(f.distance(d));
+    out[kFrameValues + 5] = static_cast<float>(static_cast<int>(push.state));
+    out[kFrameValues + 6] = static_cast<float>(push.peak_error_m);
+    out[kFrameValues + 7] = static_cast<float>(push.seconds);
+  }
+  return live_frame_;
+}
+
+std::vector<float> TrainerSession::live_log() const {
+  if (!live_) throw std::logic_error("no live flight: start one first");
+  const LiveFlight& f = *live_;
+  std::vector<float> out;
+  out.reserve(static_cast<size_t>(f.samples()) * f.drones() * kLiveLogRowValues);
+  for (int d = 0; d < f.drones(); ++d)
+    for (int k = 0; k < f.samples(); ++k) {
+      out.push_back(static_cast<float>(f.sample_time(k)));
+      const float* v = f.sample(d, k);
+      out.insert(out.end(), v, v + kLiveLogValues);
+    }
+  return out;
 }
 
 std::unique_ptr<ReadinessRun> TrainerSession::start_readiness(const std::string& suite_json) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/control/live_flight.hpp"
 #include "core/mdp/initial_state.hpp"
 #include "core/rl/evaluation.hpp"
 #include "core/rl/readiness.hpp"
@@ -24,6 +25,17 @@ constexpr int kFrameValues = 11;
 // linear velocity (3), angular velocity (3, body), disturbance force (3, N) and torque
 // (3, N m).
 constexpr int kStartValues = 19;
+// A live flight's frame (TrainerSession::live_frame): kLiveHeaderValues, then
+// kLiveDroneValues per drone.
+//   header: seconds flown, setpoint (3, m), the formation's centre on its way there (3), drones
+//   drone:  a flight frame (kFrameValues), its reference (3), lost (1 or 0), distance to the
+//           reference (m), its last push's outcome (PushState as a number), peak error (m)
+//           and seconds since the push
+constexpr int kLiveHeaderValues = 8;
+constexpr int kLiveDroneValues = kFrameValues + 8;
+// Values per sample of a live flight's log (TrainerSession::live_log): seconds flown, then
+// kLiveLogValues (live_flight.hpp).
+constexpr int kLiveLogRowValues = 1 + kLiveLogValues;
 // The page's default run: the paper's 300k steps.
 constexpr int64_t kDefaultTotalSteps = 300000;
 
@@ -95,6 +107,17 @@ class TrainerSession {
   Rollout rollout(const std::vector<EpisodeStart>& starts, int steps, uint64_t seed) const;
   FigureEightFlight figure_eight(const FigureEightOptions& options) const;
 
+  // The current policy flying live toward a setpoint (live_flight.hpp): start_live begins a
+  // new flight (throws std::invalid_argument on a bad count or spacing), live() is null
+  // before. The policy is the training's own: it flies on as the training changes it.
+  void start_live(int drones, double spacing_m, uint64_t seed);
+  void stop_live() { live_.reset(); }
+  LiveFlight* live() { return live_.get(); }
+  // The flight's frame now (see kLiveHeaderValues), in a buffer kept for it.
+  const std::vector<float>& live_frame();
+  // The log: samples x drones x kLiveLogRowValues, drone-major (every sample of drone 0 first).
+  std::vector<float> live_log() const;
+
   // The flight readiness suite on the kept policy, in pieces: `suite_json` a suite file's
   // text (readiness.hpp), empty for configs/readiness.json. Throws ConfigError naming the field.
   std::unique_ptr<ReadinessRun> start_readiness(const std::string& suite_json);
@@ -110,6 +133,8 @@ class TrainerSession {
   std::unique_ptr<Trainer> trainer_;
   TrainingRun run_;
   std::vector<std::string> header_notes_;
+  std::unique_ptr<LiveFlight> live_;
+  std::vector<float> live_frame_;
 };
 
 

@@ -174,6 +174,42 @@ export class WasmTrainer {
     return { ...summary, flight, reference: rest.slice() };
   }
 
+  // The current policy flying live toward a setpoint (core/control/live_flight.hpp):
+  // `drones` (1 to constants.live.max_drones) in a square `spacing` m apart; a new call
+  // starts a new flight. Bad values throw the core's words.
+  startLive(drones, spacing, seed) {
+    if (!this.m._rl_live_start(this.handle, drones, spacing, seed)) throw new Error(lastError(this.m));
+  }
+  stopLive() {
+    this.m._rl_live_stop(this.handle);
+  }
+  setLiveSetpoint([x, y, z]) {
+    if (!this.m._rl_live_setpoint(this.handle, x, y, z)) throw new Error(lastError(this.m));
+  }
+  // velocity (world, m/s) and spin (body, rad/s) added over `seconds`.
+  pushLive(drone, [vx, vy, vz], [wx, wy, wz], seconds) {
+    if (!this.m._rl_live_push(this.handle, drone, vx, vy, vz, wx, wy, wz, seconds)) throw new Error(lastError(this.m));
+  }
+  advanceLive(steps) {
+    if (!this.m._rl_live_advance(this.handle, steps)) throw new Error(lastError(this.m));
+  }
+  // A copy of the flight's frame now (live-frame.js reads it): the one copy out of the
+  // module's memory, which the worker then hands to the page without another.
+  liveFrame() {
+    const ptr = this.m._rl_live_frame(this.handle);
+    if (!ptr) throw new Error(lastError(this.m));
+    const live = moduleConstants(this.m).live;
+    const at = ptr >> 2;
+    const drones = this.m.HEAPF32[at + 7];
+    return this.m.HEAPF32.slice(at, at + live.header_values + drones * live.drone_values);
+  }
+  // The log: drones x samples x constants.live.log_row_values floats, drone-major.
+  liveLog() {
+    if (!this.m._rl_live_log(this.handle)) throw new Error(lastError(this.m));
+    const ptr = this.m._rl_floats() >> 2;
+    return this.m.HEAPF32.slice(ptr, ptr + this.m._rl_floats_size());
+  }
+
   exportHeader() {
     const ptr = this.m._rl_export_header(this.handle);
     if (!ptr) throw new Error(lastError(this.m));

@@ -15,7 +15,7 @@ describe('WebAssembly trainer', () => {
   });
 
   test("exports the core's constants the page reads", () => {
-    const { paper_config: paper, model_presets: presets, ...constants } = moduleConstants(m);
+    const { paper_config: paper, model_presets: presets, live, ...constants } = moduleConstants(m);
     expect(constants).toEqual({
       dt: 0.01,
       episode_steps: 500,
@@ -25,6 +25,20 @@ describe('WebAssembly trainer', () => {
       evaluation_interval: 10000,
     });
     // The paper's preset (configs/paper.json, checked against the reference in ctest).
+    // The live flight's frame layout and limits (wasm/session.hpp, core/control/live_flight.hpp).
+    expect(live).toEqual({
+      header_values: 8,
+      drone_values: 19,
+      log_row_values: 15,
+      max_drones: 64,
+      max_spacing: 0.5,
+      setpoint_limit: 5,
+      setpoint_speed: 1,
+      max_push_speed: 5,
+      max_push_spin: 60,
+      max_push_seconds: 1,
+      log_steps: 1000,
+    });
     expect(paper.mdp.reward.constant).toBe(2);
     expect(paper.mdp.reward.position_norm_weight).toBe(0);
     expect(paper.mdp.linear_velocity_limit).toBe(1000);
