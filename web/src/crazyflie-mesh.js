@@ -24,7 +24,14 @@ const COLORS = {
   motor: new THREE.Color(0x555a60),
   battery: new THREE.Color(0x8a96a3),
   front: new THREE.Color(0xff3b30),
+  prop: new THREE.Color(0xb9c3cf),
 };
+
+// Above this many drones a fleet draws each as one instance, props still
+// (bodyWithPropsGeometry), at MANY_SCALE of its scale: at 2.5 times their size, drones
+// 0.15 m apart would overlap.
+export const MANY_DRONES = 16;
+export const MANY_SCALE = 0.6;
 
 // One part, placed, with its colour in every vertex (merged geometries keep no materials).
 function part(geometry, color, { position = [0, 0, 0], rotation = [0, 0, 0] } = {}) {
@@ -57,8 +64,9 @@ function merge(parts) {
   return merged;
 }
 
-// Everything but the props: PCB, battery, the X of arms, motors, the red nose.
-export function bodyGeometry() {
+// Everything but the props: PCB, battery, the X of arms, motors, the red nose; `segments`
+// round the motors and the nose.
+export function bodyGeometry(segments = 10) {
   const parts = [
     part(new THREE.BoxGeometry(0.032, 0.032, 0.0025), COLORS.pcb),
     part(new THREE.BoxGeometry(0.026, 0.016, 0.007), COLORS.battery, { position: [0, 0, 0.005] }),
@@ -69,10 +77,24 @@ export function bodyGeometry() {
   }
   for (const [x, y] of ROTOR_POSITIONS) {
     const color = x > 0 ? COLORS.front : COLORS.motor; // front motors red, as the LEDs
-    parts.push(part(new THREE.CylinderGeometry(0.0035, 0.0035, 0.008, 10), color, { position: [x, y, 0.002], rotation: [Math.PI / 2, 0, 0] }));
+    parts.push(part(new THREE.CylinderGeometry(0.0035, 0.0035, 0.008, segments), color, { position: [x, y, 0.002], rotation: [Math.PI / 2, 0, 0] }));
   }
   // Front marker: an arrowhead on the nose (+x).
-  parts.push(part(new THREE.ConeGeometry(0.005, 0.012, 12), COLORS.front, { position: [0.024, 0, 0.003], rotation: [0, 0, -Math.PI / 2] }));
+  parts.push(part(new THREE.ConeGeometry(0.005, 0.012, segments + 2), COLORS.front, { position: [0.024, 0, 0.003], rotation: [0, 0, -Math.PI / 2] }));
+  return merge(parts);
+}
+
+// The body with its four props standing still, in one geometry and fewer facets: a large
+// fleet's drone, drawn smaller (without a GPU every triangle and pixel is CPU time).
+export function bodyWithPropsGeometry() {
+  const body = bodyGeometry(5);
+  const parts = [body];
+  const m = new THREE.Matrix4();
+  for (let i = 0; i < 4; ++i) {
+    const g = part(propGeometry(), COLORS.prop);
+    g.applyMatrix4(propLocalMatrix(i, i % 2 ? Math.PI / 4 : -Math.PI / 4, m));
+    parts.push(g);
+  }
   return merge(parts);
 }
 
@@ -101,13 +123,15 @@ export class CrazyflieFleet {
     this.count = 0;
     this.colors = colors.map((c) => new THREE.Color(c));
     this.bodies = new THREE.InstancedMesh(bodyGeometry(), new THREE.MeshLambertMaterial({ vertexColors: true }), max);
+    this.whole = new THREE.InstancedMesh(bodyWithPropsGeometry(), this.bodies.material, max);
+    this.many = false;
     this.props = new THREE.InstancedMesh(propGeometry(), new THREE.MeshLambertMaterial({ color: 0xffffff }), 4 * max);
     this.rings = new THREE.InstancedMesh(
       new THREE.RingGeometry(0.06, 0.075, 24),
       new THREE.MeshBasicMaterial({ color: 0xff3b30, side: THREE.DoubleSide, transparent: true, opacity: 0.8 }),
       max,
     );
-    for (const mesh of [this.bodies, this.props, this.rings]) {
+    for (const mesh of [this.bodies, this.whole, this.props, this.rings]) {
       mesh.frustumCulled = false;
       mesh.count = 0;
       mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
@@ -116,6 +140,7 @@ export class CrazyflieFleet {
     for (let i = 0; i < 4 * max; ++i) this.props.setColorAt(i, this.colors[Math.floor(i / 4) % this.colors.length]);
     this.spin = new Float32Array(4 * max);
     this.crashed = new Uint8Array(max);
+    this.crashedCount = 0;
     this.m = new THREE.Matrix4();
     this.local = new THREE.Matrix4();
     this.p = new THREE.Vector3();
@@ -125,10 +150,13 @@ export class CrazyflieFleet {
 
   setCount(n) {
     this.count = Math.min(n, this.max);
-    this.bodies.count = this.count;
-    this.props.count = 4 * this.count;
-    this.rings.count = this.count;
-    for (let d = 0; d < this.count; ++d) this.setCrashed(d, false);
+    this.many = this.count > MANY_DRONES;
+    this.s.setScalar(this.drawnScale());
+    this.bodies.count = this.many ? 0 : this.count;
+    this.whole.count = this.many ? this.count : 0;
+    this.props.count = this.many ? 0 : 4 * this.count;
+    for (let d = 0; d < this.max; ++d) this.setCrashed(d, false);
+    this.rings.count = 0;
   }
 
   // Pose of drone d: position [3], quaternion [w, x, y, z].
@@ -136,17 +164,24 @@ export class CrazyflieFleet {
     this.p.set(position[0], position[1], position[2]);
     this.q.set(quaternion[1], quaternion[2], quaternion[3], quaternion[0]);
     this.m.compose(this.p, this.q, this.s);
-    this.bodies.setMatrixAt(d, this.m);
-    for (let i = 0; i < 4; ++i) {
-      propLocalMatrix(i, this.spin[4 * d + i], this.local);
-      this.local.premultiply(this.m);
-      this.props.setMatrixAt(4 * d + i, this.local);
+    if (this.many) this.whole.setMatrixAt(d, this.m);
+    else {
+      this.bodies.setMatrixAt(d, this.m);
+      for (let i = 0; i < 4; ++i) {
+        propLocalMatrix(i, this.spin[4 * d + i], this.local);
+        this.local.premultiply(this.m);
+        this.props.setMatrixAt(4 * d + i, this.local);
+      }
     }
     // The ring lies flat around a crashed drone, unscaled with it.
     if (this.crashed[d]) this.m.compose(this.p, this.q.identity(), this.s.set(1, 1, 1));
     else this.m.makeScale(0, 0, 0);
     this.rings.setMatrixAt(d, this.m);
-    this.s.set(this.scale, this.scale, this.scale);
+    this.s.setScalar(this.drawnScale());
+  }
+
+  drawnScale() {
+    return this.many ? this.scale * MANY_SCALE : this.scale;
   }
 
   // Advances drone d's props by `dtSim` simulated seconds at the rotors' speeds (RPM). The
@@ -164,15 +199,21 @@ export class CrazyflieFleet {
     const c = crashed ? 1 : 0;
     if (this.crashed[d] === c) return;
     this.crashed[d] = c;
+    this.crashedCount += crashed ? 1 : -1;
     const color = crashed ? FADED : this.colors[d % this.colors.length];
     for (let i = 0; i < 4; ++i) this.props.setColorAt(4 * d + i, color);
     this.props.instanceColor.needsUpdate = true;
   }
 
-  // After the poses of a frame are set.
+  // After the poses of a frame are set. The rings are drawn only while a drone is down:
+  // without a GPU even 64 empty (zero-scaled) transparent rings cost a third of a frame.
   commit() {
-    this.bodies.instanceMatrix.needsUpdate = true;
-    this.props.instanceMatrix.needsUpdate = true;
+    this.rings.count = this.crashedCount > 0 ? this.count : 0;
+    if (this.many) this.whole.instanceMatrix.needsUpdate = true;
+    else {
+      this.bodies.instanceMatrix.needsUpdate = true;
+      this.props.instanceMatrix.needsUpdate = true;
+    }
     this.rings.instanceMatrix.needsUpdate = true;
   }
 }

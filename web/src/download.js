@@ -3,6 +3,7 @@
 
 export const HEADER_TYPE = 'text/x-c;charset=utf-8';
 export const CHECKPOINT_TYPE = 'application/octet-stream';
+export const CSV_TYPE = 'text/csv;charset=utf-8';
 
 // Starts a download of `data` (string or bytes) named `name`; returns the Blob.
 export function saveFile(name, data, type, env = globalThis) {

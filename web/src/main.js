@@ -24,6 +24,7 @@ import { checkText, finishedText } from './flight-status.js';
 import { errorText } from './protocol.js';
 import { moduleDescription } from './module-choice.js';
 import { readinessVerdict, renderReadiness } from './readiness-table.js';
+import { LiveView } from './live-view.js';
 import { FlightScene } from './scene.js';
 import { ALGORITHMS, RECIPES, algorithmOf, checkpointFileName, defaultSettings, headerFileName, recipeOf, trainingConfig } from './settings.js';
 import { eta, formatBytes, formatDuration, formatGflops, formatRate, formatSteps } from './stats.js';
@@ -62,6 +63,8 @@ const workerUrl = new URL('./worker.js', import.meta.url);
 for (const name of ['threads', 'simd']) if (query.has(name)) workerUrl.searchParams.set(name, query.get(name));
 const client = new TrainerClient(new Worker(workerUrl, { type: 'module' }));
 
+const live = new LiveView({ client, scene, hasRun: () => page.hasRun, fail: (text) => fail(text) });
+
 function refreshControls() {
   applyState(page.state, { hasRun: page.hasRun, ready: page.ready });
 }
@@ -84,6 +87,7 @@ client.on('ready', (m) => {
   page.module = m.module;
   $('stat-module').textContent = moduleDescription(m.module);
   page.constants = m.constants;
+  live.setConstants(m.constants);
   page.defaults = defaultSettings(m.constants);
   buildAirframeChoice($('setting-airframe'), m.constants.model_presets);
   resetSettings(page.defaults);
@@ -233,6 +237,7 @@ $('start').addEventListener('click', () => {
   page.recipeLabel = `${RECIPES.find((r) => r.key === settings.recipe).label}, ${algorithmLabel}, ${airframe}`;
   curves.setTotal(settings.totalSteps);
   curves.clear();
+  live.forget();
   scene.reset();
   $('tracking-result').textContent = '';
   $('show-hover').hidden = true;
@@ -258,6 +263,7 @@ $('reset').addEventListener('click', () => {
   $('stat-check').textContent = '–';
   page.finishedAt = null;
   curves.clear();
+  live.forget();
   scene.reset();
   resetSettings(page.defaults);
   $('setting-until-flying').checked = true;
@@ -352,6 +358,7 @@ onFileChosen('checkpoint-file', async (file) => {
   $('stat-check').textContent = '–';
     curves.setTotal(r.total);
     curves.clear();
+    live.forget();
     scene.reset();
     $('stat-steps').textContent = formatSteps(r.step, r.total);
     $('progress').value = r.step / r.total;
@@ -375,6 +382,7 @@ $('fly-figure-eight').addEventListener('click', async () => {
   try {
     const period = Number($('tracking-period').value);
     const r = await client.request('figure-eight', { period, scale: 1, cycles: 4 });
+    live.stop();
     scene.showTracking(r);
     $('show-hover').hidden = false;
     $('tracking-result').textContent = r.crashed
@@ -390,6 +398,7 @@ $('fly-figure-eight').addEventListener('click', async () => {
 
 $('show-hover').addEventListener('click', () => {
   $('show-hover').hidden = true;
+  live.stop();
   scene.setMode('hover');
   scene.flight = null;
   requestFlights();
@@ -397,7 +406,8 @@ $('show-hover').addEventListener('click', () => {
 
 $('playback-speed').addEventListener('change', (e) => scene.setSpeed(Number(e.target.value)));
 $('drone-count').addEventListener('change', () => {
-  if (scene.mode === 'hover') {
+  if (live.active) live.start();
+  else if (scene.mode === 'hover') {
     scene.flight = null;
     requestFlights();
   }
@@ -409,5 +419,5 @@ setInterval(() => {
 }, 500);
 
 // For the browser tests and the benchmark.
-window.__rotorlab = { page, scene, curves, client, requestFlights, fps: () => scene.fps() };
+window.__rotorlab = { page, scene, curves, client, live, requestFlights, fps: () => scene.fps() };
 refreshControls();

@@ -5,7 +5,7 @@
 // Page -> worker: commands. Those with an `id` are requests and get exactly one
 // `reply` with the same id ({ok: true, result} or {ok: false, error}).
 // Worker -> page: `ready`, `state`, `progress`, `evaluation`, `flight-check`, `finished`,
-// `readiness-progress`, `error`, `reply`.
+// `readiness-progress`, `live-frame` (the live flight's drones now), `error`, `reply`.
 
 export const STATES = Object.freeze(['idle', 'running', 'paused', 'finished']);
 
@@ -23,6 +23,13 @@ const COMMANDS = {
   'load-checkpoint': { id: 'number', bytes: 'object' },
   stats: { id: 'number' },
   'bench-gemm': { id: 'number', repeats: 'number' },
+  // The live flight (core/control/live_flight.hpp): the current policy flying toward a
+  // setpoint the user moves, beside the training.
+  'live-start': { id: 'number', drones: 'number', spacing: 'number' },
+  'live-stop': {},
+  'live-setpoint': { position: 'object' },
+  'live-push': { id: 'number', drone: 'number', velocity: 'object', spin: 'object', seconds: 'number' },
+  'live-log': { id: 'number' },
 };
 
 const EVENTS = {
@@ -33,6 +40,7 @@ const EVENTS = {
   'flight-check': { step: 'number', flies: 'boolean', lengthMean: 'number', elapsed: 'number' },
   finished: { step: 'number', elapsed: 'number', flight: 'object?' },
   'readiness-progress': { done: 'number', total: 'number' },
+  'live-frame': { frame: 'object' },
   error: { message: 'string' },
   reply: { id: 'number', ok: 'boolean' },
 };

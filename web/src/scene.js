@@ -1,14 +1,19 @@
 // The 3D view: ground grid and axes, the position box, the target, drones flying the
-// worker's rollouts of the current policy with their trails, and the figure-eight view.
+// worker's rollouts of the current policy with their trails, the figure-eight view, and
+// the live flight (drones posed from the worker's frames, the setpoint they fly to, picking
+// a point on the grid or a drone).
 // World frame as in the simulator: z up, target at the origin.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
 import { CrazyflieFleet } from './crazyflie-mesh.js';
+import { readLiveDrone, readLiveHeader } from './live-frame.js';
 import { PlaybackClock, duration, sample } from './playback.js';
 
 const DRONE_COLORS = [0x2f80ed, 0xf2994a, 0x27ae60, 0x9b51e0, 0xeb5757, 0x56ccf2, 0xf2c94c, 0x6fcf97];
 const TRAIL_POINTS = 150;
+const MAX_DRONES = 64; // the live flight's most (core/control/live_flight.hpp); trails for the first colours only
+const PICK_RADIUS = 0.08; // m from a drone's centre that a click still picks it
 
 function trailLine(color) {
   const geometry = new THREE.BufferGeometry();
@@ -111,7 +116,22 @@ export class FlightScene {
     this.referenceMarker.visible = false;
     this.scene.add(this.referenceMarker);
 
-    this.fleet = new CrazyflieFleet(this.scene, { max: DRONE_COLORS.length, scale: droneScale, colors: DRONE_COLORS });
+    this.fleet = new CrazyflieFleet(this.scene, { max: MAX_DRONES, scale: droneScale, colors: DRONE_COLORS });
+    this.liveFrame = null; // the live flight's last frame (live-frame.js)
+    this.liveLayout = null; // {layout, frameValues}
+    this.liveOut = {};
+    this.raycaster = new THREE.Raycaster();
+    this.pointer = new THREE.Vector2();
+    this.plane = new THREE.Plane(new THREE.Vector3(0, 0, 1), 0);
+    this.hit = new THREE.Vector3();
+    // The setpoint's shadow on the floor: where it is in the plane reads at any height.
+    this.setpointFloor = new THREE.Mesh(
+      new THREE.RingGeometry(0.04, 0.05, 32),
+      new THREE.MeshBasicMaterial({ color: 0x27ae60, side: THREE.DoubleSide, transparent: true, opacity: 0.5 }),
+    );
+    this.setpointFloor.position.z = -positionLimit + 0.001;
+    this.setpointFloor.visible = false;
+    this.scene.add(this.setpointFloor);
     this.setDroneCount(1);
     this.placeIdle();
 
@@ -130,18 +150,19 @@ export class FlightScene {
   // droneScale times its own size.
   setAirframeScale(ratio) {
     this.fleet.scale = this.droneScale * ratio;
-    this.fleet.s.setScalar(this.fleet.scale);
+    this.fleet.s.setScalar(this.fleet.drawnScale());
   }
 
   setDroneCount(n) {
-    n = Math.min(n, DRONE_COLORS.length);
-    while (this.trails.length < n) {
+    n = Math.min(n, MAX_DRONES);
+    const trails = this.mode === 'live' ? 0 : Math.min(n, DRONE_COLORS.length);
+    while (this.trails.length < trails) {
       const trail = trailLine(DRONE_COLORS[this.trails.length]);
       this.scene.add(trail);
       this.trails.push(trail);
     }
     this.trails.forEach((t, i) => {
-      t.visible = i < n;
+      t.visible = i < trails;
     });
     this.droneCount = n;
     this.fleet.setCount(n);
@@ -173,6 +194,89 @@ export class FlightScene {
     this.target.visible = !tracking;
     this.referenceMarker.visible = tracking;
     if (this.referenceLine) this.referenceLine.visible = tracking;
+    this.setpointFloor.visible = mode === 'live';
+    if (mode !== 'live') {
+      this.liveFrame = null;
+      this.target.position.set(0, 0, 0);
+    } else {
+      this.flight = null;
+      this.next = null;
+      for (const t of this.trails) t.visible = false;
+    }
+  }
+
+  // The live flight's newest frame (the worker's live-frame event); drawn on the next tick.
+  showLive(frame, layout, frameValues) {
+    if (this.mode !== 'live') this.setMode('live');
+    this.liveFrame = frame;
+    this.liveLayout = { layout, frameValues };
+  }
+
+  updateLive(dtSim) {
+    const frame = this.liveFrame;
+    if (!frame) return;
+    const { layout, frameValues } = this.liveLayout;
+    const header = readLiveHeader(frame);
+    if (this.fleet.count !== header.drones) this.setDroneCount(header.drones);
+    const out = this.liveOut;
+    for (let d = 0; d < header.drones; ++d) {
+      const s = readLiveDrone(frame, d, layout, frameValues, out);
+      if (!s.lost) this.fleet.spinProps(d, s.rpm, dtSim);
+      this.fleet.setCrashed(d, s.lost);
+      this.fleet.setPose(d, s.position, s.quaternion);
+    }
+    this.fleet.commit();
+    const [x, y, z] = header.setpoint;
+    this.target.position.set(x, y, z);
+    this.setpointFloor.position.x = x;
+    this.setpointFloor.position.y = y;
+  }
+
+  // The ray under a point of the page (clientX, clientY).
+  rayAt(clientX, clientY) {
+    const r = this.renderer.domElement.getBoundingClientRect();
+    this.pointer.set(((clientX - r.left) / r.width) * 2 - 1, -((clientY - r.top) / r.height) * 2 + 1);
+    this.raycaster.setFromCamera(this.pointer, this.camera);
+    return this.raycaster.ray;
+  }
+
+  // Where the ray under (clientX, clientY) meets the horizontal plane at height z: [x, y, z],
+  // or null when it does not (a click on the sky, or behind the camera).
+  pointOnPlane(clientX, clientY, z) {
+    const ray = this.rayAt(clientX, clientY);
+    this.plane.constant = -z;
+    const p = ray.intersectPlane(this.plane, this.hit);
+    return p ? [p.x, p.y, z] : null;
+  }
+
+  // The live drone under (clientX, clientY): the nearest to the camera within PICK_RADIUS of
+  // the ray, or -1.
+  droneAt(clientX, clientY) {
+    const frame = this.liveFrame;
+    if (!frame || this.mode !== 'live') return -1;
+    const ray = this.rayAt(clientX, clientY);
+    const { layout, frameValues } = this.liveLayout;
+    const p = new THREE.Vector3();
+    let best = -1;
+    let bestAlong = Infinity;
+    for (let d = 0; d < readLiveHeader(frame).drones; ++d) {
+      const s = readLiveDrone(frame, d, layout, frameValues, this.liveOut);
+      if (s.lost) continue;
+      p.set(s.position[0], s.position[1], s.position[2]);
+      const along = p.clone().sub(ray.origin).dot(ray.direction);
+      if (along > 0 && ray.distanceToPoint(p) <= PICK_RADIUS && along < bestAlong) {
+        best = d;
+        bestAlong = along;
+      }
+    }
+    return best;
+  }
+
+  // Where on the page a world point is drawn (clientX, clientY): for the tests and the benchmark.
+  screenPoint([x, y, z]) {
+    const v = new THREE.Vector3(x, y, z).project(this.camera);
+    const r = this.renderer.domElement.getBoundingClientRect();
+    return [r.left + ((v.x + 1) / 2) * r.width, r.top + ((1 - v.y) / 2) * r.height];
   }
 
   // A rollout of the current policy ({drones, steps, lengths, frames, dt}). Plays at once
@@ -234,7 +338,7 @@ export class FlightScene {
       if (!s.crashed && !s.done) this.fleet.spinProps(d, s.rpm, dtSim);
       this.fleet.setCrashed(d, s.crashed);
       this.fleet.setPose(d, s.position, s.quaternion);
-      this.updateTrail(d, s.frame);
+      if (d < this.trails.length && this.trails[d].visible) this.updateTrail(d, s.frame);
     }
     this.fleet.commit();
     if (this.mode === 'figure-eight' && this.trackingReference) {
@@ -293,7 +397,9 @@ export class FlightScene {
         this.play(this.flight); // the figure-eight loops
       }
     }
-    this.updateDrones(dtSim);
+    if (this.mode === 'live') this.updateLive(dtSim);
+    else this.updateDrones(dtSim);
+    if (this.onFrame) this.onFrame(real);
     this.controls.update();
     this.renderer.render(this.scene, this.camera);
   }

@@ -2,6 +2,7 @@
 // training session, trains in chunks of ~25 ms and answers the page between chunks.
 // Nothing here touches the DOM; the page's thread never runs the trainer.
 import { ChunkSizer, RateMeter } from './chunking.js';
+import { LiveClock } from './live-clock.js';
 import { errorText, event, replyError, replyOk, transferables, validateCommand } from './protocol.js';
 import { moduleNames } from './module-choice.js';
 import { canResume } from './run-control.js';
@@ -19,6 +20,7 @@ let evaluation = null; // {interval, episodes, seed, untilFlying} of the current
 let job = null; // {job: EvaluationJob, step}
 let check = null; // {job: FlightCheckJob, step}: the full flight check after a curve that passed the screen
 let readiness = null; // ReadinessJob: the readiness suite flying after the run ended
+let live = null; // {clock: LiveClock, timer}: the live flight, flown by the real time between turns
 let elapsedMs = 0; // training time, pauses excluded
 let sliceStart = 0;
 let lastProgress = 0;
@@ -210,6 +212,7 @@ async function loop() {
     while (state === 'running' && session) {
       try {
         slice();
+        liveTick();
       } catch (e) {
         if (isTrap(e)) fatal(e);
         else {
@@ -224,7 +227,49 @@ async function loop() {
   }
 }
 
+const LIVE_POST_MS = 20; // frames to the page at most 50 times a second: it draws at 40
+
+// The live flight flies the real time since its last turn: between training chunks while
+// the run trains, on a timer otherwise. A turn that flew posts the drones' frame, unless
+// one went less than LIVE_POST_MS ago (the page would draw only one of the two).
+function liveTick() {
+  if (!live || !session) return;
+  const now = performance.now();
+  const steps = live.clock.steps(now);
+  if (steps === 0) return;
+  session.advanceLive(steps);
+  if (now - live.posted < LIVE_POST_MS) return;
+  live.posted = now;
+  post(event('live-frame', { frame: session.liveFrame() }));
+}
+
+function stopLive() {
+  if (!live) return;
+  clearInterval(live.timer);
+  live = null;
+  if (session) session.stopLive();
+}
+
+function liveTimerTick() {
+  if (looping) return; // the training loop flies it
+  try {
+    liveTick();
+  } catch (e) {
+    stopLive();
+    if (isTrap(e)) fatal(e);
+    else post(event('error', { message: `The live flight stopped: ${errorText(e)}` }));
+  }
+}
+
+function requireLive() {
+  if (!live) throw new Error('no live flight: press Fly live first');
+  return requireSession();
+}
+
+const isVector = (v) => Array.isArray(v) && v.length === 3 && v.every((x) => typeof x === 'number' && Number.isFinite(x));
+
 function destroySession() {
+  stopLive();
   if (readiness) readiness.destroy();
   readiness = null;
   if (job) job.job.destroy();
@@ -352,6 +397,41 @@ const handlers = {
     await ensureModule();
     if (state === 'running') throw new Error('bench gemm: pause or finish the training first');
     return WasmTrainer.benchGemm(module, m.repeats);
+  },
+  'live-start'(m) {
+    const s = requireSession();
+    const { max_drones: most, max_spacing: widest } = moduleConstants(module).live;
+    if (!Number.isInteger(m.drones) || m.drones < 1 || m.drones > most) throw new Error(`Drones must be a whole number from 1 to ${most}`);
+    if (!(m.spacing >= 0 && m.spacing <= widest)) throw new Error(`Spacing must be 0 to ${widest} m`);
+    stopLive();
+    // Noise seeds 1 to N, the numbers `rotorlab track` gives its flights.
+    s.startLive(m.drones, m.spacing, 1);
+    live = { clock: new LiveClock(moduleConstants(module).dt), timer: setInterval(liveTimerTick, 10), posted: 0 };
+    const frame = s.liveFrame();
+    post(event('live-frame', { frame }));
+    return { drones: m.drones, spacing: m.spacing, step: s.step };
+  },
+  'live-stop'() {
+    stopLive();
+  },
+  'live-setpoint'(m) {
+    const s = requireLive();
+    if (!isVector(m.position)) throw new Error('the setpoint must be three finite numbers (m)');
+    s.setLiveSetpoint(m.position);
+  },
+  'live-push'(m) {
+    const s = requireLive();
+    if (!Number.isInteger(m.drone)) throw new Error('a push needs a drone number');
+    if (!isVector(m.velocity) || !isVector(m.spin)) throw new Error('a push is a velocity and a spin of three finite numbers each');
+    s.pushLive(m.drone, m.velocity, m.spin, m.seconds);
+    return { drone: m.drone };
+  },
+  'live-log'() {
+    const s = requireLive();
+    const values = s.liveLog();
+    const frame = s.liveFrame();
+    const drones = frame[7];
+    return { values, drones, rowValues: moduleConstants(module).live.log_row_values, seeds: Array.from({ length: drones }, (_, i) => i + 1), seed: s.config().seed, step: s.step };
   },
   stats() {
     return {
