@@ -63,7 +63,7 @@ TEST(LiveFlight, FeedsEachDroneTheClippedOffsetToItsOwnPlace) {
   EXPECT_TRUE(f.reference(3).isApprox(Eigen::Vector3d(0.1, 0.1, 0)));
   f.set_setpoint({2.0, 0.0, -0.1});
   f.advance(1);
-  // The centre moved one step's worth (1 m/s for 10 ms) toward the setpoint, and each drone
+  // The centre moved one step's worth (0.5 m/s for 10 ms) toward the setpoint, and each drone
   // was shown its position minus its reference, clipped per axis to the training box.
   const Eigen::Vector3d way = Eigen::Vector3d(2.0, 0.0, -0.1).normalized();
   EXPECT_TRUE(f.centre().isApprox(way * kLiveSetpointSpeed * model.dt, 1e-9));
@@ -79,7 +79,7 @@ TEST(LiveFlight, FeedsEachDroneTheClippedOffsetToItsOwnPlace) {
   // Farther than the training box the position offset is the clip: the centre is 0.8 m
   // on its way to x = -3 while the height controller leaves x alone.
   f.set_setpoint({-3.0, 0, 0});
-  f.advance(80);
+  f.advance(static_cast<int>(std::lround(0.8 / kLiveSetpointSpeed / model.dt)));
   ASSERT_FALSE(f.lost(0));
   EXPECT_GT(f.state(0).position()[0] - f.reference(0).x(), 0.7);
   EXPECT_FLOAT_EQ(f.last_input(0)[0], 0.6f);

@@ -7,7 +7,9 @@
 // observation noise and rotor delay as training). The formation's centre moves toward the
 // setpoint at kLiveSetpointSpeed at most and is fed as a moving reference (position and
 // velocity), so a click across the grid is a path the drones can follow, not a step
-// that leaves every drone a metre from its reference.
+// that leaves every drone a metre from its reference. A policy trained to hold a point
+// lags a reference moving at 1 m/s by tens of centimetres and winds its integral up on
+// the way; at 0.5 m/s it follows within centimetres.
 //
 // A push acts for a few steps as the environment's disturbance: a gust (a world force) and
 // a spin (a body torque), given as the velocity and angular velocity they add. Each pushed
@@ -33,7 +35,7 @@ namespace rotorlab {
 constexpr int kMaxLiveDrones = 64;
 constexpr double kMaxLiveSpacing = 0.5;       // m between neighbours in the formation
 constexpr double kLiveSetpointLimit = 5.0;    // m per axis: farther is a mistake, not a place to fly
-constexpr double kLiveSetpointSpeed = 1.0;    // m/s of the formation's centre toward the setpoint
+constexpr double kLiveSetpointSpeed = 0.5;    // m/s of the formation's centre toward the setpoint
 constexpr double kLiveCrashDistance = 1.0;    // m from its reference: the drone is lost
 constexpr double kLiveRestSeconds = 1.0;      // a lost drone lies this long before it starts again
 constexpr double kLiveRecoveredDistance = 0.1;  // m

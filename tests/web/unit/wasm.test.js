@@ -33,7 +33,7 @@ describe('WebAssembly trainer', () => {
       max_drones: 64,
       max_spacing: 0.5,
       setpoint_limit: 5,
-      setpoint_speed: 1,
+      setpoint_speed: 0.5,
       max_push_speed: 5,
       max_push_spin: 60,
       max_push_seconds: 1,
