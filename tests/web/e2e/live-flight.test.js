@@ -44,11 +44,16 @@ async function clickWorld(p) {
 // `ms` pass: the time it took (ms), or null.
 async function settleTime(target, metres, ms) {
   const t0 = Date.now();
+  const seen = []; // the mean distance every 50 ms, for a failure's story
   for (;;) {
     const f = await flown();
     const there = f && f.setpoint.every((v, i) => Math.abs(v - target[i]) < 1e-3) && f.centre.every((v, i) => Math.abs(v - target[i]) < 1e-3);
+    if (f) seen.push(`${(f.mean * 100).toFixed(1)}${there ? '' : '*'}${f.flying < f.drones ? '!' : ''}`);
     if (there && f.flying === f.drones && f.mean < metres) return Date.now() - t0;
-    if (Date.now() - t0 > ms) return null;
+    if (Date.now() - t0 > ms) {
+      console.log(`not within ${metres * 100} cm in ${ms} ms (cm every 50 ms; * on the way, ! a drone down): ${seen.join(' ')}`);
+      return null;
+    }
     await page.waitForTimeout(50);
   }
 }
