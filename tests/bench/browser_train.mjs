@@ -3,6 +3,7 @@
 //        [--eval-interval 10000] [--threads 0|1] [--simd 128|both] [--query K=V&...]
 //        [--native] [--json FILE]
 //   node tests/bench/browser_train.mjs --default-run [--seeds 1,2,3] [--native] ...
+//   node tests/bench/browser_train.mjs --default-run --seeds 1,2,3 --drones 64 [--steer]
 // For each run: a fresh page, Start training, wait for the run's end. Reports the
 // wall time from the click to the end (the median over the runs), the worker's own
 // training time, steps/s, the last evaluation, the frame rate while training (per
@@ -15,7 +16,12 @@
 // meets it: only the seed is set (run k takes the k-th of --seeds), the run trains until
 // it flies (the flight check, core/rl/flight_check.hpp) and the time is the time to a
 // flying policy; --native then times `rotorlab train --seed N` (build/rotorlab, the same
-// stop) on the same seeds, for the ratio.
+// stop) on the same seeds, for the ratio. --drones N flies each seed twice in the same
+// browser, one after the other: as the page starts (six drones playing back rollouts), then
+// with N drones flying the policy live beside the training (Fly live, 0.15 m apart); with
+// --steer the benchmark also clicks the grid at a new point every second, holds an arrow
+// key and gusts a drone every third second, as a user would. It reports both and the ratio
+// of their median times.
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 
@@ -41,6 +47,12 @@ const extraQuery = option('query', null);
 const variants = simd === 'both' ? [null, '128'] : [simd];
 const native = Boolean(option('native', false));
 const jsonOut = option('json', null);
+const liveDrones = option('drones', null) === null ? null : Number(option('drones', null));
+const steer = Boolean(option('steer', false));
+if (liveDrones !== null && !(Number.isInteger(liveDrones) && liveDrones >= 1 && liveDrones <= 64)) {
+  console.error('--drones must be a whole number from 1 to 64');
+  process.exit(2);
+}
 
 const median = (xs) => {
   const s = [...xs].sort((a, b) => a - b);
@@ -48,7 +60,18 @@ const median = (xs) => {
   return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
 };
 
-async function oneRun(index, b, simd) {
+// A user at the live flight: a click on the grid at a new point, an arrow key held, a gust.
+async function steerOnce(page, tick) {
+  const p = [Math.sin(tick * 1.7) * 0.5, Math.cos(tick * 1.3) * 0.5, 0];
+  const [x, y] = await page.evaluate((q) => window.__rotorlab.scene.screenPoint(q), p);
+  await page.mouse.click(x, y);
+  await page.keyboard.down('ArrowLeft');
+  await page.waitForTimeout(100);
+  await page.keyboard.up('ArrowLeft');
+  if (tick % 3 === 0) await page.getByRole('button', { name: 'Gust', exact: true }).click();
+}
+
+async function oneRun(index, b, simd, live = null) {
   const { page, url } = b;
   const seed = seedList.length ? seedList[index % seedList.length] : seedOption;
   const query = new URLSearchParams(extraQuery || '');
@@ -83,8 +106,14 @@ async function oneRun(index, b, simd) {
     };
     tick();
   });
+  if (live) await page.selectOption('#drone-count', String(live));
   const t0 = Date.now();
   await page.getByRole('button', { name: 'Start training' }).click();
+  if (live) {
+    await page.getByRole('button', { name: 'Fly live', exact: true }).click();
+    await page.waitForFunction(() => window.__rotorlab.live.active, null, { timeout: 20000 });
+  }
+  let tick = 0;
   let peakWasm = 0;
   let timing = null; // the worker's breakdown of its training time (seconds), last seen
   const deadline = t0 + 20 * 60 * 1000;
@@ -109,7 +138,11 @@ async function oneRun(index, b, simd) {
     if (s.errors.length) throw new Error(`page error: ${s.errors.join('; ')}`);
     if (s.done) break;
     if (Date.now() > deadline) throw new Error('training did not finish in 20 minutes');
-    await page.waitForTimeout(1000);
+    if (live && steer) {
+      const t = Date.now();
+      await steerOnce(page, ++tick);
+      await page.waitForTimeout(Math.max(0, 1000 - (Date.now() - t)));
+    } else await page.waitForTimeout(1000);
   }
   const wall = (Date.now() - t0) / 1000;
   await page.waitForFunction(() => !window.__rotorlab.memory || window.__rotorlab.memoryResult, null, { timeout: 120000, polling: 1000 }).catch(() => {});
@@ -122,12 +155,15 @@ async function oneRun(index, b, simd) {
   const r = await page.evaluate(() => {
     const w = window.__rotorlab;
     const evals = w.page.evaluations;
-    return { finished: w.page.finishedAt, module: w.page.module, last: evals[evals.length - 1], evaluations: evals.length, fps: w.bench.seconds };
+    const liveDrones = w.live.active && w.live.frame ? w.live.frame[7] : 0;
+    return { finished: w.page.finishedAt, module: w.page.module, last: evals[evals.length - 1], evaluations: evals.length, fps: w.bench.seconds, liveDrones };
   });
   const fps = r.fps.length ? r.fps : [0];
   const result = {
     run: index + 1,
     seed,
+    drones: live ? `${live} live${steer ? ', steered and pushed' : ''}` : 'six playing back',
+    live_drones_at_end: r.liveDrones,
     module: r.module,
     wall_s: wall,
     train_s: r.finished.elapsed,
@@ -157,7 +193,11 @@ async function oneRun(index, b, simd) {
 const results = [];
 const b = await launch();
 try {
-  for (let i = 0; i < runs; ++i) for (const v of variants) results.push(await oneRun(i, b, v));
+  for (let i = 0; i < runs; ++i)
+    for (const v of variants) {
+      results.push(await oneRun(i, b, v));
+      if (liveDrones !== null) results.push(await oneRun(i, b, v, liveDrones));
+    }
 } finally {
   await b.close();
 }
@@ -171,6 +211,7 @@ const summarise = (rs) => ({
   peak_wasm_heap_mb: Math.max(...rs.map((r) => r.peak_wasm_heap_mb)),
   worker_memory_mb: Math.max(...rs.map((r) => r.worker_memory_mb || 0)),
 });
+const baseline = liveDrones === null ? results : results.filter((r) => r.drones === 'six playing back');
 const modules = [...new Set(results.map((r) => r.module))];
 const summary = {
   steps: defaultRun ? 'until it flies' : steps,
@@ -179,9 +220,15 @@ const summary = {
   flew: results.filter((r) => r.flew).length,
   threads: threads === null ? 'auto' : threads,
   modules,
-  ...summarise(results),
+  ...summarise(baseline),
   load_average: fs.readFileSync('/proc/loadavg', 'utf8').trim(),
 };
+if (liveDrones !== null) {
+  const liveRuns = results.filter((r) => !baseline.includes(r));
+  summary.live = { drones: liveRuns[0].drones, flew: liveRuns.filter((r) => r.flew).length, ...summarise(liveRuns) };
+  summary.live_over_default_wall = summary.live.median_wall_s / summary.median_wall_s;
+  summary.live_over_default_train = summary.live.median_train_s / summary.median_train_s;
+}
 if (modules.length > 1) summary.by_module = Object.fromEntries(modules.map((m) => [m, summarise(results.filter((r) => r.module === m))]));
 
 if (native && defaultRun) {
