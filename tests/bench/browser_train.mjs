@@ -217,7 +217,7 @@ const summary = {
   steps: defaultRun ? 'until it flies' : steps,
   seeds: [...new Set(results.map((r) => r.seed))],
   runs,
-  flew: results.filter((r) => r.flew).length,
+  flew: baseline.filter((r) => r.flew).length,
   threads: threads === null ? 'auto' : threads,
   modules,
   ...summarise(baseline),
