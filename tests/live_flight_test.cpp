@@ -63,10 +63,11 @@ TEST(LiveFlight, FeedsEachDroneTheClippedOffsetToItsOwnPlace) {
   EXPECT_TRUE(f.reference(3).isApprox(Eigen::Vector3d(0.1, 0.1, 0)));
   f.set_setpoint({2.0, 0.0, -0.1});
   f.advance(1);
-  // The centre moved one step's worth (0.5 m/s for 10 ms) toward the setpoint, and each drone
-  // was shown its position minus its reference, clipped per axis to the training box.
+  // The centre moved one step's worth toward the setpoint (from rest: the acceleration for
+  // 10 ms, then that speed for 10 ms), and each drone was shown its position minus its
+  // reference, clipped per axis to the training box.
   const Eigen::Vector3d way = Eigen::Vector3d(2.0, 0.0, -0.1).normalized();
-  EXPECT_TRUE(f.centre().isApprox(way * kLiveSetpointSpeed * model.dt, 1e-9));
+  EXPECT_TRUE(f.centre().isApprox(way * kLiveSetpointAcceleration * model.dt * model.dt, 1e-9));
   for (int d = 0; d < 4; ++d) {
     const float* fed = f.last_input(d);
     // The observation was of the state before this step; the reference is this step's.
@@ -79,10 +80,38 @@ TEST(LiveFlight, FeedsEachDroneTheClippedOffsetToItsOwnPlace) {
   // Farther than the training box the position offset is the clip: the centre is 0.8 m
   // on its way to x = -3 while the height controller leaves x alone.
   f.set_setpoint({-3.0, 0, 0});
-  f.advance(static_cast<int>(std::lround(0.8 / kLiveSetpointSpeed / model.dt)));
+  // (Half a second to reach full speed, then 0.8 m more.)
+  f.advance(static_cast<int>(std::lround((kLiveSetpointSpeed / kLiveSetpointAcceleration + 0.8 / kLiveSetpointSpeed) / model.dt)));
   ASSERT_FALSE(f.lost(0));
   EXPECT_GT(f.state(0).position()[0] - f.reference(0).x(), 0.7);
   EXPECT_FLOAT_EQ(f.last_input(0)[0], 0.6f);
+}
+
+// The integral action holds its shift while the centre moves (the drones' lag on the way
+// would wind it up and overshoot the new place) and integrates the offset again once the
+// centre has arrived. The height controller leaves x alone, so the x offset stays.
+TEST(LiveFlight, HoldsTheIntegralWhileTheCentreMovesAndIntegratesOnceItArrives) {
+  const QuadrotorModel model = crazyflie();
+  MdpConfig mdp;
+  mdp.observation_noise = false;
+  const nn::Mlp<float> net = height_controller(model, mdp.actor_observation_dim());
+  LiveFlight f(model, mdp, net, 1, 0, 1);
+  f.advance(50);
+  // The shift fed in x: the input less the offset the drone was shown (its position before
+  // the step, its reference after the centre's move).
+  const auto step_and_shift = [&] {
+    const double x = position(f, 0).x();
+    f.advance(1);
+    return f.last_input(0)[0] - static_cast<float>(x - f.reference(0).x());
+  };
+  f.set_setpoint({0.3, 0, 0});  // 1.1 s: 0.5 s speeding up, 0.1 s at 0.5 m/s, 0.5 s slowing down
+  const float held = step_and_shift();
+  for (int k = 0; k < 80; ++k) ASSERT_NEAR(step_and_shift(), held, 1e-6) << "step " << k;
+  f.advance(60);  // arrived
+  ASSERT_TRUE(f.centre().isApprox(Eigen::Vector3d(0.3, 0, 0)));
+  const float before = step_and_shift();
+  // k_i dt times the offset (-0.3 m) per step.
+  EXPECT_NEAR(step_and_shift() - before, -0.3 * mdp.position_integral_gain * model.dt, 2e-5);
 }
 
 TEST(LiveFlight, AKnownControllerHoldsTheSetpointAndReachesOneMovedHalfAMetre) {
@@ -93,8 +122,8 @@ TEST(LiveFlight, AKnownControllerHoldsTheSetpointAndReachesOneMovedHalfAMetre) {
   mdp.position_integral_gain = 0;
   const nn::Mlp<float> net = height_controller(model, mdp.actor_observation_dim());
   LiveFlight f(model, mdp, net, 1, 0, 3);
-  // The start's rotors spin at mid-range (the training's start), 0.56 of the hover thrust,
-  // and take 0.15 s to spin up: it sags first, as the tracker's flights do while they settle.
+  // It starts hovering (rotors at hover speed); its action history still holds the
+  // training's mid-range start, so it settles first.
   f.advance(200);
   double worst = 0;
   for (int k = 0; k < 300; ++k) {

@@ -106,7 +106,13 @@ void LiveFlight::push(int drone, const Eigen::Vector3d& velocity, const Eigen::V
 
 void LiveFlight::restart(int drone) {
   const size_t d = static_cast<size_t>(drone);
-  envs_[d].reset(level_start(model_, flight_, rngs_[d], reference(drone), kLevel, false));
+  // Level at its place with the rotors at hover speed: a live drone starts hovering, not
+  // from the training's mid-range rotors, whose sag the integral action would take seconds
+  // to unwind.
+  EpisodeStart start = level_start(model_, flight_, rngs_[d], reference(drone), kLevel, false);
+  const float hover = static_cast<float>(hover_rpm(model_));
+  for (int i = 0; i < 4; ++i) start.state.rpm()[i] = hover;
+  envs_[d].reset(start);
   shifts_[d].setZero();
   rest_[d] = 0;
   push_steps_[d] = 0;
@@ -133,13 +139,18 @@ void LiveFlight::follow_push(int drone) {
 
 void LiveFlight::advance(int steps) {
   const int n = drones();
-  const double reach = kLiveSetpointSpeed * dt_;
   for (int k = 0; k < steps; ++k) {
     const Eigen::Vector3d way = setpoint_ - centre_;
     const double length = way.norm();
+    // Speeding up and slowing down at kLiveSetpointAcceleration: a reference that stops dead
+    // leaves every drone carrying its speed past the new place.
+    const double speed = std::min({kLiveSetpointSpeed, centre_velocity_.norm() + kLiveSetpointAcceleration * dt_,
+                                   std::sqrt(2 * kLiveSetpointAcceleration * length)});
+    const double reach = speed * dt_;
     const Eigen::Vector3d move = length <= reach ? way : Eigen::Vector3d(way * (reach / length));
     centre_ += move;
     centre_velocity_ = move / dt_;
+    const bool settled = move.squaredNorm() == 0;  // the integral action holds while the centre moves
     // Every drone acts in one forward pass; a resting one's column is computed and unused.
     for (int i = 0; i < n; ++i) {
       const size_t d = static_cast<size_t>(i);
@@ -149,7 +160,7 @@ void LiveFlight::advance(int steps) {
       ref.position = reference(i);
       ref.velocity = centre_velocity_;
       write_tracking_input(obs, static_cast<int>(observations_.rows()), ref, clip_, integral_, shifts_[d].data(),
-                           inputs_.col(i).data());
+                           inputs_.col(i).data(), settled);
     }
     const auto actions = actor_.forward(inputs_, workspace_);
     ++steps_;

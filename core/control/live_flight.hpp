@@ -2,14 +2,16 @@
 // Drones flying the policy live toward a setpoint someone moves (the page's "fly it
 // yourself", issue 29): each drone holds the setpoint plus its own place in a square
 // formation, fed exactly as the tracker feeds the policy (write_tracking_input: the
-// clipped offsets to its reference, integral action on the offset), one batched forward
+// clipped offsets to its reference, integral action on the offset, held while the centre
+// moves so the lag of a move does not wind it up), one batched forward
 // pass for all of them per control step, in the tracker's MDP (tracking_mdp: same model,
 // observation noise and rotor delay as training). The formation's centre moves toward the
-// setpoint at kLiveSetpointSpeed at most and is fed as a moving reference (position and
+// setpoint at kLiveSetpointSpeed at most, speeding up and slowing down at
+// kLiveSetpointAcceleration, and is fed as a moving reference (position and
 // velocity), so a click across the grid is a path the drones can follow, not a step
 // that leaves every drone a metre from its reference. A policy trained to hold a point
-// lags a reference moving at 1 m/s by tens of centimetres and winds its integral up on
-// the way; at 0.5 m/s it follows within centimetres.
+// lags a reference moving at 1 m/s by tens of centimetres; at 0.5 m/s it follows within
+// centimetres.
 //
 // A push acts for a few steps as the environment's disturbance: a gust (a world force) and
 // a spin (a body torque), given as the velocity and angular velocity they add. Each pushed
@@ -36,6 +38,7 @@ constexpr int kMaxLiveDrones = 64;
 constexpr double kMaxLiveSpacing = 0.5;       // m between neighbours in the formation
 constexpr double kLiveSetpointLimit = 5.0;    // m per axis: farther is a mistake, not a place to fly
 constexpr double kLiveSetpointSpeed = 0.5;    // m/s of the formation's centre toward the setpoint
+constexpr double kLiveSetpointAcceleration = 1.0;  // m/s^2 it speeds up and slows down at
 constexpr double kLiveCrashDistance = 1.0;    // m from its reference: the drone is lost
 constexpr double kLiveRestSeconds = 1.0;      // a lost drone lies this long before it starts again
 constexpr double kLiveRecoveredDistance = 0.1;  // m

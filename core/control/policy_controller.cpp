@@ -31,13 +31,14 @@ PolicyController::PolicyController(const nn::Mlp<float>& actor, int observation_
 }
 
 void write_tracking_input(const float* observation, int observation_dim, const TrajectoryPoint& reference,
-                          const TrackingClip& clip, const PositionIntegral& integral, float shift[3], float* input) {
+                          const TrackingClip& clip, const PositionIntegral& integral, float shift[3], float* input,
+                          bool integrate) {
   std::copy(observation, observation + observation_dim, input);
   float offset[3];
   for (int i = 0; i < 3; ++i) offset[i] = static_cast<float>(observation[i] - reference.position[i]);
   write_tracking_offsets(input, reference, clip);
   if (integral.on()) {
-    advance_position_integral(integral, offset, shift);
+    if (integrate) advance_position_integral(integral, offset, shift);
     for (int i = 0; i < 3; ++i) input[i] += shift[i];
   }
 }

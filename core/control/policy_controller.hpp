@@ -34,9 +34,11 @@ void write_tracking_offsets(float* observation, const TrajectoryPoint& reference
 // values) with the clipped offsets and, with integral action, the shift advanced by one
 // control step on the unclipped offset (the limit bounds it, as the firmware's does) and
 // added. One column of the policy's batch: the tracker's single drone, or a live flight's
-// every drone, fed the same way.
+// every drone, fed the same way. With `integrate` false the shift is added but held (a live
+// flight holds it while its setpoint moves, so the lag of the move does not wind it up).
 void write_tracking_input(const float* observation, int observation_dim, const TrajectoryPoint& reference,
-                          const TrackingClip& clip, const PositionIntegral& integral, float shift[3], float* input);
+                          const TrackingClip& clip, const PositionIntegral& integral, float shift[3], float* input,
+                          bool integrate = true);
 
 class PolicyController : public Controller {
  public:

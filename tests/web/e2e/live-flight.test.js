@@ -31,7 +31,7 @@ const flown = () =>
       sum += f[k + 4];
       flying += 1;
     }
-    return { setpoint: [f[1], f[2], f[3]], centre: [f[4], f[5], f[6]], drones: f[7], flying, mean: sum / flying };
+    return { time: f[0], setpoint: [f[1], f[2], f[3]], centre: [f[4], f[5], f[6]], drones: f[7], flying, mean: sum / flying };
   });
 
 // Clicks the grid at the world point p (drawn there by the scene's camera).
@@ -95,9 +95,11 @@ describe('fly it yourself', () => {
     await button('Fly live').click();
     await page.waitForFunction(() => window.__rotorlab.live.active && window.__rotorlab.live.frame, null, { timeout: 10000 });
     expect(await page.evaluate(() => window.__rotorlab.scene.mode)).toBe('live');
-    // Settled after the start (the rotors start at mid-range and the drones sag a little;
-    // the integral action takes seconds to unwind it); then the clock for the click starts.
-    expect(await settleTime([0, 0, 0], 0.05, 20000)).not.toBeNull();
+    // Hovering at the origin first, as a user sees them before clicking: a just-trained
+    // policy drifts a few centimetres in its first seconds (its own bias, which the integral
+    // action takes seconds to take back). Then the clock for the click starts.
+    await page.waitForFunction(() => window.__rotorlab.live.frame && window.__rotorlab.live.frame[0] >= 10, null, { timeout: 30000, polling: 100 });
+    expect(await settleTime([0, 0, 0], 0.03, 30000)).not.toBeNull();
 
     const clicked = Date.now();
     await clickWorld([0.3, 0.2, 0]);
