@@ -32,7 +32,7 @@ describe('live flight in the module', () => {
     const h = readLiveHeader(f1);
     expect(h.time).toBeCloseTo(0.1, 5);
     expect(Array.from(h.setpoint)).toEqual([0.3, 0, 0].map(Math.fround));
-    expect(h.centre[0]).toBeCloseTo(0.05, 5); // 0.5 m/s toward the setpoint
+    expect(h.centre[0]).toBeCloseTo(0.0055, 5); // from rest at 1 m/s^2: 10 ms at 0.01, 0.02, ..., 0.1 m/s
     expect(formationError(f1, c.live, c.frame_values).mean).toBeGreaterThan(0);
   });
 
