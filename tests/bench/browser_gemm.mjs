@@ -6,7 +6,7 @@
 // lowest), the number the page's distance to its own limit is read from.
 import fs from 'node:fs';
 
-import { launch } from '../web/browser.mjs';
+import { launch, loadPage } from '../web/browser.mjs';
 
 function option(name, fallback) {
   const i = process.argv.indexOf(`--${name}`);
@@ -20,8 +20,7 @@ const b = await launch();
 let r;
 let module;
 try {
-  await b.page.goto(query ? `${b.url}?${query}` : b.url);
-  await b.page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+  await loadPage(b, query);
   module = await b.page.evaluate(() => window.__rotorlab.page.module);
   r = await b.page.evaluate((n) => window.__rotorlab.client.request('bench-gemm', { repeats: n }), repeats);
 } finally {

@@ -26,7 +26,7 @@ import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 
 import { buildNativeReference } from '../web/native-reference.mjs';
-import { launch } from '../web/browser.mjs';
+import { launch, loadPage } from '../web/browser.mjs';
 
 function option(name, fallback) {
   const i = process.argv.indexOf(`--${name}`);
@@ -72,13 +72,12 @@ async function steerOnce(page, tick) {
 }
 
 async function oneRun(index, b, simd, live = null) {
-  const { page, url } = b;
+  const { page } = b;
   const seed = seedList.length ? seedList[index % seedList.length] : seedOption;
   const query = new URLSearchParams(extraQuery || '');
   if (threads !== null) query.set('threads', threads);
   if (simd !== null) query.set('simd', simd);
-  await page.goto(query.size ? `${url}?${query}` : url);
-  await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+  await loadPage(b, query.toString());
   await page.fill('#setting-seed', String(seed));
   if (!defaultRun) {
     await page.fill('#setting-total-steps', String(steps));

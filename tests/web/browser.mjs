@@ -52,3 +52,16 @@ export async function launch({ viewport = { width: 1400, height: 860 }, download
   };
   return { context, page, url, logs, close };
 }
+
+// Opens the served page (with `query`, e.g. "threads=0") and waits until its trainer module
+// is loaded: where every page test and benchmark starts.
+export async function loadPage(b, query = '') {
+  await b.page.goto(query ? `${b.url}?${query}` : b.url);
+  await b.page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+}
+
+// Prints what the page logged as an error since it opened: part of a failure's story.
+export function printPageErrors(b) {
+  const errors = b.logs.filter((l) => l.startsWith('pageerror'));
+  if (errors.length) console.log(errors.join('\n'));
+}

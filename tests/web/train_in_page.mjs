@@ -7,7 +7,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { launch } from './browser.mjs';
+import { launch, loadPage } from './browser.mjs';
 
 function option(name, fallback) {
   const i = process.argv.indexOf(`--${name}`);
@@ -27,8 +27,7 @@ fs.rmSync(out, { force: true });
 const b = await launch();
 try {
   const { page } = b;
-  await page.goto(b.url);
-  await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+  await loadPage(b);
   await page.selectOption('#setting-algorithm', algorithm);
   await page.fill('#setting-seed', seed);
   const started = Date.now();

@@ -5,7 +5,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { launch } from '../browser.mjs';
+import { launch, loadPage, printPageErrors } from '../browser.mjs';
 import { spawnSync } from 'node:child_process';
 
 import { compileAndRunHeader, tempDir } from '../helpers.mjs';
@@ -29,8 +29,7 @@ beforeAll(async () => {
   dir = tempDir('rotorlab-e2e-');
   b = await launch();
   page = b.page;
-  await page.goto(b.url);
-  await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+  await loadPage(b);
 });
 
 afterAll(async () => {
@@ -38,11 +37,7 @@ afterAll(async () => {
   fs.rmSync(dir, { recursive: true, force: true });
 });
 
-afterEach(async () => {
-  // Anything the page logged as an error is part of a failure's story.
-  const errors = b.logs.filter((l) => l.startsWith('pageerror'));
-  if (errors.length) console.log(errors.join('\n'));
-});
+afterEach(() => printPageErrors(b));
 
 describe('browser trainer page', () => {
   test('is served cross-origin isolated and offers real buttons', async () => {
@@ -278,8 +273,7 @@ describe('browser trainer page', () => {
   });
 
   test('the default run trains until it flies, says when, and the header it downloads flies in rotorlab eval', async () => {
-    await page.goto(b.url);
-    await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+    await loadPage(b);
     expect(await page.isChecked('#setting-until-flying')).toBe(true);
     await button('Start training').click();
     await page.waitForFunction(() => window.__rotorlab.page.state === 'finished', null, { timeout: 240000, polling: 500 });
@@ -342,8 +336,7 @@ describe('browser trainer page', () => {
   // Loads the page with `query`, checks which module it chose, trains 2000 steps to the end;
   // returns the evaluations.
   const trainsWithModule = async (query, module) => {
-    await page.goto(`${b.url}?${query}`);
-    await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+    await loadPage(b, query);
     expect(await page.evaluate(() => window.__rotorlab.page.module)).toBe(module);
     expect(await page.evaluate(() => window.__rotorlab.page.threads)).toBe(module !== 'rotorlab');
     await setRun(2000, 1000);

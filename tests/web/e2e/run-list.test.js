@@ -4,7 +4,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { launch } from '../browser.mjs';
+import { launch, loadPage, printPageErrors } from '../browser.mjs';
 import { tempDir } from '../helpers.mjs';
 
 let b;
@@ -50,8 +50,7 @@ beforeAll(async () => {
   dir = tempDir('rotorlab-runs-e2e-');
   b = await launch();
   page = b.page;
-  await page.goto(b.url);
-  await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+  await loadPage(b);
 });
 
 afterAll(async () => {
@@ -59,10 +58,7 @@ afterAll(async () => {
   fs.rmSync(dir, { recursive: true, force: true });
 });
 
-afterEach(async () => {
-  const errors = b.logs.filter((l) => l.startsWith('pageerror'));
-  if (errors.length) console.log(errors.join('\n'));
-});
+afterEach(() => printPageErrors(b));
 
 describe('compare runs', () => {
   test('two finished runs are listed, newest first, with settings, time to flying and final evaluation', async () => {
