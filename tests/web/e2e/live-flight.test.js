@@ -5,7 +5,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { launch } from '../browser.mjs';
+import { launch, loadPage, printPageErrors } from '../browser.mjs';
 import { tempDir } from '../helpers.mjs';
 import { FLIGHT_LOG_COLUMNS, parseFlightLog } from '../../../web/src/flight-log.js';
 
@@ -62,8 +62,7 @@ beforeAll(async () => {
   dir = tempDir('rotorlab-live-e2e-');
   b = await launch();
   page = b.page;
-  await page.goto(b.url);
-  await page.waitForFunction(() => window.__rotorlab && window.__rotorlab.page.ready, null, { timeout: 60000 });
+  await loadPage(b);
 });
 
 afterAll(async () => {
@@ -71,10 +70,7 @@ afterAll(async () => {
   fs.rmSync(dir, { recursive: true, force: true });
 });
 
-afterEach(async () => {
-  const errors = b.logs.filter((l) => l.startsWith('pageerror'));
-  if (errors.length) console.log(errors.join('\n'));
-});
+afterEach(() => printPageErrors(b));
 
 describe('fly it yourself', () => {
   test('before any run, Fly live says what to do first', async () => {
@@ -193,8 +189,12 @@ describe('fly it yourself', () => {
     const six = await rates(); // for the story: the same page with the default count
     await page.fill('#live-spacing', '0.15');
     await page.selectOption('#drone-count', '64');
-    await page.waitForFunction(() => window.__rotorlab.live.frame && window.__rotorlab.live.frame[7] === 64, null, { timeout: 10000 });
-    expect(await page.evaluate(() => window.__rotorlab.scene.fleet.count)).toBe(64);
+    // The worker flies 64 first; the scene builds its fleet at the next frame it draws.
+    await page.waitForFunction(
+      () => window.__rotorlab.live.frame && window.__rotorlab.live.frame[7] === 64 && window.__rotorlab.scene.fleet.count === 64,
+      null,
+      { timeout: 10000 },
+    );
     await page.waitForTimeout(1500);
     const fps = await rates();
     console.log(
