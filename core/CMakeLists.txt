@@ -20,25 +20,23 @@ add_custom_command(
   DEPENDS ${ROTORLAB_MODEL_PRESET_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_model_presets.cmake
   COMMENT "Embedding the airframe presets (models/*.json)"
   VERBATIM)
-# The flight readiness suite (configs/readiness.json) compiled in the same way: core/rl/readiness.hpp.
-set(ROTORLAB_READINESS_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/readiness_suite_file.cpp)
-add_custom_command(
-  OUTPUT ${ROTORLAB_READINESS_SOURCE}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${ROTORLAB_READINESS_SOURCE} -DFILE=${CMAKE_SOURCE_DIR}/configs/readiness.json
-          -DSYMBOL=kReadinessSuiteText -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${CMAKE_SOURCE_DIR}/configs/readiness.json ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
-  COMMENT "Embedding the flight readiness suite (configs/readiness.json)"
-  VERBATIM)
-# The tracking recipe (configs/tracking.json) likewise, so the page offers the shipped file's
-# very text: training_config.hpp's tracking_training_config.
-set(ROTORLAB_TRACKING_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/tracking_config_file.cpp)
-add_custom_command(
-  OUTPUT ${ROTORLAB_TRACKING_SOURCE}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${ROTORLAB_TRACKING_SOURCE} -DFILE=${CMAKE_SOURCE_DIR}/configs/tracking.json
-          -DSYMBOL=kTrackingConfigText -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${CMAKE_SOURCE_DIR}/configs/tracking.json ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
-  COMMENT "Embedding the tracking recipe (configs/tracking.json)"
-  VERBATIM)
+# A data file the project ships compiled in as the text of `extern const char SYMBOL[]`
+# (cmake/embed_text.cmake), so every build reads the very file; the source goes to OUT_VAR.
+function(rotorlab_embed_text OUT_VAR FILE SYMBOL)
+  get_filename_component(name ${FILE} NAME_WE)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${name}_text.cpp)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${out} -DFILE=${FILE} -DSYMBOL=${SYMBOL} -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+    DEPENDS ${FILE} ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+    COMMENT "Embedding ${FILE}"
+    VERBATIM)
+  set(${OUT_VAR} ${out} PARENT_SCOPE)
+endfunction()
+# The flight readiness suite (core/rl/readiness.hpp) and the tracking recipe
+# (training_config.hpp's tracking_training_config).
+rotorlab_embed_text(ROTORLAB_READINESS_SOURCE ${CMAKE_SOURCE_DIR}/configs/readiness.json kReadinessSuiteText)
+rotorlab_embed_text(ROTORLAB_TRACKING_SOURCE ${CMAKE_SOURCE_DIR}/configs/tracking.json kTrackingConfigText)
 add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES} ${ROTORLAB_MODEL_PRESET_SOURCE} ${ROTORLAB_READINESS_SOURCE}
             ${ROTORLAB_TRACKING_SOURCE})
 target_include_directories(rotorlab_core PUBLIC ${CMAKE_SOURCE_DIR})
