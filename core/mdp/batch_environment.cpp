@@ -41,8 +41,7 @@ BatchEnvironment::BatchEnvironment(const QuadrotorModel& model, const MdpConfig&
       delayed_(static_cast<size_t>(config.largest_observation_delay() > 0 ? config.largest_observation_delay() + 1 : 0) *
                    kStateObservationDim * width_,
                0.0f),
-      state_delay_(config.random_observation_delay ? width_ : 0, 0),
-      position_velocity_delay_(config.random_observation_delay ? width_ : 0, 0),
+      delays_(config.random_observation_delay ? width_ : 0),
       noise_(static_cast<size_t>(kStateObservationDim) * width_, 0.0f),
       worst_(3 * static_cast<size_t>(width_), 0.0f),
       reward_(width_, 0.0f),
@@ -86,11 +85,7 @@ void BatchEnvironment::reset(int env, const EpisodeStart& start) {
   }
   steps_[env] = 0;
   limit_[env] = config_.episode_steps;
-  if (!state_delay_.empty()) {
-    const ObservationDelay d = start.delay.value_or(config_.fixed_observation_delay());
-    state_delay_[env] = d.state;
-    position_velocity_delay_[env] = d.position_velocity;
-  }
+  if (!delays_.empty()) delays_[env] = start.delay.value_or(config_.fixed_observation_delay());
   // As Environment::reset: the start's error is integrated before the first observation.
   float shift[3] = {0, 0, 0};
   if (config_.position_integral()) {
@@ -219,13 +214,12 @@ void BatchEnvironment::take_late_observation() {
   for (int k = 0; k < kStateObservationDim; ++k) {
     float* newest = row(delayed_head_, k);
     for (int i = 0; i < w; ++i) newest[i] = obs[k * w + i] + (k < 3 && !integral_.empty() ? integral_[k * w + i] : 0.0f);
-    if (state_delay_.empty()) {
+    if (delays_.empty()) {
       const float* late = row((delayed_head_ - observation_delay_of(config_.fixed_observation_delay(), k) + slots) % slots, k);
       std::copy_n(late, w, obs + static_cast<size_t>(k) * w);
     } else {
       for (int i = 0; i < w; ++i) {
-        const int d = observation_delay_of(ObservationDelay{state_delay_[i], position_velocity_delay_[i]}, k);
-        obs[k * w + i] = row((delayed_head_ - d + slots) % slots, k)[i];
+        obs[k * w + i] = row((delayed_head_ - observation_delay_of(delays_[i], k) + slots) % slots, k)[i];
       }
     }
   }

@@ -64,8 +64,7 @@ class BatchEnvironment {
   // of the last (largest delay + 1) steps, [slot][18][width], the newest in delayed_head_.
   std::vector<float> delayed_;
   int delayed_head_ = 0;
-  // Each lane's episode delay, state and position-velocity part (with random delays only).
-  std::vector<int32_t> state_delay_, position_velocity_delay_;
+  std::vector<ObservationDelay> delays_;  // each lane's episode delay (with random delays only)
   std::vector<float> noise_;        // [18][width], scratch
   std::vector<float> worst_;        // [3][width], scratch: largest |p|, |v|, |w| component
   std::vector<float> reward_;

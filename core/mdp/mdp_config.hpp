@@ -90,9 +90,7 @@ struct MdpConfig {
     const float t = step < episode_steps ? static_cast<float>(step) / static_cast<float>(episode_steps) : 1.0f;
     return std::sqrt(1.0f - thrust_sag * t);
   }
-  int largest_observation_delay() const {
-    return observation_delay > position_velocity_delay ? observation_delay : position_velocity_delay;
-  }
+  int largest_observation_delay() const { return fixed_observation_delay().largest(); }
   SteadyPush steady_push;
   // A sagging battery: the thrust a command gives falls linearly over the episode, to
   // 1 - thrust_sag of its value at the last step (the rotor speed by the square root, as
