@@ -57,6 +57,7 @@ const runs = new RunList();
 buildAblationInputs($('ablations'));
 // A recipe brings its stop rule (settings.js RECIPES' run), the others the page's defaults.
 buildRecipeChoice($('setting-recipe'), (recipe) => {
+  if (!page.defaults) return; // before the module is ready: its arrival resets the form anyway
   const run = recipe.run ?? { totalSteps: page.defaults.totalSteps, untilFlying: true };
   $('setting-total-steps').value = String(run.totalSteps);
   $('setting-until-flying').checked = run.untilFlying;
