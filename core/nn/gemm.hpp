@@ -136,6 +136,29 @@ inline void tail_tile(Index n, Index depth, const Scalar* a, Index lda, const Sc
   }
 }
 
+// Depth 1 (the input gradient of a one-output layer, W^T dZ): an outer product. tile()
+// would load A's column again for every kTileCols columns, and each result vector costs a
+// store anyway; here A's block stays in registers while B's columns stream past, one
+// broadcast and MR stores each. The same multiply-add per element as tile(), so the same
+// values.
+template <class V, int MR, bool TransposedB, typename Scalar>
+void outer_block(Index cols, const Scalar* a, const Scalar* b, Index ldb, const Scalar* bias,
+                 bool accumulate, const Output<Scalar>& out) {
+  constexpr int kL = sizeof(V) / sizeof(Scalar);
+  V column[MR], init[MR];
+  for (int r = 0; r < MR; ++r) {
+    column[r] = load<V>(a + r * kL);
+    init[r] = bias ? load<V>(bias + r * kL) : V{};
+  }
+  for (Index j = 0; j < cols; ++j) {
+    const Scalar s = b[b_offset<TransposedB>(0, j, ldb)];
+    for (int r = 0; r < MR; ++r) {
+      const V start = accumulate ? load<V>(out.c + r * kL + j * out.ldc) : init[r];
+      out.put(r * kL, j, multiply_add(start, column[r], s));
+    }
+  }
+}
+
 // With 128-bit vectors (WebAssembly) the depth is walked in blocks of 128: a register
 // tile is then 16 rows by 2 columns, so each of many tiles reads all of B's depth, and at
 // the weight gradients' depth (the batch, 256 columns of 64 values each of A and B) that
@@ -148,6 +171,7 @@ inline constexpr Index kDepthBlock = kSimdBytes == 16 ? 128 : std::numeric_limit
 template <class V, int MR, bool TransposedB, typename Scalar>
 void row_block(Index cols, Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
                const Scalar* bias, bool accumulate, const Output<Scalar>& out) {
+  if (depth == 1) return outer_block<V, MR, TransposedB>(cols, a, b, ldb, bias, accumulate, out);
   Index j = 0;
   for (; j + kTileCols <= cols; j += kTileCols)
     tile<V, MR, kTileCols, TransposedB>(depth, a, lda, b + b_offset<TransposedB>(0, j, ldb), ldb,
