@@ -118,6 +118,7 @@ double peak_rss_mb() {
 struct TrainBench {
   std::vector<double> seconds;
   std::vector<TrainingTiming> timings;
+  std::vector<long> taken_back;  // the helper's tasks its caller ran, per run (WorkerThread)
   double flops = 0;  // matrix-product FLOPs of one run (the same every run)
   double median_seconds() const { return median(seconds); }
   const TrainingTiming& median_timing() const {
@@ -135,6 +136,7 @@ struct TrainBench {
     trainer->run(steps);
     seconds.push_back(seconds_since(start));
     timings.push_back(trainer->timing());
+    taken_back.push_back(trainer->helper().taken_back());
     flops = trainer->work().flops;
   }
   double gflops() const { return flops / median_seconds() * 1e-9; }
@@ -144,6 +146,7 @@ struct TrainBench {
     return {{"seconds", s},
             {"steps_per_s", steps / s},
             {"runs_seconds", seconds},
+            {"runs_helper_tasks_taken_back", taken_back},
             {"flops", flops},
             {"gflops", gflops()},
             {"breakdown_seconds",

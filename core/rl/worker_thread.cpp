@@ -50,32 +50,44 @@ void WorkerThread::start(void (*task)(void*), void* context) {
   {
     // Under the mutex, so that a helper between its check and its sleep cannot miss it.
     std::lock_guard<std::mutex> lock(mutex_);
-    busy_.store(true, std::memory_order_release);
+    state_.store(offered, std::memory_order_release);
   }
   wake_.notify_one();
 }
 
+void WorkerThread::finish() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_.store(idle, std::memory_order_release);
+  }
+  done_.notify_one();
+}
+
 void WorkerThread::wait() {
   if (!enabled_) return;
-  if (spin_until([this] { return !busy_.load(std::memory_order_acquire); }, kSpin)) return;
+  if (take()) {
+    ++taken_back_;
+    task_(context_);
+    state_.store(idle, std::memory_order_release);
+    return;
+  }
+  const auto done = [this] { return state_.load(std::memory_order_acquire) == idle; };
+  if (spin_until(done, kSpin)) return;
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return !busy_.load(std::memory_order_acquire); });
+  done_.wait(lock, done);
 }
 
 void WorkerThread::loop() {
   for (;;) {
-    const auto has_work = [this] { return busy_.load(std::memory_order_acquire) || quit_.load(); };
+    const auto has_work = [this] { return state_.load(std::memory_order_acquire) == offered || quit_.load(); };
     if (!spin_until(has_work, kSpin)) {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, has_work);
     }
     if (quit_.load()) return;
+    if (!take()) continue;  // the waiting thread took it back
     task_(context_);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      busy_.store(false, std::memory_order_release);
-    }
-    done_.notify_one();
+    finish();
   }
 }
 
