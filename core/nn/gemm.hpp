@@ -166,6 +166,10 @@ void outer_block(Index cols, const Scalar* a, const Scalar* b, Index ldb, const 
 // summing across blocks in the same order as without them. AVX-512's 64 x 6 tiles take B
 // in few passes and trained slower in blocks; AVX2's stay as they were measured, unblocked.
 inline constexpr Index kDepthBlock = kSimdBytes == 16 ? 128 : std::numeric_limits<Index>::max();
+// For the same reason C's columns are walked in panels of 64 there: a forward product at
+// batch 256 reads B (64 x 256, 64 KB) once per 16-row block, from L2; a panel's B (16 KB)
+// stays in L1 while every row block takes it. Each tile as without panels, so the same sums.
+inline constexpr Index kColumnPanel = kSimdBytes == 16 ? 64 : std::numeric_limits<Index>::max();
 
 // All columns of C for one block of MR vectors of rows.
 template <class V, int MR, bool TransposedB, typename Scalar>
@@ -187,29 +191,33 @@ Index vector_rows(Index rows, Index cols, Index depth, const Scalar* a, Index ld
                   const Scalar* b, Index ldb, const Scalar* bias, const Output<Scalar>& out) {
   using V = Wide<Scalar>;
   Index row = 0;
-  const auto block = [&](auto vectors) {
-    constexpr int kVectors = decltype(vectors)::value;
-    for (Index k0 = 0; k0 == 0 || k0 < depth; k0 += kDepthBlock)
-      row_block<V, kVectors, TransposedB>(cols, std::min(kDepthBlock, depth - k0), a + row + k0 * lda, lda,
-                                          b + b_offset<TransposedB>(k0, 0, ldb), ldb,
-                                          bias ? bias + row : nullptr, k0 > 0, out.at(row, 0));
-    row += kVectors * kLanes<Scalar>;
-  };
-  while (row + kTileVectors * kLanes<Scalar> <= rows)
-    block(std::integral_constant<int, kTileVectors>{});
-  // The fewer than kTileVectors whole vectors left: one narrower block, its width chosen at
-  // compile time from kTileVectors - 1 down.
-  const Index left = (rows - row) / kLanes<Scalar>;
-  const auto remainder = [&](auto self, auto vectors) {
-    constexpr int kVectors = decltype(vectors)::value;
-    if constexpr (kVectors > 0) {
-      if (left == kVectors)
-        block(vectors);
-      else
-        self(self, std::integral_constant<int, kVectors - 1>{});
-    }
-  };
-  remainder(remainder, std::integral_constant<int, kTileVectors - 1>{});
+  for (Index j0 = 0; j0 == 0 || j0 < cols; j0 += kColumnPanel) {
+    const Index panel = std::min(kColumnPanel, cols - j0);
+    row = 0;
+    const auto block = [&](auto vectors) {
+      constexpr int kVectors = decltype(vectors)::value;
+      for (Index k0 = 0; k0 == 0 || k0 < depth; k0 += kDepthBlock)
+        row_block<V, kVectors, TransposedB>(panel, std::min(kDepthBlock, depth - k0), a + row + k0 * lda, lda,
+                                            b + b_offset<TransposedB>(k0, j0, ldb), ldb,
+                                            bias ? bias + row : nullptr, k0 > 0, out.at(row, j0));
+      row += kVectors * kLanes<Scalar>;
+    };
+    while (row + kTileVectors * kLanes<Scalar> <= rows)
+      block(std::integral_constant<int, kTileVectors>{});
+    // The fewer than kTileVectors whole vectors left: one narrower block, its width chosen
+    // at compile time from kTileVectors - 1 down.
+    const Index left = (rows - row) / kLanes<Scalar>;
+    const auto remainder = [&](auto self, auto vectors) {
+      constexpr int kVectors = decltype(vectors)::value;
+      if constexpr (kVectors > 0) {
+        if (left == kVectors)
+          block(vectors);
+        else
+          self(self, std::integral_constant<int, kVectors - 1>{});
+      }
+    };
+    remainder(remainder, std::integral_constant<int, kTileVectors - 1>{});
+  }
   return row;
 }
 
