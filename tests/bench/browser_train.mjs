@@ -85,12 +85,16 @@ async function oneRun(index, b, simd, live = null) {
     await page.uncheck('#setting-until-flying');
   }
   await page.evaluate(() => {
-    // Frames the 3D view actually drew, per whole second of training.
+    // Frames the 3D view actually drew, per whole second of training; and the run's time
+    // on the page's clock, from the click on Start to the run's end (to this tick's 50 ms:
+    // the benchmark's own once-a-second look would add up to a second).
     const w = window.__rotorlab;
-    w.bench = { seconds: [], start: 0, frames: 0 };
+    w.bench = { seconds: [], start: 0, frames: 0, clickedAt: null, endedAt: null };
+    document.getElementById('start').addEventListener('click', () => (w.bench.clickedAt = performance.now()), { capture: true, once: true });
     const tick = () => {
       const b = w.bench;
       const now = performance.now();
+      if (w.page.finishedAt) b.endedAt = now;
       if (w.page.state === 'running') {
         if (!b.start) {
           b.start = now;
@@ -143,7 +147,9 @@ async function oneRun(index, b, simd, live = null) {
       await page.waitForTimeout(Math.max(0, 1000 - (Date.now() - t)));
     } else await page.waitForTimeout(1000);
   }
-  const wall = (Date.now() - t0) / 1000;
+  const clock = await page.evaluate(() => window.__rotorlab.bench);
+  if (clock.clickedAt === null || clock.endedAt === null) throw new Error('the page saw no click on Start or no end of the run');
+  const wall = (clock.endedAt - clock.clickedAt) / 1000;
   await page.waitForFunction(() => !window.__rotorlab.memory || window.__rotorlab.memoryResult, null, { timeout: 120000, polling: 1000 }).catch(() => {});
   const measured = await page.evaluate(() => {
     const m = window.__rotorlab.memoryResult;
