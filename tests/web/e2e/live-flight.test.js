@@ -5,9 +5,8 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { launch, loadPage, printPageErrors } from '../browser.mjs';
-import { tempDir } from '../helpers.mjs';
 import { FLIGHT_LOG_COLUMNS, parseFlightLog } from '../../../web/src/flight-log.js';
+import { pageSession } from './page-session.mjs';
 
 let b;
 let page;
@@ -58,19 +57,8 @@ async function settleTime(target, metres, ms) {
   }
 }
 
-beforeAll(async () => {
-  dir = tempDir('rotorlab-live-e2e-');
-  b = await launch();
-  page = b.page;
-  await loadPage(b);
-});
-
-afterAll(async () => {
-  if (b) await b.close();
-  fs.rmSync(dir, { recursive: true, force: true });
-});
-
-afterEach(() => printPageErrors(b));
+const session = pageSession('rotorlab-live-e2e-');
+beforeAll(() => ({ browser: b, page, dir } = session));
 
 describe('fly it yourself', () => {
   test('before any run, Fly live says what to do first', async () => {

@@ -5,10 +5,11 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { launch, loadPage, printPageErrors } from '../browser.mjs';
 import { spawnSync } from 'node:child_process';
 
-import { compileAndRunHeader, tempDir } from '../helpers.mjs';
+import { loadPage } from '../browser.mjs';
+import { compileAndRunHeader } from '../helpers.mjs';
+import { pageSession } from './page-session.mjs';
 
 let b;
 let page;
@@ -25,19 +26,8 @@ async function setRun(steps, evalInterval) {
   await page.uncheck('#setting-until-flying');
 }
 
-beforeAll(async () => {
-  dir = tempDir('rotorlab-e2e-');
-  b = await launch();
-  page = b.page;
-  await loadPage(b);
-});
-
-afterAll(async () => {
-  if (b) await b.close();
-  fs.rmSync(dir, { recursive: true, force: true });
-});
-
-afterEach(() => printPageErrors(b));
+const session = pageSession('rotorlab-e2e-');
+beforeAll(() => ({ browser: b, page, dir } = session));
 
 describe('browser trainer page', () => {
   test('is served cross-origin isolated and offers real buttons', async () => {

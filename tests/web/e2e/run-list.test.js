@@ -4,10 +4,8 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { launch, loadPage, printPageErrors } from '../browser.mjs';
-import { tempDir } from '../helpers.mjs';
+import { pageSession } from './page-session.mjs';
 
-let b;
 let page;
 let dir;
 const firstHeader = {}; // run number -> {name, text} of the header that run downloaded first
@@ -46,19 +44,8 @@ const flyFigureEight = () =>
     return { steps: r.steps, rmse: r.rmse, crashed: r.crashed, sum };
   });
 
-beforeAll(async () => {
-  dir = tempDir('rotorlab-runs-e2e-');
-  b = await launch();
-  page = b.page;
-  await loadPage(b);
-});
-
-afterAll(async () => {
-  if (b) await b.close();
-  fs.rmSync(dir, { recursive: true, force: true });
-});
-
-afterEach(() => printPageErrors(b));
+const session = pageSession('rotorlab-runs-e2e-');
+beforeAll(() => ({ page, dir } = session));
 
 describe('compare runs', () => {
   test('two finished runs are listed, newest first, with settings, time to flying and final evaluation', async () => {
