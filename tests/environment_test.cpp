@@ -571,6 +571,40 @@ TEST(Batch, SameSeedSameNumbers) {
   EXPECT_NE(run(4), run(5));
 }
 
+// The evaluations spread a batch's lanes over two threads: start_step, step_lanes on
+// ranges in any order, finish_step give step()'s numbers, with noise, a late state, the
+// integral's shift and restarts (the random delays draw per episode).
+TEST(Batch, StepInLaneRangesEqualsStep) {
+  MdpConfig c;
+  c.position_integral_gain = 2.0f;
+  c.observation_delay = 2;
+  c.position_velocity_delay = 5;
+  c.random_observation_delay = true;
+  const int n = 40, dim = c.actor_observation_dim();
+  BatchEnvironment whole(crazyflie_model(), c, n, 8), parts(crazyflie_model(), c, n, 8);
+  const int w = whole.width(), split = BatchEnvironment::kLaneBlock;
+  std::vector<float> actions(4 * static_cast<size_t>(w));
+  int restarts = 0;
+  for (int t = 0; t < 300; ++t) {
+    for (int i = 0; i < 4 * w; ++i) actions[i] = std::sin(0.05f * t + 0.7f * i) * 0.6f;
+    whole.step(actions.data(), c.reward.weights.target);
+    parts.start_step();
+    parts.step_lanes(actions.data(), c.reward.weights.target, split, w);
+    parts.step_lanes(actions.data(), c.reward.weights.target, 0, split);
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(parts.reward()[i], whole.reward()[i]) << "step " << t << " lane " << i;
+      ASSERT_EQ(parts.terminated()[i], whole.terminated()[i]);
+      ASSERT_EQ(parts.truncated()[i], whole.truncated()[i]);
+      restarts += whole.terminated()[i] || whole.truncated()[i];
+    }
+    parts.finish_step();
+    for (int k = 0; k < dim; ++k)
+      for (int i = 0; i < n; ++i)
+        ASSERT_EQ(parts.observation()[k * w + i], whole.observation()[k * w + i]) << "step " << t << " feature " << k;
+  }
+  EXPECT_GT(restarts, 0);
+}
+
 TEST(Batch, NonFiniteStateTerminates) {
   MdpConfig c = noiseless();
   BatchEnvironment batch(crazyflie_model(), c, 16, 1);

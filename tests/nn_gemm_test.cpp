@@ -54,10 +54,14 @@ void check_nt(double tolerance) {
       for (int k : kDepths) {
         const auto a = random_matrix<Scalar>(m, k, rng);
         const auto b = random_matrix<Scalar>(n, k, rng);
-        GemmMatrix<Scalar> c(m, n);
+        const auto bias = random_matrix<Scalar>(m, 1, rng);
+        GemmMatrix<Scalar> c(m, n), with_bias(m, n);
         gemm_nt<Scalar>(c, a, b);
+        gemm_nt<Scalar>(with_bias, a, b, bias.data());
         const GemmMatrix<Scalar> want = a * b.transpose();
         EXPECT_LT(relative_error(c, want), tolerance) << m << "x" << k << "x" << n;
+        EXPECT_LT(relative_error(with_bias, GemmMatrix<Scalar>(want + bias.replicate(1, n))), tolerance)
+            << m << "x" << k << "x" << n;
       }
 }
 
@@ -65,6 +69,24 @@ TEST(NnGemm, NnMatchesEigenFloat) { check_nn<float>(5e-6); }
 TEST(NnGemm, NnMatchesEigenDouble) { check_nn<double>(1e-14); }
 TEST(NnGemm, NtMatchesEigenFloat) { check_nt<float>(5e-6); }
 TEST(NnGemm, NtMatchesEigenDouble) { check_nt<double>(1e-14); }
+
+// A forward pass reads a feature-major batch as B^T: for rows in whole vectors, A B^T
+// sums in the same order as A B with B^T stored column-major, to the last bit.
+TEST(NnGemm, NtOfTheTransposeEqualsNnBitForBit) {
+  std::mt19937 rng(4);
+  for (int m : {16, 48, 64, 128})
+    for (int n : {1, 7, 128, 256})
+      for (int k : {4, 64, 146}) {
+        const auto a = random_matrix<float>(m, k, rng);
+        const auto b = random_matrix<float>(k, n, rng);
+        const auto bias = random_matrix<float>(m, 1, rng);
+        const GemmMatrix<float> bt = b.transpose();
+        GemmMatrix<float> nn(m, n), nt(m, n);
+        gemm_nn<float>(nn, a, b, bias.data());
+        gemm_nt<float>(nt, a, bt, bias.data());
+        EXPECT_EQ((nn - nt).cwiseAbs().maxCoeff(), 0.0f) << m << "x" << k << "x" << n;
+      }
+}
 
 // Few-row paths work through stack chunks of the depth (nn) or columns (nt).
 TEST(NnGemm, FewRowsSpanSeveralChunks) {

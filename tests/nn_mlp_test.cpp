@@ -90,6 +90,23 @@ TEST(NnMlp, ForwardReadsInputBlocksInPlace) {
   EXPECT_EQ((from_block - from_copy).cwiseAbs().maxCoeff(), 0.0f);
 }
 
+// The evaluations' environments hold their batch feature-major (a row per feature, a
+// stride of the batch's width): forward_transposed reads it there, with forward's numbers.
+TEST(NnMlp, ForwardOfATransposedBatchEqualsForward) {
+  std::mt19937 rng(13);
+  const auto net = random_mlp<float>({146, 64, 64, 4}, Activation::fast_tanh, Activation::tanh, rng);
+  Mlp<float>::Workspace ws(net, 256);
+  const MlpMatrix<float> rows = random_matrix<float>(256, 146, 1.5, rng);  // lanes x features
+  for (Index batch : {1, 16, 100, 240}) {
+    const Index first = 256 - batch;
+    const MlpMatrix<float> x = rows.middleRows(first, batch).transpose();
+    const MlpMatrix<float> want = net.forward(x, ws);
+    const MlpMatrix<float> got = net.forward_transposed(rows.middleRows(first, batch), ws);
+    EXPECT_EQ((got - want).cwiseAbs().maxCoeff(), 0.0f) << batch;
+  }
+  EXPECT_THROW(net.forward_transposed(rows.leftCols(145), ws), std::invalid_argument);
+}
+
 // L = sum(r .* net(x)); every parameter gradient and the input gradient against central
 // differences, in double, for the actor's and the critic's activation patterns.
 void check_gradients(Activation hidden, Activation output) {

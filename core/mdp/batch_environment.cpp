@@ -126,8 +126,17 @@ void BatchEnvironment::restart(int env) {
 }
 
 void BatchEnvironment::step(const float* actions, const RewardWeights& weights) {
+  start_step();
   step_lanes(actions, weights, 0, width_);
-  finish_step(actions);
+  finish_step();
+}
+
+void BatchEnvironment::start_step() {
+  if (!delayed_.empty()) {
+    const int slots = static_cast<int>(delayed_.size() / (static_cast<size_t>(kStateObservationDim) * width_));
+    delayed_head_ = delayed_head_ + 1 == slots ? 0 : delayed_head_ + 1;
+  }
+  if (config_.observation_noise) rng_.fill_normal(noise_.data(), static_cast<int>(noise_.size()));
 }
 
 void BatchEnvironment::step_lanes(const float* actions, const RewardWeights& weights, int begin, int end) {
@@ -177,63 +186,68 @@ void BatchEnvironment::step_lanes(const float* actions, const RewardWeights& wei
     steps_[i] += 1;
     truncated_[i] = steps_[i] >= limit_[i];
   }
+  next_observation(actions, begin, end);
 }
 
-void BatchEnvironment::finish_step(const float* actions) {
-  const int w = width_;
+void BatchEnvironment::finish_step() {
+  for (int i = 0; i < size_; ++i)
+    if (terminated_[i] || truncated_[i]) restart(i);
+}
+
+void BatchEnvironment::next_observation(const float* actions, int begin, int end) {
+  const int w = width_, n = end - begin;
   float* obs = observation_.data();
   // Action history: shift one slot towards "oldest" and append the clamped actions.
-  const int n = config_.action_history;
-  if (n > 0) {
+  const int slots = config_.action_history;
+  if (slots > 0) {
     float* history = observation_.data() + static_cast<size_t>(kStateObservationDim) * w;
-    std::memmove(history, history + 4 * w, static_cast<size_t>(4 * (n - 1)) * w * sizeof(float));
-    float* newest = history + static_cast<size_t>(4 * (n - 1)) * w;
+    for (int r = 0; r < 4 * (slots - 1); ++r)
+      std::copy_n(history + static_cast<size_t>(r + 4) * w + begin, n, history + static_cast<size_t>(r) * w + begin);
+    float* newest = history + static_cast<size_t>(4 * (slots - 1)) * w;
     for (int k = 0; k < 4; ++k)
-      for (int i = 0; i < w; ++i) newest[k * w + i] = clamp_to(actions[k * w + i], -1.0f, 1.0f);
+      for (int i = begin; i < end; ++i) newest[k * w + i] = clamp_to(actions[k * w + i], -1.0f, 1.0f);
   }
-  if (!delayed_.empty()) take_late_observation();
-  add_observation_noise();
+  if (!delayed_.empty()) take_late_observation(begin, end);
+  add_observation_noise(begin, end);
   // The policy sees the position shifted by the integral action (after the noise, as the
   // single environment does); a restarted environment's shift is zero. A late observation
   // holds the shift of its own instant already.
   if (config_.position_integral() && delayed_.empty())
     for (int k = 0; k < 3; ++k)
-      for (int i = 0; i < w; ++i) obs[k * w + i] += integral_[k * w + i];
-  for (int i = 0; i < size_; ++i)
-    if (terminated_[i] || truncated_[i]) restart(i);
+      for (int i = begin; i < end; ++i) obs[k * w + i] += integral_[k * w + i];
 }
 
 // This step's state rows (with the integral's shift) into the ring, and the rows of the
 // instants each entry is late by into the observation.
-void BatchEnvironment::take_late_observation() {
+void BatchEnvironment::take_late_observation(int begin, int end) {
   const int w = width_;
   const int slots = static_cast<int>(delayed_.size() / (static_cast<size_t>(kStateObservationDim) * w));
-  delayed_head_ = delayed_head_ + 1 == slots ? 0 : delayed_head_ + 1;
   const auto row = [&](int slot, int k) { return &delayed_[(static_cast<size_t>(slot) * kStateObservationDim + k) * w]; };
   float* obs = observation_.data();
   for (int k = 0; k < kStateObservationDim; ++k) {
     float* newest = row(delayed_head_, k);
-    for (int i = 0; i < w; ++i) newest[i] = obs[k * w + i] + (k < 3 && !integral_.empty() ? integral_[k * w + i] : 0.0f);
+    for (int i = begin; i < end; ++i)
+      newest[i] = obs[k * w + i] + (k < 3 && !integral_.empty() ? integral_[k * w + i] : 0.0f);
     if (delays_.empty()) {
       const float* late = row((delayed_head_ - observation_delay_of(config_.fixed_observation_delay(), k) + slots) % slots, k);
-      std::copy_n(late, w, obs + static_cast<size_t>(k) * w);
+      std::copy(late + begin, late + end, obs + static_cast<size_t>(k) * w + begin);
     } else {
-      for (int i = 0; i < w; ++i) {
+      for (int i = begin; i < end; ++i) {
         obs[k * w + i] = row((delayed_head_ - observation_delay_of(delays_[i], k) + slots) % slots, k)[i];
       }
     }
   }
 }
 
-void BatchEnvironment::add_observation_noise() {
+// The noise start_step drew.
+void BatchEnvironment::add_observation_noise(int begin, int end) {
+  if (!config_.observation_noise) return;
   const int w = width_;
   float* obs = observation_.data();
-  if (!config_.observation_noise) return;
-  float* noise = noise_.data();
-  rng_.fill_normal(noise, static_cast<int>(noise_.size()));
+  const float* noise = noise_.data();
   for (int k = 0; k < kStateObservationDim; ++k) {
     const float std = observation_noise_std(config_, k);
-    for (int i = 0; i < w; ++i) obs[k * w + i] += std * noise[k * w + i];
+    for (int i = begin; i < end; ++i) obs[k * w + i] += std * noise[k * w + i];
   }
 }
 

@@ -30,14 +30,17 @@ class BatchEnvironment {
 
   // actions: feature-major [4][width()]. Rewards use the state before the step.
   void step(const float* actions, const RewardWeights& weights);
-  // step() in two parts, for a caller that spreads the lanes over threads: step_lanes for
-  // disjoint ranges [begin, end) that cover [0, width()), each a multiple of kLaneBlock
-  // (dynamics, reward, termination: nothing shared between lanes), at once or in any
-  // order; then finish_step (action history, observation noise and restarts, which draw
-  // from the batch's one Rng in lane order). Together they are step(), number for number.
+  // step() in three parts, for a caller that spreads the lanes over threads: start_step
+  // (the step's observation noise, drawn from the batch's one Rng); step_lanes for
+  // disjoint ranges [begin, end) that cover [0, width()), each a multiple of kLaneBlock, at
+  // once or in any order (dynamics, reward, termination and the lanes' next observation:
+  // nothing shared between lanes, so a thread's lanes stay in its own cache); then
+  // finish_step (restarts, which draw from the Rng in lane order). Together they are
+  // step(), number for number.
   static constexpr int kLaneBlock = Pack::kWidth;
+  void start_step();
   void step_lanes(const float* actions, const RewardWeights& weights, int begin, int end);
-  void finish_step(const float* actions);
+  void finish_step();
 
   const float* observation() const { return observation_.data(); }  // [actor dim][width()]
   const float* reward() const { return reward_.data(); }
@@ -47,8 +50,10 @@ class BatchEnvironment {
   QuadrotorState<float> state(int env) const;
 
  private:
-  void add_observation_noise();
-  void take_late_observation();
+  // The lanes' observation after their dynamics: action history, late state, noise.
+  void next_observation(const float* actions, int begin, int end);
+  void take_late_observation(int begin, int end);
+  void add_observation_noise(int begin, int end);
   void restart(int env);
 
   QuadrotorModel model_;

@@ -53,6 +53,18 @@ struct DenseLayer {
     activate<Scalar>(activation, pre, out);
   }
 
+  // forward() of input = input_t^T (batch x inputs): a batch stored feature-major, read in
+  // place, with forward()'s numbers.
+  void forward_transposed(const Eigen::Ref<const Matrix>& input_t, Eigen::Ref<Matrix> pre,
+                          Eigen::Ref<Matrix> out) const {
+    if (activation == Activation::identity) {
+      gemm_nt<Scalar>(out, weight, input_t, bias.data());
+      return;
+    }
+    gemm_nt<Scalar>(pre, weight, input_t, bias.data());
+    activate<Scalar>(activation, pre, out);
+  }
+
   // From delta = dL/d(pre) (outputs x batch) and the layer's input: weight_grad = delta
   // input^T and bias_grad = row sums of delta, overwritten (not accumulated).
   void parameter_gradient(const Eigen::Ref<const Matrix>& input,

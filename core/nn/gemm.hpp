@@ -358,19 +358,23 @@ void gemm_nn(Eigen::Ref<GemmMatrix<Scalar>> c, const Eigen::Ref<const GemmMatrix
                   b.outerStride(), bias, gemm_detail::Output<Scalar>{c.data(), c.outerStride()});
 }
 
-// C = A B^T. A: M x K, B: N x K, C: M x N; C must not overlap A or B.
+// C = A B^T (+ bias as gemm_nn's). A: M x K, B: N x K, C: M x N; C must not overlap A or
+// B. Rows in whole vectors sum in gemm_nn's order, so A B^T equals gemm_nn's A B for B^T
+// stored as B: a forward pass can read a batch stored feature-major as it lies.
 template <typename Scalar>
 void gemm_nt(Eigen::Ref<GemmMatrix<Scalar>> c, const Eigen::Ref<const GemmMatrix<Scalar>>& a,
-             const Eigen::Ref<const GemmMatrix<Scalar>>& b) {
+             const Eigen::Ref<const GemmMatrix<Scalar>>& b, const Scalar* bias = nullptr) {
   using namespace gemm_detail;
   eigen_assert(a.rows() == c.rows() && b.cols() == a.cols() && b.rows() == c.cols());
   const Output<Scalar> out{c.data(), c.outerStride()};
   const Index done = vector_rows<true, Scalar>(c.rows(), c.cols(), a.cols(), a.data(),
                                                a.outerStride(), b.data(), b.outerStride(),
-                                               nullptr, out);
-  if (done < c.rows())
+                                               bias, out);
+  if (done < c.rows()) {
     few_rows_nt(c.rows() - done, c.cols(), a.cols(), a.data() + done, a.outerStride(), b.data(),
                 b.outerStride(), c.data() + done, c.outerStride());
+    if (bias) c.bottomRows(c.rows() - done).colwise() += Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(bias + done, c.rows() - done);
+  }
 }
 
 }  // namespace rotorlab::nn

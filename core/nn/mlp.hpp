@@ -176,20 +176,12 @@ class Mlp {
   // input: input_size x batch, batch <= ws.max_batch(). Returns the output_size x batch
   // result, a view into ws valid until ws is next used.
   OutputView forward(const Eigen::Ref<const Matrix>& input, Workspace& ws) const {
-    const Index batch = input.cols();
-    require(input.rows() == input_size() && batch <= ws.max_batch_ &&
-                ws.layers_.size() == layers_.size(),
-            "Mlp::forward: input rows, batch or workspace do not fit this network");
-    ws.batch_ = batch;
-    for (int l = 0; l < layer_count(); ++l) {
-      auto& buffers = ws.layers_[l];
-      if (l == 0)
-        layers_[l].forward(input, buffers.pre.leftCols(batch), buffers.out.leftCols(batch));
-      else
-        layers_[l].forward(ws.layers_[l - 1].out.leftCols(batch), buffers.pre.leftCols(batch),
-                           buffers.out.leftCols(batch));
-    }
-    return OutputView(ws.layers_.back().out.data(), output_size(), batch);
+    return forward_pass(input, false, ws);
+  }
+  // forward(input_t^T, ws) with the same numbers: the batch as batch x input_size, e.g. a
+  // batch stored feature-major read in place (the evaluations' environments).
+  OutputView forward_transposed(const Eigen::Ref<const Matrix>& input_t, Workspace& ws) const {
+    return forward_pass(input_t, true, ws);
   }
 
   // After forward(input, ws): grad = dL/d(parameters) given d_output = dL/d(output)
@@ -212,6 +204,24 @@ class Mlp {
   }
 
  private:
+  OutputView forward_pass(const Eigen::Ref<const Matrix>& input, bool transposed, Workspace& ws) const {
+    const Index batch = transposed ? input.rows() : input.cols();
+    require((transposed ? input.cols() : input.rows()) == input_size() && batch <= ws.max_batch_ &&
+                ws.layers_.size() == layers_.size(),
+            "Mlp::forward: input rows, batch or workspace do not fit this network");
+    ws.batch_ = batch;
+    for (int l = 0; l < layer_count(); ++l) {
+      auto& buffers = ws.layers_[l];
+      if (l == 0 && transposed)
+        layers_[l].forward_transposed(input, buffers.pre.leftCols(batch), buffers.out.leftCols(batch));
+      else if (l == 0)
+        layers_[l].forward(input, buffers.pre.leftCols(batch), buffers.out.leftCols(batch));
+      else
+        layers_[l].forward(ws.layers_[l - 1].out.leftCols(batch), buffers.pre.leftCols(batch),
+                           buffers.out.leftCols(batch));
+    }
+    return OutputView(ws.layers_.back().out.data(), output_size(), batch);
+  }
   using ConstView = Eigen::Map<const Matrix, 0, Eigen::OuterStride<>>;
 
   // Shape errors would write past the workspace, so they are checked in every build.

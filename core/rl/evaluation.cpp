@@ -26,9 +26,9 @@ MdpConfig whole_episodes(MdpConfig mdp) {
 
 // `episodes` environments flown by the deterministic policy until each has ended once.
 // The lanes are flown in two parts when a helper thread is given (one on it, one here):
-// each part acts for its own lanes with its own network workspace and steps their
-// dynamics, then the batch finishes the step in lane order, so the numbers are the same
-// with or without the helper.
+// each part acts for its own lanes with its own network workspace, steps them and builds
+// their next observations; then the batch restarts the finished in lane order, so the
+// numbers are the same with or without the helper.
 struct PolicyFlight {
   struct Part {
     int begin, end;
@@ -37,7 +37,6 @@ struct PolicyFlight {
   BatchEnvironment batch;
   WorkerThread* helper;
   std::vector<Part> parts;
-  Eigen::MatrixXf input;
   std::vector<float> actions;
   std::vector<uint8_t> alive;  // not ended before the current step
   int episodes, remaining, t = 0;
@@ -46,7 +45,6 @@ struct PolicyFlight {
                WorkerThread* helper_thread)
       : batch(model, mdp, n, seed, 7),
         helper(helper_thread && helper_thread->enabled() ? helper_thread : nullptr),
-        input(mdp.actor_observation_dim(), batch.width()),
         actions(4 * static_cast<size_t>(batch.width())),
         alive(static_cast<size_t>(batch.width()), 1),
         episodes(n),
@@ -58,41 +56,49 @@ struct PolicyFlight {
     else helper = nullptr;  // one part: nothing to share
   }
 
-  // The policy's actions for the part's lanes, and their dynamics.
-  void act_and_step(const nn::Mlp<float>& actor, const RewardWeights& weights, Part& part) {
+  // The policy's actions for the part's lanes, their dynamics, and per_step for those
+  // of them that are episodes.
+  template <class PerStep>
+  void act_and_step(const nn::Mlp<float>& actor, const RewardWeights& weights, Part& part, PerStep& per_step) {
     using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    const int dim = static_cast<int>(input.rows()), width = batch.width(), n = part.end - part.begin;
-    // The batch stores observations feature-major; the network takes one column each.
-    input.middleCols(part.begin, n) = Eigen::Map<const RowMajor>(batch.observation(), dim, width).middleCols(part.begin, n);
+    const int dim = batch.actor_observation_dim(), width = batch.width(), n = part.end - part.begin;
+    // The batch stores observations feature-major: the network reads the part's lanes
+    // there as the transposed batch (a copy into columns would cost as much as the product).
+    const Eigen::Map<const Eigen::MatrixXf, 0, Eigen::OuterStride<>> lanes(batch.observation() + part.begin, n, dim,
+                                                                           Eigen::OuterStride<>(width));
     Eigen::Map<RowMajor>(actions.data(), 4, width).middleCols(part.begin, n) =
-        actor.forward(input.middleCols(part.begin, n), part.workspace);
+        actor.forward_transposed(lanes, part.workspace);
     batch.step_lanes(actions.data(), weights, part.begin, part.end);
+    per_step(batch, alive, part.begin, std::min(part.end, episodes));
   }
 
-  // Up to `steps` more steps (at most `limit` in all), calling per_step(batch, alive)
-  // after each, alive[i] still true for episodes that had not ended before that step.
+  // Up to `steps` more steps (at most `limit` in all), calling per_step(batch, alive,
+  // begin, end) after each for the lanes [begin, end) of a part, alive[i] still true for
+  // episodes that had not ended before that step. It runs on the part's thread, before
+  // the finished environments restart.
   template <class PerStep>
   void fly(const nn::Mlp<float>& actor, const MdpConfig& mdp, int steps, int limit, PerStep&& per_step) {
     struct Task {
       PolicyFlight* flight;
       const nn::Mlp<float>* actor;
       const RewardWeights* weights;
-    } task{this, &actor, &mdp.reward.weights.target};
+      PerStep* per_step;
+    } task{this, &actor, &mdp.reward.weights.target, &per_step};
     const auto second_part = [](void* context) {
       auto* t = static_cast<Task*>(context);
-      t->flight->act_and_step(*t->actor, *t->weights, t->flight->parts[1]);
+      t->flight->act_and_step(*t->actor, *t->weights, t->flight->parts[1], *t->per_step);
     };
     for (int k = 0; k < steps && t < limit && remaining > 0; ++k, ++t) {
+      batch.start_step();
       if (helper) helper->start(second_part, &task);
-      act_and_step(actor, mdp.reward.weights.target, parts[0]);
+      act_and_step(actor, mdp.reward.weights.target, parts[0], per_step);
       if (helper) helper->wait();
-      batch.finish_step(actions.data());
-      per_step(batch, alive);
       for (int i = 0; i < episodes; ++i)
         if (alive[i] && (batch.terminated()[i] || batch.truncated()[i])) {
           alive[i] = 0;
           --remaining;
         }
+      batch.finish_step();
     }
   }
 };
@@ -110,8 +116,9 @@ PolicyEvaluation::~PolicyEvaluation() = default;
 bool PolicyEvaluation::done() const { return flight_->remaining == 0 || flight_->t >= mdp_.episode_steps; }
 
 bool PolicyEvaluation::advance(int steps) {
-  flight_->fly(actor_, mdp_, steps, mdp_.episode_steps, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive) {
-    for (int i = 0; i < flight_->episodes; ++i)
+  flight_->fly(actor_, mdp_, steps, mdp_.episode_steps, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive,
+                                                           int begin, int end) {
+    for (int i = begin; i < end; ++i)
       if (alive[i]) {
         length_[i] += 1;
         total_[i] += b.reward()[i];
@@ -169,13 +176,13 @@ HoverTest::~HoverTest() = default;
 bool HoverTest::done() const { return flight_->remaining == 0 || flight_->t >= steps_; }
 
 bool HoverTest::advance(int steps) {
-  const int episodes = flight_->episodes;
-  flight_->fly(actor_, mdp_, steps, steps_, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive) {
+  flight_->fly(actor_, mdp_, steps, steps_, [&](const BatchEnvironment& b, const std::vector<uint8_t>& alive,
+                                               int begin, int end) {
     const int t = flight_->t + 1;  // steps flown, this one included
-    for (int i = 0; i < episodes; ++i) {
+    for (int i = begin; i < end; ++i) {
       if (!alive[i]) continue;
       if (b.terminated()[i]) crashed_[i] = 1;
-      // A finished environment has already been restarted: its state is a new episode's.
+      // The step a flight ends on gives no sample (its state there is its last).
       if (t > steps_ / 2 && !b.terminated()[i] && !b.truncated()[i]) {
         const auto s = b.state(i);
         const float* p = s.position();
