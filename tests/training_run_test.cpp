@@ -71,6 +71,7 @@ TEST(TrainingRun, RejectsAnEmptyIntervalOrStep) {
 FlightCheckResult verdict(bool flies) {
   FlightCheckResult r;
   r.flies = flies;
+  r.episodes.episodes = 256;
   r.episodes.length_mean = flies ? 490 : 300;
   return r;
 }

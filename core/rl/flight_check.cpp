@@ -1,5 +1,6 @@
 #include "core/rl/flight_check.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace rotorlab {
@@ -8,6 +9,12 @@ namespace {
 // A curve's mean (other episodes, and as few as the page's 32) may fall this far below
 // the full check's.
 constexpr double kScreenMargin = 10;
+// The hover screen's 32 flights against the full test's 256: one crash is 3 % of them,
+// and their mean error has come out within about 20 % of the full test's on trained
+// policies (a few millimetres), so it stops a policy only beyond 1.5x the bar's error
+// or with more than one crash in 32.
+constexpr double kHoverScreenErrorFactor = 1.5;
+constexpr double kHoverScreenSurvivalFactor = 4;  // times the bar's allowed crash fraction
 }  // namespace
 
 bool meets_flight_bar(const EvaluationResult& episodes, const HoverResult& hover, const FlightBar& bar) {
@@ -19,6 +26,12 @@ bool passes_flight_screen(const EvaluationResult& curve, const FlightBar& bar) {
   return curve.length_mean >= bar.min_episode_length_mean - kScreenMargin;
 }
 
+bool passes_hover_screen(const HoverResult& screen, const FlightBar& bar) {
+  return screen.episodes > 0 &&
+         screen.survival >= 1 - kHoverScreenSurvivalFactor * (1 - bar.min_hover_survival) &&
+         screen.position_error_xy_m <= kHoverScreenErrorFactor * bar.max_hover_error_xy_m;
+}
+
 FlightCheck::FlightCheck(const nn::Mlp<float>& actor, const QuadrotorModel& model, const MdpConfig& mdp, int episodes,
                          uint64_t seed, const FlightBar& bar, WorkerThread* helper)
     : actor_(actor),
@@ -28,13 +41,21 @@ FlightCheck::FlightCheck(const nn::Mlp<float>& actor, const QuadrotorModel& mode
       seed_(seed),
       bar_(bar),
       helper_(helper),
+      screen_(actor_, model_, mdp_, std::min(episodes, kHoverScreenEpisodes), seed + 2, kHoverTestSteps, helper),
       evaluation_(actor_, model_, mdp_, episodes, seed, helper) {}
 
 FlightCheck::~FlightCheck() = default;
 
-bool FlightCheck::done() const { return episodes_missed_ || (hover_ && hover_->done()); }
+bool FlightCheck::done() const { return screened_out_ || episodes_missed_ || (hover_ && hover_->done()); }
 
 bool FlightCheck::advance(int steps) {
+  if (done()) return true;
+  if (!screen_.done()) {
+    screen_.advance(steps);
+    if (!screen_.done()) return false;
+    screened_out_ = !passes_hover_screen(screen_.result(), bar_);
+    return screened_out_;
+  }
   if (!evaluation_.done()) {
     evaluation_.advance(steps);
     if (!evaluation_.done()) return false;
@@ -52,7 +73,8 @@ bool FlightCheck::advance(int steps) {
 
 FlightCheckResult FlightCheck::result() const {
   FlightCheckResult r;
-  r.episodes = evaluation_.result();
+  if (screen_.done()) r.screen = screen_.result();
+  if (!screened_out_) r.episodes = evaluation_.result();
   if (hover_) r.hover = hover_->result();
   r.flies = done() && meets_flight_bar(r.episodes, r.hover, bar_);
   return r;
@@ -67,11 +89,16 @@ FlightCheckResult check_flight(const nn::Mlp<float>& actor, const QuadrotorModel
 }
 
 nlohmann::json flight_check_to_json(const FlightCheckResult& r) {
-  nlohmann::json j = {{"flies", r.flies}, {"episode_length_mean", r.episodes.length_mean}};
+  nlohmann::json j = {{"flies", r.flies}};
+  if (r.episodes.episodes > 0) j["episode_length_mean"] = r.episodes.length_mean;
   if (r.hover.episodes > 0) {
     j["hover_survival"] = r.hover.survival;
     j["hover_position_error_xy_m"] = r.hover.position_error_xy_m;
   }
+  if (r.episodes.episodes == 0 && r.screen.episodes > 0)
+    j["screen"] = {{"hover_episodes", r.screen.episodes},
+                   {"hover_survival", r.screen.survival},
+                   {"hover_position_error_xy_m", r.screen.position_error_xy_m}};
   return j;
 }
 

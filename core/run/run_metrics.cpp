@@ -25,13 +25,17 @@ MetricsWriter::MetricsWriter(const fs::path& path) : path_(path), out_(path, std
 void MetricsWriter::append(int64_t step, double wall_seconds, const EvaluationResult& e, const RewardWeights& w,
                            const std::optional<FlightCheckResult>& check) {
   // The check's cells: empty when none ran; without hover numbers when its episodes
-  // already missed the bar (the hover test was not flown).
+  // already missed the bar (the hover test was not flown); with the hover screen's when
+  // the screen stopped it ("screened out": its 32 flights, no episodes flown).
   char cells[128] = ",,,-";
   if (check && check->hover.episodes > 0)
     std::snprintf(cells, sizeof cells, "%.2f,%.4f,%.4f,%s", check->episodes.length_mean, check->hover.survival,
                   check->hover.position_error_xy_m, check->flies ? "yes" : "no");
-  else if (check)
+  else if (check && check->episodes.episodes > 0)
     std::snprintf(cells, sizeof cells, "%.2f,,,no", check->episodes.length_mean);
+  else if (check)
+    std::snprintf(cells, sizeof cells, ",%.4f,%.4f,screened out", check->screen.survival,
+                  check->screen.position_error_xy_m);
   char row[640];
   std::snprintf(row, sizeof row, "%lld,%.3f,%.2f,%.2f,%.3f,%.3f,%g,%g,%g,%g,%g,%s\n", static_cast<long long>(step),
                 wall_seconds, e.length_mean, e.length_std, e.return_mean, e.return_std, w.position, w.orientation,

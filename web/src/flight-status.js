@@ -4,9 +4,16 @@ import { formatDuration } from './stats.js';
 
 const steps = (n) => Math.round(n).toLocaleString('en-US');
 
-// One check: {step, flies, lengthMean, hoverSurvival, hoverErrorXy} (hover numbers null
-// when the episodes already missed the bar).
+// One check: {step, flies, lengthMean, hoverSurvival, hoverErrorXy, screen} (hover numbers
+// null when the episodes already missed the bar; lengthMean null and screen {flights,
+// survival, errorXy} when the hover screen stopped the check before its episodes).
 export function checkText(c) {
+  if (c.lengthMean === null || c.lengthMean === undefined) {
+    const s = c.screen;
+    const error = s.errorXy === null ? 'none survived' : `${(100 * s.errorXy).toFixed(1)} cm in xy`;
+    return `flight check at step ${steps(c.step)}: not yet (hover screen of ${s.flights} flights: ` +
+      `${(100 * s.survival).toFixed(1)} % survive, ${error})`;
+  }
   const hover = c.hoverSurvival === null || c.hoverSurvival === undefined
     ? 'no hover test'
     : `hover ${(100 * c.hoverSurvival).toFixed(1)} % survive, ${(100 * c.hoverErrorXy).toFixed(1)} cm in xy`;

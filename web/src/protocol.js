@@ -37,7 +37,7 @@ const EVENTS = {
   state: { state: 'string', step: 'number', total: 'number' },
   progress: { step: 'number', total: 'number', stepsPerSecond: 'number', elapsed: 'number' },
   evaluation: { step: 'number', lengthMean: 'number', lengthStd: 'number', returnMean: 'number', returnStd: 'number' },
-  'flight-check': { step: 'number', flies: 'boolean', lengthMean: 'number', elapsed: 'number' },
+  'flight-check': { step: 'number', flies: 'boolean', lengthMean: 'number?', screen: 'object?', elapsed: 'number' },
   finished: { step: 'number', elapsed: 'number', flight: 'object?', config: 'object', keptStep: 'number', header: 'string?', checkpoint: 'object?' },
   'readiness-progress': { done: 'number', total: 'number' },
   'live-frame': { frame: 'object' },

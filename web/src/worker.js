@@ -126,9 +126,12 @@ function checkEvent(step, r) {
   return event('flight-check', {
     step,
     flies: r.flies,
-    lengthMean: r.episode_length_mean,
+    lengthMean: r.episode_length_mean ?? null,
     hoverSurvival: r.hover_survival ?? null,
     hoverErrorXy: r.hover_position_error_xy_m ?? null,
+    screen: r.screen
+      ? { flights: r.screen.hover_episodes, survival: r.screen.hover_survival, errorXy: r.screen.hover_position_error_xy_m ?? null }
+      : null,
     elapsed: elapsedMs / 1000,
   });
 }

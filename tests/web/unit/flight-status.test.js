@@ -10,6 +10,16 @@ describe('what the page says about the flight check', () => {
     );
   });
 
+  test('a check the hover screen stopped says so, with the screen\'s flights', () => {
+    const screen = { flights: 32, survival: 1, errorXy: 0.0542 };
+    expect(checkText({ step: 60000, flies: false, lengthMean: null, hoverSurvival: null, hoverErrorXy: null, screen })).toBe(
+      'flight check at step 60,000: not yet (hover screen of 32 flights: 100.0 % survive, 5.4 cm in xy)',
+    );
+    expect(checkText({ step: 10000, flies: false, lengthMean: null, screen: { flights: 32, survival: 0, errorXy: null } })).toBe(
+      'flight check at step 10,000: not yet (hover screen of 32 flights: 0.0 % survive, none survived)',
+    );
+  });
+
   test('a run that flew says when; one that did not says so and what it kept', () => {
     const flight = { step: 150000, seconds: 12.34, check: { flies: true, episode_length_mean: 483.9, hover_survival: 1, hover_position_error_xy_m: 0.004 } };
     expect(finishedText({ step: 150000, total: 300000, elapsed: 12.5, untilFlying: true, flight })).toBe(

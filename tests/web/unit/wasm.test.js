@@ -110,8 +110,11 @@ describe('WebAssembly trainer', () => {
     expect(pieces).toBeGreaterThan(3);
     const r = check.result();
     expect(r.flies).toBe(false);
-    expect(r.episode_length_mean).toBeLessThan(480);
-    expect(r.hover_survival).toBeUndefined(); // the episodes missed the bar: no hover test
+    // It falls in the hover screen's 32 flights: no episodes, no hover test flown.
+    expect(r.screen.hover_episodes).toBe(32);
+    expect(r.screen.hover_survival).toBeLessThan(0.5);
+    expect(r.episode_length_mean).toBeUndefined();
+    expect(r.hover_survival).toBeUndefined();
     check.record(1.5);
     check.destroy();
     expect(t.flight()).toBeNull();
