@@ -147,6 +147,9 @@ async function oneRun(index, b, simd, live = null) {
       await page.waitForTimeout(Math.max(0, 1000 - (Date.now() - t)));
     } else await page.waitForTimeout(1000);
   }
+  // The page's own tick marks the end up to 50 ms after the run's end, which this loop
+  // may have seen first.
+  await page.waitForFunction(() => window.__rotorlab.bench.endedAt !== null, null, { timeout: 10000, polling: 50 }).catch(() => {});
   const clock = await page.evaluate(() => window.__rotorlab.bench);
   if (clock.clickedAt === null || clock.endedAt === null) throw new Error('the page saw no click on Start or no end of the run');
   const wall = (clock.endedAt - clock.clickedAt) / 1000;
