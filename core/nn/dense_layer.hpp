@@ -45,24 +45,14 @@ struct DenseLayer {
   // directly and leave pre alone (it may be empty).
   void forward(const Eigen::Ref<const Matrix>& input, Eigen::Ref<Matrix> pre,
                Eigen::Ref<Matrix> out) const {
-    if (activation == Activation::identity) {
-      gemm_nn<Scalar>(out, weight, input, bias.data());
-      return;
-    }
-    gemm_nn<Scalar>(pre, weight, input, bias.data());
-    activate<Scalar>(activation, pre, out);
+    activate_product(pre, out, [&](Eigen::Ref<Matrix> c) { gemm_nn<Scalar>(c, weight, input, bias.data()); });
   }
 
   // forward() of input = input_t^T (batch x inputs): a batch stored feature-major, read in
   // place, with forward()'s numbers.
   void forward_transposed(const Eigen::Ref<const Matrix>& input_t, Eigen::Ref<Matrix> pre,
                           Eigen::Ref<Matrix> out) const {
-    if (activation == Activation::identity) {
-      gemm_nt<Scalar>(out, weight, input_t, bias.data());
-      return;
-    }
-    gemm_nt<Scalar>(pre, weight, input_t, bias.data());
-    activate<Scalar>(activation, pre, out);
+    activate_product(pre, out, [&](Eigen::Ref<Matrix> c) { gemm_nt<Scalar>(c, weight, input_t, bias.data()); });
   }
 
   // From delta = dL/d(pre) (outputs x batch) and the layer's input: weight_grad = delta
@@ -83,6 +73,18 @@ struct DenseLayer {
     auto wt = weight_t.topLeftCorner(rows, output_size());
     wt = weight.middleCols(first_input, rows).transpose();
     gemm_nn<Scalar>(d_input, wt, delta);
+  }
+ private:
+  // product(c) writes W input + b into c: into pre and then out = f(pre), or into out
+  // directly for an identity layer.
+  template <class Product>
+  void activate_product(Eigen::Ref<Matrix> pre, Eigen::Ref<Matrix> out, Product product) const {
+    if (activation == Activation::identity) {
+      product(out);
+      return;
+    }
+    product(pre);
+    activate<Scalar>(activation, pre, out);
   }
 };
 
