@@ -57,6 +57,10 @@ async function loadModule() {
         printErr: (text) => console.warn(text),
       });
       moduleName = name;
+      // A fresh module's first session grows its memory to hold the replay buffer and
+      // touches it (a quarter of a second, measured in the page); one made and dropped here,
+      // while the page loads, leaves Start's own session a few milliseconds.
+      WasmTrainer.create(m, {}).destroy();
       return m;
     } catch (e) {
       lastError = e;
