@@ -3,6 +3,7 @@
 // are refused rather than printed; a flight that never flew has no RMSE.
 #include <gtest/gtest.h>
 
+#include "core/run/run_metrics.hpp"
 #include "core/sweep/run_files.hpp"
 #include "core/sweep/run_status.hpp"
 #include "core/sweep/sweep_report.hpp"
@@ -136,4 +137,54 @@ TEST(TruthfulReports, HelpIntoAFullDiskFails) {
   EXPECT_NE(run("--help", &out, "/dev/full"), 0) << out;
   EXPECT_TRUE(contains(out, "cannot write the output")) << out;
   EXPECT_NE(run("train --help", &out, "/dev/full"), 0) << out;
+}
+
+// metrics.csv says how each flight check ended: not run, stopped by the hover screen (its
+// numbers, no episodes), its episodes short of the bar (no hover test), flown whole; and
+// the file still reads back.
+TEST(TruthfulReports, MetricsSayHowEachFlightCheckEnded) {
+  const auto episodes = [](double length) {
+    rotorlab::EvaluationResult e;
+    e.episodes = 256;
+    e.length_mean = length;
+    return e;
+  };
+  const auto hover = [](int n, double survival, double xy) {
+    rotorlab::HoverResult h;
+    h.episodes = n;
+    h.survival = survival;
+    h.position_error_xy_m = h.position_error_m = xy;
+    return h;
+  };
+  rotorlab::FlightCheckResult flew, missed, screened;
+  flew.screen = hover(32, 1.0, 0.01);
+  flew.episodes = episodes(490);
+  flew.hover = hover(256, 0.996, 0.012);
+  flew.flies = true;
+  missed.screen = hover(32, 1.0, 0.01);
+  missed.episodes = episodes(470);
+  screened.screen = hover(32, 31.0 / 32, 0.0542);
+  const fs::path path = fresh_dir("reports_check_cells") / "metrics.csv";
+  write_file(path, rotorlab::kMetricsHeader);
+  {
+    rotorlab::MetricsWriter w(path);
+    const rotorlab::RewardWeights weights{};
+    w.append(10000, 1.0, episodes(400), weights, std::nullopt);
+    w.append(20000, 2.0, episodes(480), weights, screened);
+    w.append(30000, 3.0, episodes(480), weights, missed);
+    w.append(40000, 4.0, episodes(490), weights, flew);
+  }
+  std::ifstream in(path);
+  std::vector<std::string> ends;  // each row's check cells: length, survival, xy, flies
+  for (std::string line; std::getline(in, line);) {
+    size_t at = line.size();
+    for (int commas = 0; commas < 4; ++commas) at = line.rfind(',', at - 1);
+    ends.push_back(line.substr(at + 1));
+  }
+  ASSERT_EQ(ends.size(), 5u);
+  EXPECT_EQ(ends[1], ",,,-");
+  EXPECT_EQ(ends[2], ",0.9688,0.0542,screened out");
+  EXPECT_EQ(ends[3], "470.00,,,no");
+  EXPECT_EQ(ends[4], "490.00,0.9960,0.0120,yes");
+  EXPECT_EQ(rotorlab::read_metrics(path).size(), 4u);
 }
