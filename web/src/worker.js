@@ -40,6 +40,18 @@ function setState(next) {
   post(event('state', { state, step: session ? session.step : 0, total: session ? session.totalSteps : 0 }));
 }
 
+// A fresh module's first session grows its memory to hold the replay buffer and touches
+// it (a quarter of a second, measured in the page); one made and dropped while the page
+// loads leaves Start's own session a few milliseconds. One that cannot be made here is
+// no reason to refuse the module: Start says why in words if it fails there too.
+function warmUp(m) {
+  try {
+    WasmTrainer.create(m, {}).destroy();
+  } catch (e) {
+    if (isTrap(e)) throw e;
+  }
+}
+
 async function loadModule() {
   const params = new URL(self.location.href).searchParams;
   const names = moduleNames({
@@ -57,10 +69,7 @@ async function loadModule() {
         printErr: (text) => console.warn(text),
       });
       moduleName = name;
-      // A fresh module's first session grows its memory to hold the replay buffer and
-      // touches it (a quarter of a second, measured in the page); one made and dropped here,
-      // while the page loads, leaves Start's own session a few milliseconds.
-      WasmTrainer.create(m, {}).destroy();
+      warmUp(m);
       return m;
     } catch (e) {
       lastError = e;
