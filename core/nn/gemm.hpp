@@ -112,11 +112,15 @@ inline void tile(Index depth, const Scalar* a, Index lda, const Scalar* b, Index
     const V init = bias ? load<V>(bias + r * kL) : V{};
     for (int col = 0; col < NR; ++col) acc[r][col] = accumulate ? load<V>(out.c + r * kL + col * out.ldc) : init;
   }
-  for (Index k = 0; k < depth; ++k) {
+  // A and B are walked by pointers stepped once per k: LLVM's WebAssembly backend keeps
+  // k * lda as a multiply in every iteration, and the integer work then crowds the
+  // multiply-adds on narrower cores (AVX2 hosts). The same loads, so the same sums.
+  const Index b_step = b_offset<TransposedB>(1, 0, ldb);
+  for (Index k = 0; k < depth; ++k, a += lda, b += b_step) {
     V column[MR];
-    for (int r = 0; r < MR; ++r) column[r] = load<V>(a + k * lda + r * kL);
+    for (int r = 0; r < MR; ++r) column[r] = load<V>(a + r * kL);
     for (int col = 0; col < NR; ++col) {
-      const Scalar s = b[b_offset<TransposedB>(k, col, ldb)];
+      const Scalar s = b[b_offset<TransposedB>(0, col, ldb)];
       for (int r = 0; r < MR; ++r) acc[r][col] = multiply_add(acc[r][col], column[r], s);
     }
   }
