@@ -13,8 +13,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
+#if defined(__wasm_simd128__)
+#include <wasm_simd128.h>
+#endif
 
 namespace rotorlab::nn {
 
@@ -84,6 +88,60 @@ void flat(Op op, Eigen::Index rows, Eigen::Index cols, Matrices&&... m) {
   for (Eigen::Index j = 0; j < (contiguous ? 1 : cols); ++j) op(view(m, j)...);
 }
 
+#if defined(__wasm_simd128__)
+// fast_tanh and its derivative in WebAssembly. Eigen 3.4 has no WebAssembly SIMD backend:
+// LLVM vectorises its loops, but writes the clamp as f32x4.max/min, whose NaN and
+// signed-zero rules V8 lowers to several instructions each, and rebuilds every constant
+// in every iteration. pmax/pmin are std::max/min's own rule (a < b ? b : a, as Eigen's
+// cwiseMax/cwiseMin), one instruction each; the constants are splatted once, read through
+// volatile so that LLVM cannot fold them back into the loop. The same operations in the
+// same order as the Eigen expressions below, so the same values.
+struct FastTanhLanes {
+  v128_t lo, hi, k3, k9, k27;
+  FastTanhLanes() {
+    volatile float three = 3.0f, nine = 9.0f, twenty_seven = 27.0f;
+    k3 = hi = wasm_f32x4_splat(three);
+    lo = wasm_f32x4_neg(hi);
+    k9 = wasm_f32x4_splat(nine);
+    k27 = wasm_f32x4_splat(twenty_seven);
+  }
+  v128_t clamp(v128_t x) const { return wasm_f32x4_pmin(wasm_f32x4_pmax(x, lo), hi); }
+};
+
+inline float clamp3(float x) { return std::min(std::max(x, -3.0f), 3.0f); }
+
+// y = fast_tanh(x) over n floats; y may alias x.
+inline void fast_tanh_lanes(const float* x, float* y, Eigen::Index n) {
+  const FastTanhLanes k;
+  Eigen::Index i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const v128_t c = k.clamp(wasm_v128_load(x + i)), c2 = wasm_f32x4_mul(c, c);
+    wasm_v128_store(y + i, wasm_f32x4_div(wasm_f32x4_mul(c, wasm_f32x4_add(k.k27, c2)),
+                                          wasm_f32x4_add(k.k27, wasm_f32x4_mul(k.k9, c2))));
+  }
+  for (; i < n; ++i) {
+    const float c = clamp3(x[i]);
+    y[i] = c * (27.0f + c * c) / (27.0f + 9.0f * (c * c));
+  }
+}
+
+// d *= fast_tanh'(x) over n floats.
+inline void fast_tanh_derivative_lanes(const float* x, float* d, Eigen::Index n) {
+  const FastTanhLanes k;
+  Eigen::Index i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const v128_t c = k.clamp(wasm_v128_load(x + i)), c2 = wasm_f32x4_mul(c, c);
+    const v128_t t = wasm_f32x4_sub(c2, k.k9), u = wasm_f32x4_add(k.k3, c2);
+    const v128_t f = wasm_f32x4_div(wasm_f32x4_mul(t, t), wasm_f32x4_mul(k.k9, wasm_f32x4_mul(u, u)));
+    wasm_v128_store(d + i, wasm_f32x4_mul(wasm_v128_load(d + i), f));
+  }
+  for (; i < n; ++i) {
+    const float c = clamp3(x[i]), c2 = c * c;
+    d[i] *= ((c2 - 9.0f) * (c2 - 9.0f)) / (9.0f * ((3.0f + c2) * (3.0f + c2)));
+  }
+}
+#endif
+
 }  // namespace activation_detail
 
 // out = f(pre), elementwise; out may alias pre.
@@ -103,6 +161,9 @@ void activate(Activation f, const Eigen::Ref<const ActivationMatrix<Scalar>>& pr
       return;
     case Activation::fast_tanh:
       apply([](auto x, auto y) {
+#if defined(__wasm_simd128__)
+        if constexpr (std::is_same_v<Scalar, float>) return activation_detail::fast_tanh_lanes(x.data(), y.data(), x.size());
+#endif
         const auto c = x.cwiseMax(Scalar(-3)).cwiseMin(Scalar(3));
         y = c * (Scalar(27) + c.square()) / (Scalar(27) + Scalar(9) * c.square());
       });
@@ -128,6 +189,9 @@ void multiply_by_derivative(Activation f, const Eigen::Ref<const ActivationMatri
       eigen_assert(pre.rows() == rows && pre.cols() == cols);
       activation_detail::flat<Scalar>(
           [](auto x, auto d) {
+#if defined(__wasm_simd128__)
+            if constexpr (std::is_same_v<Scalar, float>) return activation_detail::fast_tanh_derivative_lanes(x.data(), d.data(), x.size());
+#endif
             const auto c2 = x.cwiseMax(Scalar(-3)).cwiseMin(Scalar(3)).square();
             d *= (c2 - Scalar(9)).square() / (Scalar(9) * (Scalar(3) + c2).square());
           },
