@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 
 #include "core/nn/activation.hpp"
 #include "core/nn/gemm.hpp"
@@ -61,7 +62,7 @@ struct DenseLayer {
                           const Eigen::Ref<const Matrix>& delta, Eigen::Ref<Matrix> weight_grad,
                           Eigen::Ref<Vector> bias_grad) const {
     gemm_nt<Scalar>(weight_grad, delta, input);
-    bias_grad.noalias() = delta.rowwise().sum();
+    row_sums(delta, bias_grad);
   }
 
   // d_input = (dL/d input rows first .. first + d_input.rows()) = W[:, those]^T delta.
@@ -75,6 +76,28 @@ struct DenseLayer {
     gemm_nn<Scalar>(d_input, wt, delta);
   }
  private:
+  // sums = delta's row sums. In WebAssembly, Eigen 3.4 (no SIMD backend there) sums each
+  // row on its own with a stride of a column; four rows a vector, summed column after
+  // column, add in Eigen's order (x0 + x1 + ... left to right), so the same values.
+  static void row_sums(const Eigen::Ref<const Matrix>& delta, Eigen::Ref<Vector> sums) {
+#if defined(__wasm_simd128__)
+    if constexpr (std::is_same_v<Scalar, float>) {
+      using V = gemm_detail::Wide<float>;
+      const Index rows = delta.rows(), cols = delta.cols(), ld = delta.outerStride();
+      Index r = 0;
+      for (; cols > 0 && r + gemm_detail::kLanes<float> <= rows; r += gemm_detail::kLanes<float>) {
+        const float* column = delta.data() + r;
+        V acc = gemm_detail::load<V>(column);
+        for (Index j = 1; j < cols; ++j) acc += gemm_detail::load<V>(column += ld);
+        gemm_detail::store(sums.data() + r, acc);
+      }
+      if (r < rows) sums.tail(rows - r).noalias() = delta.bottomRows(rows - r).rowwise().sum();
+      return;
+    }
+#endif
+    sums.noalias() = delta.rowwise().sum();
+  }
+
   // product(c) writes W input + b into c: into pre and then out = f(pre), or into out
   // directly for an identity layer.
   template <class Product>
