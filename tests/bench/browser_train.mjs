@@ -189,6 +189,8 @@ async function oneRun(index, b, simd, live = null) {
     fps_median: median(fps),
     fps_seconds_below_30: fps.filter((f) => f < 30).length,
     fps_seconds: fps.length,
+    // Which seconds dip says what caused them (the start, a flight check, the end).
+    fps_per_second: fps.map((f) => Math.round(f * 10) / 10),
     peak_wasm_heap_mb: peakWasm / 2 ** 20,
     timing,
     worker_memory_mb: measured ? measured.worker / 2 ** 20 : null,
