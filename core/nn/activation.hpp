@@ -97,15 +97,15 @@ void flat(Op op, Eigen::Index rows, Eigen::Index cols, Matrices&&... m) {
 // volatile so that LLVM cannot fold them back into the loop. The same operations in the
 // same order as the Eigen expressions below, so the same values.
 struct FastTanhLanes {
-  v128_t lo, hi, k3, k9, k27;
+  v128_t minus_k3, k3, k9, k27;
   FastTanhLanes() {
     volatile float three = 3.0f, nine = 9.0f, twenty_seven = 27.0f;
-    k3 = hi = wasm_f32x4_splat(three);
-    lo = wasm_f32x4_neg(hi);
+    k3 = wasm_f32x4_splat(three);
+    minus_k3 = wasm_f32x4_neg(k3);  // kept, not negated in the loop: its sign mask is a constant too
     k9 = wasm_f32x4_splat(nine);
     k27 = wasm_f32x4_splat(twenty_seven);
   }
-  v128_t clamp(v128_t x) const { return wasm_f32x4_pmin(wasm_f32x4_pmax(x, lo), hi); }
+  v128_t clamp(v128_t x) const { return wasm_f32x4_pmin(wasm_f32x4_pmax(x, minus_k3), k3); }
 };
 
 inline float clamp3(float x) { return std::min(std::max(x, -3.0f), 3.0f); }
