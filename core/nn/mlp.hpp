@@ -222,6 +222,7 @@ class Mlp {
     }
     return OutputView(ws.layers_.back().out.data(), output_size(), batch);
   }
+
   using ConstView = Eigen::Map<const Matrix, 0, Eigen::OuterStride<>>;
 
   // Shape errors would write past the workspace, so they are checked in every build.

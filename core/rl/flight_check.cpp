@@ -10,9 +10,9 @@ namespace {
 // the full check's.
 constexpr double kScreenMargin = 10;
 // The hover screen's 32 flights against the full test's 256: one crash is 3 % of them,
-// and their mean error has come out within about 20 % of the full test's on trained
-// policies (a few millimetres), so it stops a policy only beyond 1.5x the bar's error
-// or with more than one crash in 32.
+// and their mean error is a noisy estimate of the full test's (its spread on trained
+// policies: docs/results.md, "Time to a flying policy", session 18), so it stops a policy
+// only well beyond the bar's error or with more than one crash in 32.
 constexpr double kHoverScreenErrorFactor = 1.5;
 constexpr double kHoverScreenSurvivalFactor = 4;  // times the bar's allowed crash fraction
 }  // namespace
