@@ -25,7 +25,9 @@ double relative_error(const GemmMatrix<Scalar>& got, const GemmMatrix<Scalar>& w
 
 constexpr int kRows[] = {1, 3, 4, 5, 8, 16, 20, 33, 48, 64, 68, 100, 146};
 constexpr int kCols[] = {1, 2, 5, 6, 7, 13, 256};
-constexpr int kDepths[] = {1, 4, 64, 146};
+// 1-4 take the A-stationary path (gemm.hpp kStationaryDepth), 5 and up the register tiles;
+// 66 and 146 end in a WebAssembly depth block of 2 and 18.
+constexpr int kDepths[] = {1, 2, 3, 4, 5, 64, 66, 146};
 
 template <typename Scalar>
 void check_nn(double tolerance) {

@@ -140,36 +140,68 @@ inline void tail_tile(Index n, Index depth, const Scalar* a, Index lda, const Sc
   }
 }
 
-// Depth 1 (the input gradient of a one-output layer, W^T dZ): an outer product. tile()
-// would load A's column again for every kTileCols columns, and each result vector costs a
-// store anyway; here A's block stays in registers while B's columns stream past, one
-// broadcast and MR stores each. The same multiply-add per element as tile(), so the same
-// values.
-template <class V, int MR, bool TransposedB, typename Scalar>
-void outer_block(Index cols, const Scalar* a, const Scalar* b, Index ldb, const Scalar* bias,
-                 bool accumulate, const Output<Scalar>& out) {
+// Depth up to kStationaryDepth (the input gradients of the output layers, W^T dZ with one
+// or four outputs): tile() would load A's block again for every kTileCols columns and do
+// little else between its loads and stores; here A's block stays in registers while B's
+// columns stream past, Depth broadcasts and MR stores each (at depth 1 an outer product).
+// The same multiply-adds per element, in the same order, as tile(), so the same values.
+inline constexpr int kStationaryDepth = 4;
+inline constexpr int kVectorRegisters = kSimdBytes == 64 ? 32 : 16;  // x86-64 (V8's too)
+
+template <class V, int MR, int Depth, bool TransposedB, typename Scalar>
+void stationary_block(Index cols, const Scalar* a, Index lda, const Scalar* b, Index ldb,
+                      const Scalar* bias, bool accumulate, const Output<Scalar>& out) {
   constexpr int kL = sizeof(V) / sizeof(Scalar);
-  V column[MR], init[MR];
+  V column[Depth][MR], init[MR];
   for (int r = 0; r < MR; ++r) {
-    column[r] = load<V>(a + r * kL);
+    for (int k = 0; k < Depth; ++k) column[k][r] = load<V>(a + r * kL + k * lda);
     init[r] = bias ? load<V>(bias + r * kL) : V{};
   }
   for (Index j = 0; j < cols; ++j) {
-    const Scalar s = b[b_offset<TransposedB>(0, j, ldb)];
-    for (int r = 0; r < MR; ++r) {
-      const V start = accumulate ? load<V>(out.c + r * kL + j * out.ldc) : init[r];
-      out.put(r * kL, j, multiply_add(start, column[r], s));
+    V acc[MR];
+    for (int r = 0; r < MR; ++r) acc[r] = accumulate ? load<V>(out.c + r * kL + j * out.ldc) : init[r];
+    for (int k = 0; k < Depth; ++k) {
+      const Scalar s = b[b_offset<TransposedB>(k, j, ldb)];
+      for (int r = 0; r < MR; ++r) acc[r] = multiply_add(acc[r], column[k][r], s);
     }
+    for (int r = 0; r < MR; ++r) out.put(r * kL, j, acc[r]);
   }
 }
 
-// With 128-bit vectors (WebAssembly) the depth is walked in blocks of 128: a register
+// MR vectors of rows at depth Depth <= kStationaryDepth (picked at compile time), in
+// groups whose A block, accumulators and starting values fit the vector registers.
+template <class V, int MR, int Depth, bool TransposedB, typename Scalar>
+void stationary_rows(Index cols, Index depth, const Scalar* a, Index lda, const Scalar* b,
+                     Index ldb, const Scalar* bias, bool accumulate, const Output<Scalar>& out) {
+  if constexpr (Depth > 1) {
+    if (depth < Depth)
+      return stationary_rows<V, MR, Depth - 1, TransposedB>(cols, depth, a, lda, b, ldb, bias,
+                                                            accumulate, out);
+  }
+  constexpr int kL = sizeof(V) / sizeof(Scalar);
+  constexpr int kGroup = std::max(1, std::min(MR, (kVectorRegisters - 1) / (Depth + 2)));
+  for (int r = 0; r + kGroup <= MR; r += kGroup)
+    stationary_block<V, kGroup, Depth, TransposedB>(cols, a + r * kL, lda, b, ldb,
+                                                    bias ? bias + r * kL : nullptr, accumulate,
+                                                    out.at(r * kL, 0));
+  if constexpr (MR % kGroup != 0) {
+    constexpr int kDone = MR - MR % kGroup;
+    stationary_block<V, MR % kGroup, Depth, TransposedB>(
+        cols, a + kDone * kL, lda, b, ldb, bias ? bias + kDone * kL : nullptr, accumulate,
+        out.at(kDone * kL, 0));
+  }
+}
+
+// With 128-bit vectors (WebAssembly) the depth is walked in blocks of 64: a register
 // tile is then 16 rows by 2 columns, so each of many tiles reads all of B's depth, and at
 // the weight gradients' depth (the batch, 256 columns of 64 values each of A and B) that
 // is more than L1 holds; in blocks, B's block stays in L1 while every tile takes it, C
-// summing across blocks in the same order as without them. AVX-512's 64 x 6 tiles take B
-// in few passes and trained slower in blocks; AVX2's stay as they were measured, unblocked.
-inline constexpr Index kDepthBlock = kSimdBytes == 16 ? 128 : std::numeric_limits<Index>::max();
+// summing across blocks in the same order as without them. At 64, B's block (64 of its
+// columns by 64, 16 KB) stays in a 32 KB L1 (Zen 3) beside the tile's A, as in a 48 KB
+// one (Zen 5); at 128 it filled Zen 3's (docs/results.md, "Browser trainer"). AVX-512's
+// 64 x 6 tiles take B in few passes and trained slower in blocks; AVX2's stay as they
+// were measured, unblocked.
+inline constexpr Index kDepthBlock = kSimdBytes == 16 ? 64 : std::numeric_limits<Index>::max();
 // For the same reason C's columns are walked in panels of 64 there: a forward product at
 // batch 256 reads B (64 x 256, 64 KB) once per 16-row block, from L2; a panel's B (16 KB)
 // stays in L1 while every row block takes it. Each tile as without panels, so the same sums.
@@ -179,7 +211,9 @@ inline constexpr Index kColumnPanel = kSimdBytes == 16 ? 64 : std::numeric_limit
 template <class V, int MR, bool TransposedB, typename Scalar>
 void row_block(Index cols, Index depth, const Scalar* a, Index lda, const Scalar* b, Index ldb,
                const Scalar* bias, bool accumulate, const Output<Scalar>& out) {
-  if (depth == 1) return outer_block<V, MR, TransposedB>(cols, a, b, ldb, bias, accumulate, out);
+  if (depth >= 1 && depth <= kStationaryDepth)
+    return stationary_rows<V, MR, kStationaryDepth, TransposedB>(cols, depth, a, lda, b, ldb, bias,
+                                                                 accumulate, out);
   Index j = 0;
   for (; j + kTileCols <= cols; j += kTileCols)
     tile<V, MR, kTileCols, TransposedB>(depth, a, lda, b + b_offset<TransposedB>(0, j, ldb), ldb,
