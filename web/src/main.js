@@ -64,10 +64,19 @@ buildRecipeChoice($('setting-recipe'), (recipe) => {
 });
 buildAlgorithmChoice($('setting-algorithm'));
 const query = new URLSearchParams(location.search);
+// A number from the address (?scale=0.5, ?maxfps=0); one that is not a number >= 0 is
+// left out, with a word in the console, and the view keeps its default.
+const queryNumber = (name) => {
+  if (!query.has(name)) return undefined;
+  const v = Number(query.get(name));
+  if (Number.isFinite(v) && v >= 0) return v;
+  console.warn(`?${name}=${query.get(name)} is not a number >= 0; ignored`);
+  return undefined;
+};
 const scene = new FlightScene($('scene'), {
   antialias: query.has('aa') ? query.get('aa') === '1' : undefined,
-  pixelRatio: query.has('scale') ? Number(query.get('scale')) : undefined,
-  maxFps: query.has('maxfps') ? Number(query.get('maxfps')) : undefined,
+  pixelRatio: queryNumber('scale') || undefined,
+  maxFps: queryNumber('maxfps'),
 });
 const curves = new LearningCurves($('chart-length'), $('chart-return'));
 

@@ -7,6 +7,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
 import { CrazyflieFleet } from './crazyflie-mesh.js';
+import { FramePacer } from './frame-pacer.js';
 import { readLiveDrone, readLiveHeader } from './live-frame.js';
 import { PlaybackClock, duration, sample } from './playback.js';
 
@@ -14,6 +15,9 @@ const DRONE_COLORS = [0x2f80ed, 0xf2994a, 0x27ae60, 0x9b51e0, 0xeb5757, 0x56ccf2
 const TRAIL_POINTS = 150;
 const MAX_DRONES = 64; // the live flight's most (core/control/live_flight.hpp); trails for the first colours only
 const PICK_RADIUS = 0.08; // m from a drone's centre that a click still picks it
+// The software-rendered view's frame rate: the 30 frames/s the page promises, and three to
+// spare for a stall whose frames are made up only in the next second.
+const SOFTWARE_FPS = 33;
 
 function trailLine(color) {
   const geometry = new THREE.BufferGeometry();
@@ -60,13 +64,10 @@ export class FlightScene {
     this.renderer = new THREE.WebGLRenderer({ antialias: antialias ?? !this.software });
     this.renderer.setPixelRatio(pixelRatio ?? Math.min(globalThis.devicePixelRatio || 1, this.software ? 1 : 2));
     this.renderer.debug.checkShaderErrors = false; // no synchronous wait for each shader compile
-    // Without a GPU each frame costs ~10 ms of CPU however small the canvas (the frame is
-    // read back for the software compositor): there the view is drawn at 40 frames/s,
-    // not 60, and the trainer keeps the time (maxFps 0 lifts the cap).
-    const cap = maxFps ?? (this.software ? 40 : 0);
-    this.frameMs = cap > 0 ? 1000 / cap : 0;
-    this.frameBudget = 0;
-    this.lastTick = null;
+    // Without a GPU every frame is drawn, read back and composited on the CPU the trainer
+    // needs (docs/results.md, "Browser trainer"): there the view is drawn at SOFTWARE_FPS,
+    // not 60 (maxFps 0 lifts the cap).
+    this.pacer = new FramePacer(maxFps ?? (this.software ? SOFTWARE_FPS : 0));
     this.renderer.setClearColor(0xf4f6f9);
     container.appendChild(this.renderer.domElement);
     this.renderer.domElement.setAttribute('aria-label', '3D view of the drones flying the current policy');
@@ -368,15 +369,7 @@ export class FlightScene {
   animate(now) {
     if (!this.running) return;
     requestAnimationFrame(this.animate);
-    if (this.frameMs) {
-      // Draw on the display's ticks whenever a frame's worth of time has gathered: at 60 Hz
-      // and a 40 fps cap, two ticks of every three.
-      const tick = this.lastTick === null ? this.frameMs : now - this.lastTick;
-      this.lastTick = now;
-      this.frameBudget = Math.min(this.frameBudget + tick, 2 * this.frameMs);
-      if (this.frameBudget < this.frameMs - 1) return;
-      this.frameBudget -= this.frameMs;
-    }
+    if (!this.pacer.draws(now)) return;
     const real = (now - this.last) / 1000;
     this.last = now;
     this.frames += 1;
