@@ -10,6 +10,16 @@ target_compile_definitions(rotorlab_tests PRIVATE
   ROTORLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
 gtest_discover_tests(rotorlab_tests DISCOVERY_TIMEOUT 60)
 
+# The products' 16-byte path, which the WebAssembly module trains with (its tiles, depth
+# blocks, column panels and stationary groups), tested on an x86-64 host too: the gemm
+# test again, built for baseline x86-64 (SSE2) whatever -march the build uses.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_executable(rotorlab_gemm_sse2_tests nn_gemm_test.cpp)
+  target_compile_options(rotorlab_gemm_sse2_tests PRIVATE -march=x86-64 -mtune=generic)
+  target_link_libraries(rotorlab_gemm_sse2_tests PRIVATE Eigen3::Eigen GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(rotorlab_gemm_sse2_tests TEST_PREFIX "sse2." DISCOVERY_TIMEOUT 60)
+endif()
+
 # The layers (README, "Architecture"): no include runs from a lower layer to a higher one.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_layers.py ${CMAKE_SOURCE_DIR})

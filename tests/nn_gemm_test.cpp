@@ -23,10 +23,13 @@ double relative_error(const GemmMatrix<Scalar>& got, const GemmMatrix<Scalar>& w
   return (got - want).norm() / std::max<double>(want.norm(), 1e-30);
 }
 
-constexpr int kRows[] = {1, 3, 4, 5, 8, 16, 20, 33, 48, 64, 68, 100, 146};
+// 6, 12 and 28 leave three vectors of rows over (16-byte vectors of doubles, of floats, of
+// floats after a full block): at small depths the stationary path splits them in groups.
+constexpr int kRows[] = {1, 3, 4, 5, 6, 8, 12, 16, 20, 28, 33, 48, 64, 68, 100, 146};
 constexpr int kCols[] = {1, 2, 5, 6, 7, 13, 256};
 // 1-4 take the A-stationary path (gemm.hpp kStationaryDepth), 5 and up the register tiles;
-// 66 and 146 end in a WebAssembly depth block of 2 and 18.
+// with 16-byte vectors (the rotorlab_gemm_sse2_tests build, WebAssembly's layout) 66 and
+// 146 end in a depth block of 2 and 18.
 constexpr int kDepths[] = {1, 2, 3, 4, 5, 64, 66, 146};
 
 template <typename Scalar>

@@ -8,8 +8,10 @@
 // Here A's columns are already the "packed" layout a register-blocked kernel wants, so
 // the kernel reads A and B in place: a tile of kTileVectors SIMD vectors of rows by
 // kTileCols columns of C stays in registers while k runs over the depth, each step
-// loading one column segment of A and broadcasting kTileCols scalars of B. No packing,
-// no blocking over k (the operands here fit in L1/L2), no allocation.
+// loading one column segment of A and broadcasting kTileCols scalars of B. No packing and
+// no allocation; natively no blocking either (the operands fit in L1/L2), while 16-byte
+// vectors (WebAssembly) walk the depth and C's columns in blocks (kDepthBlock,
+// kColumnPanel). Depths of 1 to 4 keep A's block in registers instead (stationary_rows).
 //
 // Rows come in whole vectors; the few rows left over (the 4-row actor and 1-row critic
 // output layers) would leave most lanes of a broadcast empty, so they take other routes:
@@ -146,7 +148,9 @@ inline void tail_tile(Index n, Index depth, const Scalar* a, Index lda, const Sc
 // columns stream past, Depth broadcasts and MR stores each (at depth 1 an outer product).
 // The same multiply-adds per element, in the same order, as tile(), so the same values.
 inline constexpr int kStationaryDepth = 4;
-inline constexpr int kVectorRegisters = kSimdBytes == 64 ? 32 : 16;  // x86-64 (V8's too)
+// x86-64's vector registers; V8 keeps one of WebAssembly's 16 for itself, and a group
+// also needs one for B's broadcast.
+inline constexpr int kVectorRegisters = kSimdBytes == 64 ? 32 : 16;
 
 template <class V, int MR, int Depth, bool TransposedB, typename Scalar>
 void stationary_block(Index cols, const Scalar* a, Index lda, const Scalar* b, Index ldb,
@@ -179,7 +183,7 @@ void stationary_rows(Index cols, Index depth, const Scalar* a, Index lda, const 
                                                             accumulate, out);
   }
   constexpr int kL = sizeof(V) / sizeof(Scalar);
-  constexpr int kGroup = std::max(1, std::min(MR, (kVectorRegisters - 1) / (Depth + 2)));
+  constexpr int kGroup = std::max(1, std::min(MR, (kVectorRegisters - 2) / (Depth + 2)));
   for (int r = 0; r + kGroup <= MR; r += kGroup)
     stationary_block<V, kGroup, Depth, TransposedB>(cols, a + r * kL, lda, b, ldb,
                                                     bias ? bias + r * kL : nullptr, accumulate,
@@ -197,10 +201,10 @@ void stationary_rows(Index cols, Index depth, const Scalar* a, Index lda, const 
 // the weight gradients' depth (the batch, 256 columns of 64 values each of A and B) that
 // is more than L1 holds; in blocks, B's block stays in L1 while every tile takes it, C
 // summing across blocks in the same order as without them. At 64, B's block (64 of its
-// columns by 64, 16 KB) stays in a 32 KB L1 (Zen 3) beside the tile's A, as in a 48 KB
-// one (Zen 5); at 128 it filled Zen 3's (docs/results.md, "Browser trainer"). AVX-512's
-// 64 x 6 tiles take B in few passes and trained slower in blocks; AVX2's stay as they
-// were measured, unblocked.
+// columns by 64, 16 KB) stays in a 32 KB L1 (Zen 3) beside the tile's A; at 128 it filled
+// it (docs/results.md, "Browser trainer"; 128 had been chosen on Zen 5, whose 48 KB L1
+// holds either). AVX-512's 64 x 6 tiles take B in few passes and trained slower in
+// blocks; AVX2's stay as they were measured, unblocked.
 inline constexpr Index kDepthBlock = kSimdBytes == 16 ? 64 : std::numeric_limits<Index>::max();
 // For the same reason C's columns are walked in panels of 64 there: a forward product at
 // batch 256 reads B (64 x 256, 64 KB) once per 16-row block, from L2; a panel's B (16 KB)
