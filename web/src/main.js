@@ -64,19 +64,21 @@ buildRecipeChoice($('setting-recipe'), (recipe) => {
 });
 buildAlgorithmChoice($('setting-algorithm'));
 const query = new URLSearchParams(location.search);
-// A number from the address (?scale=0.5, ?maxfps=0); one that is not a number >= 0 is
-// left out, with a word in the console, and the view keeps its default.
-const queryNumber = (name) => {
+// A number from the address (?scale=0.5, ?maxfps=0); one out of range (below `min`, or
+// empty, or not a number) is left out, with a word in the console, and the view keeps
+// its default.
+const queryNumber = (name, min) => {
   if (!query.has(name)) return undefined;
-  const v = Number(query.get(name));
-  if (Number.isFinite(v) && v >= 0) return v;
-  console.warn(`?${name}=${query.get(name)} is not a number >= 0; ignored`);
+  const text = query.get(name).trim();
+  const v = Number(text);
+  if (text !== '' && Number.isFinite(v) && v >= min) return v;
+  console.warn(`?${name}=${query.get(name)} is not a number >= ${min}; ignored`);
   return undefined;
 };
 const scene = new FlightScene($('scene'), {
   antialias: query.has('aa') ? query.get('aa') === '1' : undefined,
-  pixelRatio: queryNumber('scale') || undefined,
-  maxFps: queryNumber('maxfps'),
+  pixelRatio: queryNumber('scale', 0.1),
+  maxFps: queryNumber('maxfps', 0),
 });
 const curves = new LearningCurves($('chart-length'), $('chart-return'));
 

@@ -30,18 +30,28 @@ describe('frame pacer', () => {
     expect(counts[1]).toBeGreaterThanOrEqual(31);
   });
 
-  test('a stall longer than the catch-up is dropped, not drawn in a burst', () => {
+  test('of a stall longer than the catch-up, catchUpMs is made up and the rest dropped', () => {
     const p = new FramePacer(32, { catchUpMs: 250 });
     p.draws(0);
-    let burst = 0;
-    for (let i = 120; i < 138; ++i) burst += p.draws((i * 1000) / 60) ? 1 : 0;
-    // After 2 s without ticks: what 250 ms owe and the 300 ms that follow, at most.
-    expect(burst).toBeLessThanOrEqual(Math.ceil((250 + 300) / (1000 / 32)));
-    expect(burst).toBeGreaterThan(10);
+    // The second after 2 s without ticks: its 32 frames and the 250 ms (8 frames) owed; a
+    // pacer that made up only a frame would draw about 34, one that made up all about 60.
+    let drawn = 0;
+    for (let i = 120; i < 180; ++i) drawn += p.draws((i * 1000) / 60) ? 1 : 0;
+    expect(drawn).toBeGreaterThanOrEqual(38);
+    expect(drawn).toBeLessThanOrEqual(42);
+  });
+
+  test('a clock that steps back draws nothing extra and keeps the cap', () => {
+    const p = new FramePacer(32);
+    p.draws(1000);
+    expect(p.draws(500)).toBe(false);
+    const counts = drawsPerSecond(p, 1);
+    expect(Math.abs(counts[0] - 32)).toBeLessThanOrEqual(2);
   });
 
   test('refuses a cap that is not a rate', () => {
     expect(() => new FramePacer(-1)).toThrow(/frame cap/);
     expect(() => new FramePacer(NaN)).toThrow(/frame cap/);
+    expect(() => new FramePacer(32, { catchUpMs: NaN })).toThrow(/catch-up/);
   });
 });
