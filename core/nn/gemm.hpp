@@ -233,8 +233,11 @@ Index vector_rows(Index rows, Index cols, Index depth, const Scalar* a, Index ld
                   const Scalar* b, Index ldb, const Scalar* bias, const Output<Scalar>& out) {
   using V = Wide<Scalar>;
   Index row = 0;
-  for (Index j0 = 0; j0 == 0 || j0 < cols; j0 += kColumnPanel) {
-    const Index panel = std::min(kColumnPanel, cols - j0);
+  // At the stationary depths B (at most 4 values a column) is in L1 whatever its width,
+  // and panels would only restart the column loop of every row block.
+  const Index panel_width = depth <= kStationaryDepth ? std::max<Index>(cols, 1) : kColumnPanel;
+  for (Index j0 = 0; j0 == 0 || j0 < cols; j0 += panel_width) {
+    const Index panel = std::min(panel_width, cols - j0);
     row = 0;
     const auto block = [&](auto vectors) {
       constexpr int kVectors = decltype(vectors)::value;
