@@ -188,6 +188,32 @@ TEST(Td3, DeploysThePolyakAverageOfTheActorUnlessToldNot) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(from_act[i], direct(i, 0));
 }
 
+TEST(Td3Config, LearningRatesFallLinearlyFromTheDecayStartToTheFinalScale) {
+  Td3Config c;
+  EXPECT_EQ(c.learning_rate_scale(300000, 300000), 1.0);  // the default: constant rates
+  c.learning_rate_decay_start = 0.5f;
+  c.final_learning_rate_scale = 0.2f;
+  EXPECT_EQ(c.learning_rate_scale(0, 1000), 1.0);
+  EXPECT_EQ(c.learning_rate_scale(500, 1000), 1.0);
+  EXPECT_NEAR(c.learning_rate_scale(750, 1000), 0.6, 1e-6);
+  EXPECT_NEAR(c.learning_rate_scale(1000, 1000), 0.2, 1e-6);
+}
+
+TEST(Td3, LearningRateDecayChangesOnlyTheUpdatesAfterItsStart) {
+  TrainingConfig c = small_config(8);
+  c.total_steps = 4000;
+  Td3 constant(c);
+  c.td3.learning_rate_decay_start = 0.75f;
+  c.td3.final_learning_rate_scale = 0.0f;
+  Td3 decaying(c);
+  constant.run(3000);
+  decaying.run(3000);
+  EXPECT_EQ(parameters(constant.actor()), parameters(decaying.actor()));
+  constant.run(1000);
+  decaying.run(1000);
+  EXPECT_NE(parameters(constant.actor()), parameters(decaying.actor()));
+}
+
 TEST(PolicyExport, HeaderCompilesAsC99AndReproducesTheTrainer) {
   Td3 td3(small_config(2));
   td3.run(3000);

@@ -108,6 +108,8 @@ namespace {
   X(exploration_decay, 0.8f)                       \
   X(exploration_decay_start, 123456)               \
   X(exploration_decay_interval, 7890)              \
+  X(learning_rate_decay_start, 0.6f)               \
+  X(final_learning_rate_scale, 0.2f)               \
   X(critic_warmup, 1111)                           \
   X(actor_warmup, 2222)                            \
   X(shared_critic_batch, false)                    \
@@ -242,6 +244,20 @@ TEST(TrainingConfig, WritesEveryFieldItReads) {
             mdp);
   EXPECT_EQ(leaves(w["initial"]), 5);
   EXPECT_EQ(leaves(j["td3"]) + leaves(j["td3"]["actor_optimizer"]) + leaves(j["td3"]["critic_optimizer"]), td3);
+}
+
+TEST(TrainingConfig, RefusesALearningRateScheduleOutsideTheRun) {
+  // Both are fractions (of the run, of the learning rate): outside [0, 1] a schedule
+  // would start after the run's end or raise the rate, so the file is refused by field.
+  for (const char* field : {"learning_rate_decay_start", "final_learning_rate_scale"}) {
+    try {
+      training_config_from_json({{"td3", {{field, 1.5}}}});
+      ADD_FAILURE() << field << " = 1.5 was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("td3.") + field), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("must be in [0, 1]"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

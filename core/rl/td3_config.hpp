@@ -32,6 +32,19 @@ struct Td3Config {
   float exploration_decay = 0.9f;  // applied every decay interval from decay start
   int64_t exploration_decay_start = 500000;
   int64_t exploration_decay_interval = 100000;
+  // Both learning rates fall linearly from learning_rate_decay_start (a fraction of
+  // total_steps) to final_learning_rate_scale of their value at the last step, so the
+  // policy a run of fixed length ends on has settled instead of being wherever its last
+  // updates left it. A start of 1: constant learning rates, as the paper trains.
+  float learning_rate_decay_start = 1.0f;
+  float final_learning_rate_scale = 1.0f;
+
+  // The factor on both learning rates for the update after `step` of `total_steps`.
+  double learning_rate_scale(int64_t step, int64_t total_steps) const {
+    const double from = double(learning_rate_decay_start) * double(total_steps);
+    if (double(step) <= from) return 1.0;
+    return 1.0 - (1.0 - double(final_learning_rate_scale)) * (double(step) - from) / (double(total_steps) - from);
+  }
   // Steps before the first critic and actor updates (the reference: 15000 and 30000): a
   // third of the reference's, which flies sooner (docs/results.md, "Time to a flying policy").
   int64_t critic_warmup = 5000;

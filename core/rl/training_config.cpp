@@ -93,6 +93,8 @@ void visit_fields(Td3Config& c, V&& v) {
   v("exploration_decay", c.exploration_decay);
   v("exploration_decay_start", c.exploration_decay_start);
   v("exploration_decay_interval", c.exploration_decay_interval);
+  v("learning_rate_decay_start", c.learning_rate_decay_start);
+  v("final_learning_rate_scale", c.final_learning_rate_scale);
   v("critic_warmup", c.critic_warmup);
   v("actor_warmup", c.actor_warmup);
   v("shared_critic_batch", c.shared_critic_batch);
@@ -248,6 +250,8 @@ void validate(const TrainingConfig& c) {
   non_negative("td3.target_noise_clip", c.td3.target_noise_clip);
   non_negative("td3.exploration_noise", c.td3.exploration_noise);
   unit_interval("td3.exploration_decay", c.td3.exploration_decay);
+  unit_interval("td3.learning_rate_decay_start", c.td3.learning_rate_decay_start);
+  unit_interval("td3.final_learning_rate_scale", c.td3.final_learning_rate_scale);
   for (const auto& [name, o] : {std::pair<std::string, const nn::AdamConfig&>{"td3.actor_optimizer", c.td3.actor_optimizer},
                                 {"td3.critic_optimizer", c.td3.critic_optimizer},
                                 {"sac.actor_optimizer", c.sac.actor_optimizer},
