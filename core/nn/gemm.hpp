@@ -161,6 +161,18 @@ void stationary_block(Index cols, const Scalar* a, Index lda, const Scalar* b, I
     for (int k = 0; k < Depth; ++k) column[k][r] = load<V>(a + r * kL + k * lda);
     init[r] = bias ? load<V>(bias + r * kL) : V{};
   }
+  if constexpr (Depth == 1) {
+    if (!accumulate && !bias) {
+      // An outer product: each result is one multiply, which is what the multiply-add
+      // onto zero below gives (but for the sign of an exact zero) without the zeroed
+      // register a destructive FMA needs first, or WebAssembly's separate add.
+      for (Index j = 0; j < cols; ++j) {
+        const Scalar s = b[b_offset<TransposedB>(0, j, ldb)];
+        for (int r = 0; r < MR; ++r) out.put(r * kL, j, V(column[0][r] * s));
+      }
+      return;
+    }
+  }
   for (Index j = 0; j < cols; ++j) {
     V acc[MR];
     for (int r = 0; r < MR; ++r) acc[r] = accumulate ? load<V>(out.c + r * kL + j * out.ldc) : init[r];
