@@ -132,6 +132,27 @@ TEST(ShippedConfigs, LateStateIsTheRecipeTrainedWithDelaysDrawnPerEpisodeAndTwic
   EXPECT_FLOAT_EQ(c.mdp.disturbance_force, 2 * TrainingConfig{}.mdp.disturbance_force);
 }
 
+TEST(ShippedConfigs, FlightReadyIsTheRecipeTrainedForTheReadinessSuite) {
+  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "flight_ready.json");
+  const TrainingConfig recipe;
+  std::set<std::string> changed;
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(recipe), "", changed);
+  EXPECT_EQ(changed, (std::set<std::string>{"mdp.observation_delay", "mdp.position_velocity_delay",
+                                            "mdp.random_observation_delay", "mdp.disturbance_force",
+                                            "mdp.position_integral_limit", "mdp.reward.weights.factor.position",
+                                            "td3.learning_rate_decay_start", "td3.final_learning_rate_scale"}));
+  // The suite's late conditions (configs/readiness.json) are within what it draws.
+  EXPECT_EQ(c.mdp.observation_delay, 2);
+  EXPECT_EQ(c.mdp.position_velocity_delay, 5);
+  EXPECT_TRUE(c.mdp.random_observation_delay);
+  // The position weight stays at its initial value, the integral's bound is doubled.
+  EXPECT_FLOAT_EQ(c.mdp.reward.weights.factor.position, 1.0f);
+  EXPECT_FLOAT_EQ(c.mdp.position_integral_limit, 2 * recipe.mdp.position_integral_limit);
+  // The learning rates fall from 30 % of the run to 2 % of themselves.
+  EXPECT_NEAR(c.td3.learning_rate_scale(c.total_steps, c.total_steps), 0.02, 1e-6);
+  EXPECT_EQ(c.td3.learning_rate_scale(c.total_steps * 3 / 10, c.total_steps), 1.0);
+}
+
 TEST(ShippedConfigs, RandomisedIsTheRecipeWithEveryParameterDrawnWithin20Percent) {
   const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "randomised.json");
   std::set<std::string> changed;
