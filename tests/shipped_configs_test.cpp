@@ -165,6 +165,12 @@ TEST(ShippedConfigs, RandomisedIsTheRecipeWithEveryParameterDrawnWithin20Percent
   EXPECT_TRUE(c.mdp.critic_sees_model());
 }
 
+TEST(ShippedConfigs, TheFlightReadyRecipeCompiledInIsTheShippedFile) {
+  const TrainingConfig shipped = rotorlab::load_training_config_file(kConfigs + "flight_ready.json");
+  EXPECT_EQ(rotorlab::training_config_to_json(rotorlab::flight_ready_training_config()),
+            rotorlab::training_config_to_json(shipped));
+}
+
 TEST(ShippedConfigs, TheTrackingRecipeCompiledInIsTheShippedFile) {
   const TrainingConfig shipped = rotorlab::load_training_config_file(kConfigs + "tracking.json");
   EXPECT_EQ(rotorlab::training_config_to_json(rotorlab::tracking_training_config()),

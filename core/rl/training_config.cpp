@@ -287,8 +287,12 @@ void validate(const TrainingConfig& c) {
 }
 
 extern const char kTrackingConfigText[];
+extern const char kFlightReadyConfigText[];
 
 TrainingConfig tracking_training_config() { return training_config_from_json(parse_json(std::string(kTrackingConfigText))); }
+TrainingConfig flight_ready_training_config() {
+  return training_config_from_json(parse_json(std::string(kFlightReadyConfigText)));
+}
 
 TrainingConfig load_training_config_file(const std::string& path) {
   std::ifstream in(path);
