@@ -251,12 +251,11 @@ int64_t Td3::run(int64_t n) {
     if (config_.td3.exploration_noise_decay && step >= config_.td3.exploration_decay_start &&
         (step - config_.td3.exploration_decay_start) % config_.td3.exploration_decay_interval == 0)
       exploration_sigma_ *= config_.td3.exploration_decay;
-    const double rate_scale = config_.td3.learning_rate_scale(step, config_.total_steps);
-    actor_optimizer_.config().learning_rate = config_.td3.actor_optimizer.learning_rate * rate_scale;
-    for (auto& o : critic_optimizers_) o.config().learning_rate = config_.td3.critic_optimizer.learning_rate * rate_scale;
 
     // Checked once per update, on values the update computed anyway.
     if (step >= config_.td3.critic_warmup && step % config_.td3.critic_interval == 0) {
+      for (auto& o : critic_optimizers_)
+        o.config().learning_rate = config_.td3.critic_optimizer.learning_rate * learning_rate_scale(step);
       update_critics();
       for (int i = 0; i < 2; ++i)
         if (!critic_workers_[i]->loss_finite)
@@ -264,6 +263,7 @@ int64_t Td3::run(int64_t n) {
                                "td3.critic_optimizer.learning_rate", config_.td3.critic_optimizer.learning_rate);
     }
     if (step >= config_.td3.actor_warmup && step % config_.td3.actor_interval == 0) {
+      actor_optimizer_.config().learning_rate = config_.td3.actor_optimizer.learning_rate * learning_rate_scale(step);
       update_actor();
       if (!all_finite(actor_))
         experience_.diverged("the actor's weights are not finite", "td3.actor_optimizer.learning_rate",

@@ -48,6 +48,8 @@ class Td3 final : public OffPolicyTrainer {
   struct ActorHalf;
   void update_critics();
   void update_actor();
+  // Td3Config::learning_rate_scale for this run: set on the optimisers before each update.
+  double learning_rate_scale(int64_t step) const { return config_.td3.learning_rate_scale(step, config_.total_steps); }
 
   int critic_input_dim_;
 
