@@ -33,13 +33,12 @@ function(rotorlab_embed_text OUT_VAR FILE SYMBOL)
     VERBATIM)
   set(${OUT_VAR} ${out} PARENT_SCOPE)
 endfunction()
-# The flight readiness suite (core/rl/readiness.hpp), the tracking and the flight-ready
-# recipes (training_config.hpp's tracking_training_config, flight_ready_training_config).
+# The flight readiness suite (core/rl/readiness.hpp) and the tracking recipe
+# (training_config.hpp's tracking_training_config).
 rotorlab_embed_text(ROTORLAB_READINESS_SOURCE ${CMAKE_SOURCE_DIR}/configs/readiness.json kReadinessSuiteText)
 rotorlab_embed_text(ROTORLAB_TRACKING_SOURCE ${CMAKE_SOURCE_DIR}/configs/tracking.json kTrackingConfigText)
-rotorlab_embed_text(ROTORLAB_FLIGHT_READY_SOURCE ${CMAKE_SOURCE_DIR}/configs/flight_ready.json kFlightReadyConfigText)
 add_library(rotorlab_core STATIC ${ROTORLAB_CORE_SOURCES} ${ROTORLAB_MODEL_PRESET_SOURCE} ${ROTORLAB_READINESS_SOURCE}
-            ${ROTORLAB_TRACKING_SOURCE} ${ROTORLAB_FLIGHT_READY_SOURCE})
+            ${ROTORLAB_TRACKING_SOURCE})
 target_include_directories(rotorlab_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rotorlab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 

@@ -18,7 +18,7 @@ using namespace rotorlab;
 namespace {
 
 MdpConfig noiseless() {
-  MdpConfig c;
+  MdpConfig c = with_state_on_time(MdpConfig{});
   c.observation_noise = false;
   c.disturbances = false;
   return c;
@@ -180,7 +180,7 @@ TEST(Termination, NonFiniteStateIsTerminal) {
 }
 
 TEST(InitialState, DistributionMatchesReference) {
-  const MdpConfig c;
+  const MdpConfig c = MdpConfig::paper();
   const QuadrotorModel m = crazyflie_model();
   Rng rng(5);
   const int n = 20000;
@@ -225,7 +225,7 @@ TEST(InitialState, DisturbancesOffAndUniformOption) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(off.disturbance.force[k], 0.0f);
   c.disturbances = true;
   c.disturbance_distribution = DisturbanceDistribution::uniform;
-  const float bound = 0.027f * 9.81f / 20;
+  const float bound = 0.027f * 9.81f * c.disturbance_force;
   for (int i = 0; i < 1000; ++i) {
     const auto e = sample_episode_start(crazyflie_model(), c, rng);
     for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(e.disturbance.force[k]), bound * 1.0001f);
@@ -333,7 +333,7 @@ TEST(ActionHistory, OldestFirstNewestLastClamped) {
 }
 
 TEST(Curriculum, MultipliesEveryIntervalAndCaps) {
-  const MdpConfig c;
+  const MdpConfig c = MdpConfig::paper();  // the reference's factors
   Curriculum cur(c);
   EXPECT_EQ(cur.weights(), c.reward.weights.initial);
   EXPECT_FALSE(cur.due(0));

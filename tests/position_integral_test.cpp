@@ -15,7 +15,7 @@ using namespace rotorlab;
 namespace {
 
 MdpConfig with_integral(float gain, float limit) {
-  MdpConfig c;
+  MdpConfig c = with_state_on_time(MdpConfig{});
   c.observation_noise = false;
   c.disturbances = false;
   c.position_integral_gain = gain;

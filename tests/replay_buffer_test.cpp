@@ -99,8 +99,9 @@ TEST(ReplayBuffer, RebuildsAcrossTheRingsEnd) {
   for (int k = 0; k < 2000; ++k) {
     const int64_t i = buffer.sample(rng);
     ASSERT_EQ(buffer.kind(i), RecordKind::transition);
-    // Record i holds the (total - age)-th recorded state, counting back from the head.
-    const int64_t age = (buffer.head() - i + buffer.capacity()) % buffer.capacity();
+    // Record i holds the (total - age)-th recorded state, counting back from the head: the
+    // newest (head - 1) is age 1, the oldest (head itself, once the ring is full) capacity.
+    const int64_t age = (buffer.head() - 1 - i + buffer.capacity()) % buffer.capacity() + 1;
     buffer.actor_observation(i, rebuilt.data());
     ASSERT_EQ(rebuilt, rec.observations[total - static_cast<size_t>(age)]) << "record " << i;
   }

@@ -1,9 +1,9 @@
 // The training configurations the project ships: configs/paper.json is the paper's training
 // configuration (reference §2-3, the values of the parameter reference); the built-in
 // defaults are rotorlab's recipe and differ from it only where MdpConfig::paper() and
-// Td3Config::paper() say; configs/tracking.json and configs/late_state.json change only
-// what the README says;
-// configs/sac.json trains the recipe's MDP with SAC.
+// Td3Config::paper() say; configs/on_time.json is the recipe before it trained for the
+// late state; configs/tracking.json, configs/randomised.json and configs/sac.json change
+// only what the README says, over the on-time recipe they were measured with.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -68,8 +68,9 @@ TEST(ShippedConfigs, PaperPresetHoldsTheReferenceValues) {
 }
 
 // The recipe's changes (README, "Recipes"): reward, termination, exploration, integral
-// action, short training episodes, the critics' shared batch, and faster learning and
-// target averaging.
+// action, short training episodes, the critics' shared batch, faster learning and target
+// averaging, and what a real drone adds (a late state, larger pushes) with what flies it
+// (the integral's bound, the position weight held, settling learning rates).
 TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
   std::set<std::string> changed;
   differences(rotorlab::training_config_to_json(TrainingConfig{}),
@@ -83,7 +84,48 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
                                             "td3.shared_critic_batch", "td3.polyak",
                                             "td3.actor_optimizer.learning_rate",
                                             "td3.critic_optimizer.learning_rate", "td3.critic_warmup",
-                                            "td3.actor_warmup"}));
+                                            "td3.actor_warmup", "mdp.observation_delay",
+                                            "mdp.position_velocity_delay", "mdp.random_observation_delay",
+                                            "mdp.disturbance_force", "mdp.position_integral_limit",
+                                            "mdp.reward.weights.factor.position",
+                                            "td3.learning_rate_decay_start", "td3.final_learning_rate_scale"}));
+  // The suite's late conditions (configs/readiness.json) are within what it draws.
+  const TrainingConfig recipe;
+  EXPECT_EQ(recipe.mdp.observation_delay, 2);
+  EXPECT_EQ(recipe.mdp.position_velocity_delay, 5);
+  EXPECT_TRUE(recipe.mdp.random_observation_delay);
+  // The learning rates fall from 30 % of the run to 2 % of themselves.
+  EXPECT_NEAR(recipe.td3.learning_rate_scale(recipe.total_steps, recipe.total_steps), 0.02, 1e-6);
+  EXPECT_EQ(recipe.td3.learning_rate_scale(recipe.total_steps * 3 / 10, recipe.total_steps), 1.0);
+}
+
+// What the recipe added for a real drone, undone: the recipe the tracking, randomised and
+// SAC configurations were measured with (docs/results.md before "Flight readiness",
+// session 22), kept so that those results stay reproducible.
+static const std::set<std::string> kOnTimeFields = {
+    "mdp.observation_delay",         "mdp.position_velocity_delay",        "mdp.random_observation_delay",
+    "mdp.disturbance_force",         "mdp.position_integral_limit",        "mdp.reward.weights.factor.position",
+    "td3.learning_rate_decay_start", "td3.final_learning_rate_scale"};
+static TrainingConfig on_time() { return rotorlab::load_training_config_file(kConfigs + "on_time.json"); }
+
+TEST(ShippedConfigs, OnTimeIsTheRecipeWithoutWhatItAddedForARealDrone) {
+  const TrainingConfig c = on_time();
+  std::set<std::string> changed;
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
+  EXPECT_EQ(changed, kOnTimeFields);
+  // Each of them at the paper's value.
+  std::set<std::string> from_paper;
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(rotorlab::paper_training_config()),
+              "", from_paper);
+  for (const std::string& field : kOnTimeFields) EXPECT_EQ(from_paper.count(field), 0u) << field;
+}
+
+TEST(ShippedConfigs, SacIsTheOnTimeRecipesMdpTrainedBySac) {
+  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "sac.json");
+  std::set<std::string> changed;
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(on_time()), "", changed);
+  EXPECT_EQ(changed, (std::set<std::string>{"algorithm", "activation"}));
+  EXPECT_EQ(c.algorithm, rotorlab::Algorithm::sac);
 }
 
 // The paper's tracking choice (no exploration-noise decay), stronger disturbances (a steady
@@ -93,18 +135,10 @@ TEST(ShippedConfigs, RecipeDiffersFromThePaperOnlyInItsListedChanges) {
 // (docs/results.md, "Tracking at 3.5 s: wider velocity starts"); it keeps the learning
 // rates, Polyak factor and warm-up it was measured with, the recipe's before "Time to a
 // flying policy".
-TEST(ShippedConfigs, SacIsTheRecipesMdpTrainedBySac) {
-  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "sac.json");
-  std::set<std::string> changed;
-  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
-  EXPECT_EQ(changed, (std::set<std::string>{"algorithm", "activation"}));
-  EXPECT_EQ(c.algorithm, rotorlab::Algorithm::sac);
-}
-
 TEST(ShippedConfigs, TrackingIsTheRecipeForFasterFlight) {
   const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "tracking.json");
   std::set<std::string> changed;
-  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(on_time()), "", changed);
   EXPECT_EQ(changed, (std::set<std::string>{"td3.exploration_noise_decay", "mdp.disturbance_force",
                                             "mdp.disturbance_distribution", "mdp.initial_linear_velocity",
                                             "mdp.full_episode_fraction", "td3.polyak",
@@ -119,56 +153,16 @@ TEST(ShippedConfigs, TrackingIsTheRecipeForFasterFlight) {
   EXPECT_FLOAT_EQ(c.mdp.full_episode_fraction, 0.2f);
 }
 
-TEST(ShippedConfigs, LateStateIsTheRecipeTrainedWithDelaysDrawnPerEpisodeAndTwiceTheForce) {
-  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "late_state.json");
-  std::set<std::string> changed;
-  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
-  EXPECT_EQ(changed, (std::set<std::string>{"mdp.observation_delay", "mdp.position_velocity_delay",
-                                            "mdp.random_observation_delay", "mdp.disturbance_force"}));
-  // The suite's late conditions (configs/readiness.json) are within what it draws.
-  EXPECT_EQ(c.mdp.observation_delay, 2);
-  EXPECT_EQ(c.mdp.position_velocity_delay, 5);
-  EXPECT_TRUE(c.mdp.random_observation_delay);
-  EXPECT_FLOAT_EQ(c.mdp.disturbance_force, 2 * TrainingConfig{}.mdp.disturbance_force);
-}
-
-TEST(ShippedConfigs, FlightReadyIsTheRecipeTrainedForTheReadinessSuite) {
-  const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "flight_ready.json");
-  const TrainingConfig recipe;
-  std::set<std::string> changed;
-  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(recipe), "", changed);
-  EXPECT_EQ(changed, (std::set<std::string>{"mdp.observation_delay", "mdp.position_velocity_delay",
-                                            "mdp.random_observation_delay", "mdp.disturbance_force",
-                                            "mdp.position_integral_limit", "mdp.reward.weights.factor.position",
-                                            "td3.learning_rate_decay_start", "td3.final_learning_rate_scale"}));
-  // The suite's late conditions (configs/readiness.json) are within what it draws.
-  EXPECT_EQ(c.mdp.observation_delay, 2);
-  EXPECT_EQ(c.mdp.position_velocity_delay, 5);
-  EXPECT_TRUE(c.mdp.random_observation_delay);
-  // The position weight stays at its initial value, the integral's bound is doubled.
-  EXPECT_FLOAT_EQ(c.mdp.reward.weights.factor.position, 1.0f);
-  EXPECT_FLOAT_EQ(c.mdp.position_integral_limit, 2 * recipe.mdp.position_integral_limit);
-  // The learning rates fall from 30 % of the run to 2 % of themselves.
-  EXPECT_NEAR(c.td3.learning_rate_scale(c.total_steps, c.total_steps), 0.02, 1e-6);
-  EXPECT_EQ(c.td3.learning_rate_scale(c.total_steps * 3 / 10, c.total_steps), 1.0);
-}
-
-TEST(ShippedConfigs, RandomisedIsTheRecipeWithEveryParameterDrawnWithin20Percent) {
+TEST(ShippedConfigs, RandomisedIsTheOnTimeRecipeWithEveryParameterDrawnWithin20Percent) {
   const TrainingConfig c = rotorlab::load_training_config_file(kConfigs + "randomised.json");
   std::set<std::string> changed;
-  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(TrainingConfig{}), "", changed);
+  differences(rotorlab::training_config_to_json(c), rotorlab::training_config_to_json(on_time()), "", changed);
   EXPECT_EQ(changed, (std::set<std::string>{"mdp.randomisation.mass", "mdp.randomisation.inertia",
                                             "mdp.randomisation.thrust_curve", "mdp.randomisation.torque_constant",
                                             "mdp.randomisation.motor_time_constant",
                                             "mdp.randomisation.rotor_position"}));
   EXPECT_FLOAT_EQ(c.mdp.randomisation.mass, 0.2f);
   EXPECT_TRUE(c.mdp.critic_sees_model());
-}
-
-TEST(ShippedConfigs, TheFlightReadyRecipeCompiledInIsTheShippedFile) {
-  const TrainingConfig shipped = rotorlab::load_training_config_file(kConfigs + "flight_ready.json");
-  EXPECT_EQ(rotorlab::training_config_to_json(rotorlab::flight_ready_training_config()),
-            rotorlab::training_config_to_json(shipped));
 }
 
 TEST(ShippedConfigs, TheTrackingRecipeCompiledInIsTheShippedFile) {

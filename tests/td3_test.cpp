@@ -94,7 +94,8 @@ TEST(Td3, CurriculumAdvancesAndRewardsAreRecalculated) {
   td3.run(1999);
   EXPECT_EQ(td3.curriculum().weights(), mdp.reward.weights.initial);
   td3.run(1);
-  EXPECT_FLOAT_EQ(td3.curriculum().weights().position, 6.0f);
+  EXPECT_FLOAT_EQ(td3.curriculum().weights().linear_velocity,
+                  mdp.reward.weights.initial.linear_velocity * mdp.reward.weights.factor.linear_velocity);
   // Every stored reward now uses the new weights.
   const ReplayBuffer& buffer = td3.replay_buffer();
   for (int64_t i = 0; i < buffer.size(); ++i) {
@@ -189,8 +190,8 @@ TEST(Td3, DeploysThePolyakAverageOfTheActorUnlessToldNot) {
 }
 
 TEST(Td3Config, LearningRatesFallLinearlyFromTheDecayStartToTheFinalScale) {
-  Td3Config c;
-  EXPECT_EQ(c.learning_rate_scale(300000, 300000), 1.0);  // the default: constant rates
+  Td3Config c = Td3Config::paper();
+  EXPECT_EQ(c.learning_rate_scale(300000, 300000), 1.0);  // the paper's: constant rates
   c.learning_rate_decay_start = 0.5f;
   c.final_learning_rate_scale = 0.2f;
   EXPECT_EQ(c.learning_rate_scale(0, 1000), 1.0);
@@ -202,6 +203,8 @@ TEST(Td3Config, LearningRatesFallLinearlyFromTheDecayStartToTheFinalScale) {
 TEST(Td3, LearningRateDecayChangesOnlyTheUpdatesAfterItsStart) {
   TrainingConfig c = small_config(8);
   c.total_steps = 4000;
+  c.td3.learning_rate_decay_start = 1.0f;  // constant rates
+  c.td3.final_learning_rate_scale = 1.0f;
   Td3 constant(c);
   c.td3.learning_rate_decay_start = 0.75f;
   c.td3.final_learning_rate_scale = 0.0f;

@@ -31,7 +31,7 @@ namespace {
   X(disturbance_torque, 0.0003f)                                                    \
   X(observation_delay, 3)                                                           \
   X(position_velocity_delay, 4)                                                     \
-  X(random_observation_delay, true)                                                 \
+  X(random_observation_delay, false)                                                \
   X(steady_push.x, 0.1f)                                                            \
   X(steady_push.y, -0.2f)                                                           \
   X(steady_push.z, 0.05f)                                                           \
@@ -205,10 +205,18 @@ TEST(TrainingConfig, SavedRunsWithoutLaterFieldsReadAsTheyTrained) {
   old["mdp"]["reward"].erase("position_norm_weight");
   old["mdp"].erase("position_integral_gain");
   old["mdp"].erase("short_episode_steps");  // and before short training episodes
+  // and before late observations and the learning-rate decay
+  for (const char* added : {"observation_delay", "position_velocity_delay", "random_observation_delay"})
+    old["mdp"].erase(added);
+  old["td3"].erase("learning_rate_decay_start");
+  old["td3"].erase("final_learning_rate_scale");
   const TrainingConfig saved = saved_training_config_from_json(old);
   EXPECT_EQ(saved.mdp.reward.position_norm_weight, 0.0f);
   EXPECT_EQ(saved.mdp.position_integral_gain, 0.0f);
   EXPECT_EQ(saved.mdp.short_episode_steps, 0);
+  EXPECT_EQ(saved.mdp.largest_observation_delay(), 0);
+  EXPECT_FALSE(saved.mdp.random_observation_delay);
+  EXPECT_EQ(saved.td3.learning_rate_scale(saved.total_steps, saved.total_steps), 1.0);
   // A configuration a user writes starts from the defaults instead.
   const TrainingConfig written = training_config_from_json(old);
   EXPECT_EQ(written.mdp.reward.position_norm_weight, MdpConfig{}.reward.position_norm_weight);

@@ -158,8 +158,7 @@ EMSCRIPTEN_KEEPALIVE const char* rl_constants() {
                              {"default_total_steps", rotorlab::web::kDefaultTotalSteps},
                              {"evaluation_interval", rotorlab::kDefaultEvaluationInterval},
                              {"paper_config", sections(rotorlab::paper_training_config())},
-                             {"tracking_config", sections(rotorlab::tracking_training_config())},
-                             {"flight_ready_config", sections(rotorlab::flight_ready_training_config())}}
+                             {"tracking_config", sections(rotorlab::tracking_training_config())}}
                   .dump());
 }
 

@@ -55,12 +55,13 @@ std::string TrainerSession::config_json() const { return training_config_to_json
 Rollout TrainerSession::rollout_sampled(int drones, int steps, uint64_t seed) const {
   Rng rng(seed, 20);
   std::vector<EpisodeStart> starts;
-  for (int i = 0; i < drones; ++i) starts.push_back(sample_episode_start(trainer_->model(), trainer_->mdp(), rng));
+  const MdpConfig judged = under_paper_conditions(trainer_->mdp());
+  for (int i = 0; i < drones; ++i) starts.push_back(sample_episode_start(trainer_->model(), judged, rng));
   return rollout(starts, steps, seed);
 }
 
 Rollout TrainerSession::rollout(const std::vector<EpisodeStart>& starts, int steps, uint64_t seed) const {
-  const MdpConfig& mdp = trainer_->mdp();
+  const MdpConfig mdp = under_paper_conditions(trainer_->mdp());
   const int n = static_cast<int>(starts.size()), dim = mdp.actor_observation_dim();
   Rollout r;
   r.drones = n;

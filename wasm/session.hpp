@@ -101,7 +101,9 @@ class TrainerSession {
   std::unique_ptr<PolicyEvaluation> start_evaluation(int episodes, uint64_t seed) const {
     return run_.start_evaluation(episodes, seed);
   }
-  // From the training initial-state distribution (noise and disturbances as configured).
+  // Rollouts fly the setting every policy is judged in (under_paper_conditions: the
+  // paper's starts, noise and disturbances, the state on time), so the view shows what the
+  // curves measure whatever the recipe trains with.
   Rollout rollout_sampled(int drones, int steps, uint64_t seed) const;
   // From given starts, disturbances included; observation noise drawn from `seed`.
   Rollout rollout(const std::vector<EpisodeStart>& starts, int steps, uint64_t seed) const;

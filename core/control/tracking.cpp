@@ -11,7 +11,7 @@
 namespace rotorlab {
 
 MdpConfig tracking_mdp(const MdpConfig& mdp) {
-  MdpConfig flight = mdp;
+  MdpConfig flight = with_state_on_time(mdp);
   flight.position_limit = INFINITY;
   flight.episode_steps = INT_MAX;
   flight.position_integral_gain = 0;

@@ -48,8 +48,9 @@ struct TrackingResult {
 
 // The MDP a tracking flight runs (track, the live flight): no position box (the reference
 // leaves the training box; a drone is judged lost by its distance to it), no episode end,
-// and no integral action in the environment (the controller integrates the offset to the
-// reference instead).
+// no integral action in the environment (the controller integrates the offset to the
+// reference instead) and the state on time, as the evaluation flies it (a recipe that
+// trains a late state would otherwise fly at its largest delays).
 MdpConfig tracking_mdp(const MdpConfig& mdp);
 
 // A tracking flight's start: level in `orientation` (w x y z, normalised here) at rest at

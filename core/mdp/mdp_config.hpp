@@ -1,7 +1,8 @@
 #pragma once
 // The paper's MDP as one plain configuration struct (reference §2 and §4). Defaults are
 // rotorlab's recipe, which differs from the paper's baseline (MdpConfig::paper()) in the
-// reward and the termination only; each ablation of the paper is one switch here.
+// reward, the termination, short episodes, integral action and what a real drone adds
+// (a late state estimate, larger pushes); each ablation of the paper is one switch here.
 #include <cmath>
 #include <cstdint>
 
@@ -69,8 +70,10 @@ struct MdpConfig {
 
   // Per-episode disturbances, as fractions of the weight m |g|: force std in N and
   // torque std in N m (the sheet's alternative draws uniformly within the same bounds).
+  // The recipe's force, half again the paper's 1/20, is what holds a policy against the
+  // readiness suite's steady side push (docs/results.md, "Flight readiness").
   DisturbanceDistribution disturbance_distribution = DisturbanceDistribution::normal;
-  float disturbance_force = 1.0f / 20.0f;
+  float disturbance_force = 0.075f;
   float disturbance_torque = 1.0f / 10000.0f;
 
   // A real drone's state estimate arrives late (external positioning, the estimator's own
@@ -78,12 +81,15 @@ struct MdpConfig {
   // late, and its position and linear velocity position_velocity_delay steps late, the
   // larger of the two for each entry. The action history is the controller's own memory,
   // never late. Until an episode has run that long, the first observation stands in.
-  int observation_delay = 0;
-  int position_velocity_delay = 0;
+  // The recipe trains with a state up to 2 steps late and a position and velocity up to
+  // 5 (below): a policy trained on time falls when its state comes two steps late
+  // (docs/results.md, "Flight readiness"); the paper trains on time.
+  int observation_delay = 2;
+  int position_velocity_delay = 5;
   // A real estimator's lag is not one number: with this, each episode draws its delays
   // uniformly from 0 up to the two above, so one policy learns to fly them all (the
   // action history shows how late its own commands come back).
-  bool random_observation_delay = false;
+  bool random_observation_delay = true;
   ObservationDelay fixed_observation_delay() const { return {observation_delay, position_velocity_delay}; }
   // The rotor speed fraction a command gets at episode step `step` (thrust_sag).
   float sag_speed(int step) const {
@@ -117,8 +123,10 @@ struct MdpConfig {
   // Integral action (position_integral.hpp): the policy sees p + s, s = k_i * integral of
   // p, |s| <= limit per axis. Gain in 1/s, limit in m; gain 0: off (the paper). 0.25/s
   // nulls a steady offset within seconds and stays slow against the policy's own loop.
+  // The bound leaves room for the offset a settled policy of the late state holds under
+  // its own bias: at 0.3 m such policies sat pinned at it, centimetres low.
   float position_integral_gain = 0.25f;
-  float position_integral_limit = 0.3f;
+  float position_integral_limit = 0.6f;
   bool position_integral() const { return position_integral_gain != 0; }
 
   RandomisationConfig randomisation;
@@ -155,9 +163,25 @@ struct MdpConfig {
     c.reward.action_baseline = {false, 0.334f};
     c.short_episode_steps = 0;  // every episode runs episode_steps
     c.full_episode_fraction = 1.0f;
+    c.disturbance_force = 1.0f / 20.0f;
+    c.observation_delay = 0;  // the state on time
+    c.position_velocity_delay = 0;
+    c.random_observation_delay = false;
+    c.position_integral_limit = 0.3f;  // unused without integral action; the file's value
+    c.reward.weights.factor.position = 1.2f;
     return c;
   }
 };
+
+// `c` with the state on time: the late state a recipe trains with is the real drone's, not
+// the model's, so flights that compare with the model step for step (tracking, the
+// firmware's software-in-the-loop test) see it on time unless they make it late.
+inline MdpConfig with_state_on_time(MdpConfig c) {
+  c.observation_delay = 0;
+  c.position_velocity_delay = 0;
+  c.random_observation_delay = false;
+  return c;
+}
 
 // `trained` flown under the paper's conditions: its initial distribution, observation
 // noise, disturbances, rotor delay, position box, no velocity limit and the exact model

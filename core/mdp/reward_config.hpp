@@ -24,7 +24,11 @@ struct RewardWeights {
 struct CurriculumConfig {
   RewardWeights initial{5.0f, 5.0f, 0.01f, 0.0f, 0.01f};
   RewardWeights target{40.0f, 5.0f, 1.0f, 0.0f, 1.0f};
-  RewardWeights factor{1.2f, 1.0f, 1.4f, 1.0f, 1.4f};  // applied every `interval` steps, capped at target
+  // Applied every `interval` steps, capped at target. The recipe holds the position
+  // weight at its start (the paper: x1.2): policies of the late state whose position
+  // weight stops growing fly a late position and velocity better (docs/results.md,
+  // "Flight readiness").
+  RewardWeights factor{1.0f, 1.0f, 1.4f, 1.0f, 1.4f};
   int64_t interval = 100000;
 };
 

@@ -35,9 +35,11 @@ struct Td3Config {
   // Both learning rates fall linearly from learning_rate_decay_start (a fraction of
   // total_steps) to final_learning_rate_scale of their value at the last step, so the
   // policy a run of fixed length ends on has settled instead of being wherever its last
-  // updates left it. A start of 1: constant learning rates, as the paper trains.
-  float learning_rate_decay_start = 1.0f;
-  float final_learning_rate_scale = 1.0f;
+  // updates left it. A start of 1: constant learning rates, as the paper trains. The
+  // recipe's decay is what lets a policy of the late state settle (docs/results.md,
+  // "Flight readiness"); a run stopped at its first flight ends before it starts.
+  float learning_rate_decay_start = 0.3f;
+  float final_learning_rate_scale = 0.02f;
 
   // The factor on both learning rates for the update after `step` of `total_steps`.
   double learning_rate_scale(int64_t step, int64_t total_steps) const {
@@ -70,6 +72,8 @@ struct Td3Config {
     c.actor_warmup = 30000;
     c.exploration_noise = 0.1f;
     c.shared_critic_batch = false;
+    c.learning_rate_decay_start = 1.0f;  // constant learning rates
+    c.final_learning_rate_scale = 1.0f;
     return c;
   }
   // The supplementary parameter sheet's values where they differ from the configuration.

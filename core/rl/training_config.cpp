@@ -151,11 +151,17 @@ json in_current_layout(json j) {
 TrainingConfig saved_training_config_from_json(const json& j) {
   json filled = in_current_layout(j);
   if (filled.is_object() && filled.contains("mdp") && filled["mdp"].is_object()) {
-    for (const char* added : {"position_integral_gain", "short_episode_steps"})
+    for (const char* added : {"position_integral_gain", "short_episode_steps", "observation_delay", "position_velocity_delay"})
       if (!filled["mdp"].contains(added)) filled["mdp"][added] = 0;
+    if (!filled["mdp"].contains("random_observation_delay")) filled["mdp"]["random_observation_delay"] = false;
     json& reward = filled["mdp"]["reward"];
     if (reward.is_null()) reward = json::object();
     if (reward.is_object() && !reward.contains("position_norm_weight")) reward["position_norm_weight"] = 0;
+  }
+  if (filled.is_object() && filled.contains("td3") && filled["td3"].is_object()) {
+    // Constant learning rates: a start of 1 and a scale of 1.
+    for (const char* added : {"learning_rate_decay_start", "final_learning_rate_scale"})
+      if (!filled["td3"].contains(added)) filled["td3"][added] = 1;
   }
   return training_config_from_json(filled);
 }
@@ -287,12 +293,8 @@ void validate(const TrainingConfig& c) {
 }
 
 extern const char kTrackingConfigText[];
-extern const char kFlightReadyConfigText[];
 
 TrainingConfig tracking_training_config() { return training_config_from_json(parse_json(std::string(kTrackingConfigText))); }
-TrainingConfig flight_ready_training_config() {
-  return training_config_from_json(parse_json(std::string(kFlightReadyConfigText)));
-}
 
 TrainingConfig load_training_config_file(const std::string& path) {
   std::ifstream in(path);

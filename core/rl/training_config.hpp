@@ -53,10 +53,6 @@ inline TrainingConfig paper_training_config() {
 // The tracking recipe: configs/tracking.json (compiled in) over the defaults. It tracks
 // the fast figure eights the recipe loses (docs/results.md, "Tracking at 3.5 s").
 TrainingConfig tracking_training_config();
-// The flight-ready recipe: configs/flight_ready.json (compiled in) over the defaults,
-// trained for the readiness suite's late state and pushes (docs/results.md, "Flight
-// readiness"); its learning rates settle over the run, so it trains a fixed length.
-TrainingConfig flight_ready_training_config();
 
 // A configuration field that cannot be (json_fields.hpp): names the field as a dotted path
 // ("mdp.action_history"), so a caller can point into its own file (the sweep file's lines).

@@ -2,9 +2,8 @@
 // TrainingConfig JSON (core/rl/training_config.hpp). Pure functions: tested in Jest.
 
 // What a run trains from: the core's defaults (rotorlab's recipe), the paper's training
-// configuration (the module's constants.paper_config, configs/paper.json), the tracking
-// recipe (constants.tracking_config, configs/tracking.json) or the flight-ready one
-// (constants.flight_ready_config, configs/flight_ready.json). `run`: the stop rule picking
+// configuration (the module's constants.paper_config, configs/paper.json) or the tracking
+// recipe (constants.tracking_config, configs/tracking.json). `run`: the stop rule picking
 // the recipe sets (the tracking recipe's policies are judged on the figure eight, and its
 // harder training episodes end sooner than the hover flight check asks, so it trains a
 // fixed budget).
@@ -12,7 +11,7 @@ export const RECIPES = Object.freeze([
   {
     key: 'rotorlab',
     label: "rotorlab's recipe",
-    about: "the paper's MDP with exploration noise 0.5, a pull towards the setpoint (|p| in the reward), integral action on the position error, episodes that end at 2 m/s and mostly short (0.25 s) training episodes; it hovers within millimetres and tracks the slow figure eight",
+    about: "the paper's MDP with exploration noise 0.5, a pull towards the setpoint (|p| in the reward), integral action on the position error, episodes that end at 2 m/s and mostly short (0.25 s) training episodes, trained for a real drone: the state up to 2 control steps late and position and velocity up to 5, pushes half again the paper's, learning rates that settle over the last 70 % of the run; it hovers within millimetres and tracks the slow figure eight. Stopped once it flies it is ready for most drones; trained the full run (untick \"until it flies\") it passed the readiness suite on 26 of 30 seeds",
     config: null,
   },
   {
@@ -27,13 +26,6 @@ export const RECIPES = Object.freeze([
     about: "rotorlab's recipe trained for the fast figure eights: a steady force up to 0.3 of the weight, starts up to 1.5 m/s, no exploration-noise decay; it trains a fixed 1M steps (minutes) instead of stopping once it hovers",
     config: 'tracking_config',
     run: { totalSteps: 1000000, untilFlying: false },
-  },
-  {
-    key: 'flight_ready',
-    label: 'The flight-ready recipe',
-    about: "rotorlab's recipe trained for a real drone's late state and pushes (configs/flight_ready.json): the state up to 2 control steps late and position and velocity up to 5 in training, a wider integral bound, learning rates that settle over the run; it trains a fixed 300k steps (its readiness table was measured there) instead of stopping once it hovers",
-    config: 'flight_ready_config',
-    run: { totalSteps: 300000, untilFlying: false },
   },
 ]);
 

@@ -325,7 +325,7 @@ Flight fly(const Scenario& sc) {
 // action, if the run has it, integrates that offset (as rotorlab::PolicyController does).
 Flight environment_flight(const Scenario& sc) {
   const TrainingConfig config = run_config();
-  rotorlab::MdpConfig mdp = config.mdp;
+  rotorlab::MdpConfig mdp = rotorlab::with_state_on_time(config.mdp);  // a scenario's own delay is the firmware's
   mdp.observation_noise = mdp.observation_noise && sc.noise;
   mdp.position_limit = INFINITY;  // the box is checked against the moving reference below
   const rotorlab::PositionIntegral integral = rotorlab::position_integral(mdp, config.model.dt);
@@ -448,8 +448,8 @@ TEST(firmware_sil, hover) {
 }
 
 // The same hover with the state estimate one control step (10 ms at the training's 100 Hz)
-// late, as a real Crazyflie's estimator delivers it: the policy trained without the delay
-// must still hold it (the readiness suite's "state 1 step late", here through the firmware).
+// late, as a real Crazyflie's estimator delivers it: the policy must hold it (the readiness
+// suite's "state 1 step late", here through the firmware).
 TEST(firmware_sil, hover_one_step_late) {
   Scenario sc = perturbed_hover();
   sc.name = "hover_one_step_late";
@@ -491,7 +491,7 @@ TEST(firmware_sil, figure_eight) {
 // takes. Unit conversions, frames, the history's order and the rotor order all enter.
 TEST(firmware_sil, matches_environment) {
   const TrainingConfig config = run_config();
-  rotorlab::MdpConfig mdp = config.mdp;
+  rotorlab::MdpConfig mdp = rotorlab::with_state_on_time(config.mdp);  // the firmware reads the estimate it is given
   mdp.observation_noise = false;
   rotorlab::Environment env(config.model, mdp);
   const int dim = mdp.actor_observation_dim();

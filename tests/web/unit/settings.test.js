@@ -7,7 +7,6 @@ const CONSTANTS = {
   default_total_steps: 300000,
   paper_config: { mdp: { reward: { constant: 2, position_norm_weight: 0 }, curriculum: true }, td3: { exploration_noise: 0.1 } },
   tracking_config: { mdp: { reward: { constant: 3, position_norm_weight: 5 }, disturbance_force: 0.3, curriculum: true }, td3: { exploration_noise: 0.5, exploration_noise_decay: false } },
-  flight_ready_config: { mdp: { observation_delay: 2, position_velocity_delay: 5, random_observation_delay: true, curriculum: true }, td3: { learning_rate_decay_start: 0.3, final_learning_rate_scale: 0.02 } },
 };
 const DEFAULTS = defaultSettings(CONSTANTS);
 
@@ -52,7 +51,7 @@ describe('settings', () => {
     expect(c.mdp).toEqual({ reward: { constant: 2, position_norm_weight: 0 }, observation_noise: true, disturbances: true, asymmetric_critic: true, action_history: 32, curriculum: false, rotor_delay: true });
     expect(c.td3).toEqual({ exploration_noise: 0.1 });
     expect(c.total_steps).toBe(100000);
-    expect(RECIPES.map((r) => r.key)).toEqual(['rotorlab', 'paper', 'tracking', 'flight_ready']);
+    expect(RECIPES.map((r) => r.key)).toEqual(['rotorlab', 'paper', 'tracking']);
   });
 
   test('a loaded configuration is recognised as the paper preset or the recipe', () => {
@@ -71,14 +70,6 @@ describe('settings', () => {
     expect(c.td3).toEqual({ exploration_noise: 0.5, exploration_noise_decay: false });
     expect(RECIPES.find((r) => r.key === 'tracking').run).toEqual({ totalSteps: 1000000, untilFlying: false });
     expect(RECIPES.find((r) => r.key === 'rotorlab').run).toBeUndefined(); // the page's defaults
-  });
-
-  test('the flight-ready recipe trains from its preset for the 300k steps its readiness was measured at', () => {
-    const c = trainingConfig(parseSettings({ recipe: 'flight_ready' }, DEFAULTS), CONSTANTS);
-    expect(c.mdp.position_velocity_delay).toBe(5);
-    expect(c.td3).toEqual({ learning_rate_decay_start: 0.3, final_learning_rate_scale: 0.02 });
-    expect(RECIPES.find((r) => r.key === 'flight_ready').run).toEqual({ totalSteps: 300000, untilFlying: false });
-    expect(recipeOf(c, CONSTANTS)).toBe('flight_ready');
   });
 
   test("a configuration's labels: recipe, algorithm and the airframe's name (a preset's or a file's model)", () => {
@@ -104,7 +95,7 @@ describe('settings', () => {
   });
 
   test('bad values are refused in words naming the field', () => {
-    expect(() => parseSettings({ recipe: 'fast' }, DEFAULTS)).toThrow('Recipe must be one of rotorlab, paper, tracking, flight_ready (got "fast")');
+    expect(() => parseSettings({ recipe: 'fast' }, DEFAULTS)).toThrow('Recipe must be one of rotorlab, paper, tracking (got "fast")');
     expect(() => parseSettings({ algorithm: 'ppo' }, DEFAULTS)).toThrow('Algorithm must be one of td3, sac (got "ppo")');
     expect(() => parseSettings({ seed: 'abc' }, DEFAULTS)).toThrow('Seed must be a whole number (got "abc")');
     expect(() => parseSettings({ seed: '-1' }, DEFAULTS)).toThrow('Seed must be between 0');

@@ -15,7 +15,7 @@ describe('WebAssembly trainer', () => {
   });
 
   test("exports the core's constants the page reads", () => {
-    const { paper_config: paper, tracking_config: tracking, flight_ready_config: flightReady, model_presets: presets, live, ...constants } = moduleConstants(m);
+    const { paper_config: paper, tracking_config: tracking, model_presets: presets, live, ...constants } = moduleConstants(m);
     expect(constants).toEqual({
       dt: 0.01,
       episode_steps: 500,
@@ -50,11 +50,6 @@ describe('WebAssembly trainer', () => {
     expect(tracking.mdp.initial_linear_velocity).toBe(1.5);
     expect(tracking.td3.exploration_noise_decay).toBe(false);
     expect(Object.keys(tracking)).toEqual(['mdp', 'td3']);
-    // The flight-ready recipe (configs/flight_ready.json over the defaults, checked in ctest).
-    expect(flightReady.mdp.position_velocity_delay).toBe(5);
-    expect(flightReady.mdp.position_integral_limit).toBeCloseTo(0.6, 6);
-    expect(flightReady.td3.learning_rate_decay_start).toBeCloseTo(0.3, 6);
-    expect(Object.keys(flightReady)).toEqual(['mdp', 'td3']);
     // The airframe presets (models/*.json) for the page's picker.
     expect(Object.keys(presets)).toEqual(['crazyflie', 'crazyflie_brushless']);
     expect(presets.crazyflie_brushless.mass).toBe(0.04338);
