@@ -145,8 +145,9 @@ inline void tail_tile(Index n, Index depth, const Scalar* a, Index lda, const Sc
 // Depth up to kStationaryDepth (the input gradients of the output layers, W^T dZ with one
 // or four outputs): tile() would load A's block again for every kTileCols columns and do
 // little else between its loads and stores; here A's block stays in registers while B's
-// columns stream past, Depth broadcasts and MR stores each (at depth 1 an outer product).
-// The same multiply-adds per element, in the same order, as tile(), so the same values.
+// columns stream past, Depth broadcasts and MR stores each (at depth 1 without a bias:
+// outer_product_rows below). The same multiply-adds per element, in the same order, as
+// tile(), so the same values.
 inline constexpr int kStationaryDepth = 4;
 // x86-64's vector registers; V8 keeps one of WebAssembly's 16 for itself, and a group
 // also needs one for B's broadcast.
@@ -161,18 +162,6 @@ void stationary_block(Index cols, const Scalar* a, Index lda, const Scalar* b, I
     for (int k = 0; k < Depth; ++k) column[k][r] = load<V>(a + r * kL + k * lda);
     init[r] = bias ? load<V>(bias + r * kL) : V{};
   }
-  if constexpr (Depth == 1) {
-    if (!accumulate && !bias) {
-      // An outer product: each result is one multiply, which is what the multiply-add
-      // onto zero below gives (but for the sign of an exact zero) without the zeroed
-      // register a destructive FMA needs first, or WebAssembly's separate add.
-      for (Index j = 0; j < cols; ++j) {
-        const Scalar s = b[b_offset<TransposedB>(0, j, ldb)];
-        for (int r = 0; r < MR; ++r) out.put(r * kL, j, V(column[0][r] * s));
-      }
-      return;
-    }
-  }
   for (Index j = 0; j < cols; ++j) {
     V acc[MR];
     for (int r = 0; r < MR; ++r) acc[r] = accumulate ? load<V>(out.c + r * kL + j * out.ldc) : init[r];
@@ -182,6 +171,56 @@ void stationary_block(Index cols, const Scalar* a, Index lda, const Scalar* b, I
     }
     for (int r = 0; r < MR; ++r) out.put(r * kL, j, acc[r]);
   }
+}
+
+// C = A B at depth 1 without a bias or a sum to add to (the input gradient of a one-output
+// layer): an outer product, each result one multiply, which is what a multiply-add onto zero
+// gives (but for the sign of an exact zero) without the zeroed register a destructive FMA
+// needs first, or WebAssembly's separate add. MR vectors of A stay in registers while the
+// columns stream past, one broadcast and MR stores each, through pointers stepped once a
+// column: with one multiply a store, the loop's own index arithmetic and the broadcasts
+// are what it spends its time on otherwise.
+template <class V, int MR, bool TransposedB, typename Scalar>
+void outer_product_block(Index cols, const Scalar* a, const Scalar* b, Index ldb, const Output<Scalar>& out) {
+  constexpr int kL = sizeof(V) / sizeof(Scalar);
+  V column[MR];
+  for (int r = 0; r < MR; ++r) column[r] = load<V>(a + r * kL);
+  const Index b_step = b_offset<TransposedB>(0, 1, ldb);
+  Scalar* c = out.c;
+  for (Index j = 0; j < cols; ++j, b += b_step, c += out.ldc) {
+    const Scalar s = *b;
+    for (int r = 0; r < MR; ++r) store(c + r * kL, V(column[r] * s));
+  }
+}
+
+// Vectors of rows per outer-product block: 8 of 128 bits leave V8 registers for the
+// broadcast and a product (4, as at the other stationary depths, left the outer product
+// at about half the module's peak; docs/results.md, "Browser trainer", session 22).
+inline constexpr int kOuterVectors = 8;
+
+// Rows [0, rows) of the outer product in blocks of kOuterVectors, then one narrower block
+// (its width picked at compile time); returns the rows covered, a multiple of the vector
+// length.
+template <bool TransposedB, typename Scalar>
+Index outer_product_rows(Index rows, Index cols, const Scalar* a, const Scalar* b, Index ldb,
+                         const Output<Scalar>& out) {
+  using V = Wide<Scalar>;
+  constexpr Index kRows = kOuterVectors * kLanes<Scalar>;
+  Index row = 0;
+  for (; row + kRows <= rows; row += kRows)
+    outer_product_block<V, kOuterVectors, TransposedB>(cols, a + row, b, ldb, out.at(row, 0));
+  const Index left = (rows - row) / kLanes<Scalar>;
+  const auto remainder = [&](auto self, auto vectors) {
+    constexpr int kVectors = decltype(vectors)::value;
+    if constexpr (kVectors > 0) {
+      if (left == kVectors)
+        outer_product_block<V, kVectors, TransposedB>(cols, a + row, b, ldb, out.at(row, 0));
+      else
+        self(self, std::integral_constant<int, kVectors - 1>{});
+    }
+  };
+  remainder(remainder, std::integral_constant<int, kOuterVectors - 1>{});
+  return row + left * kLanes<Scalar>;
 }
 
 // MR vectors of rows at depth Depth <= kStationaryDepth (picked at compile time), in
@@ -244,6 +283,7 @@ template <bool TransposedB, typename Scalar>
 Index vector_rows(Index rows, Index cols, Index depth, const Scalar* a, Index lda,
                   const Scalar* b, Index ldb, const Scalar* bias, const Output<Scalar>& out) {
   using V = Wide<Scalar>;
+  if (depth == 1 && !bias) return outer_product_rows<TransposedB>(rows, cols, a, b, ldb, out);
   Index row = 0;
   // At the stationary depths B (at most 4 values a column) is in L1 whatever its width,
   // and panels would only restart the column loop of every row block.
