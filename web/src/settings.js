@@ -11,7 +11,7 @@ export const RECIPES = Object.freeze([
   {
     key: 'rotorlab',
     label: "rotorlab's recipe",
-    about: "the paper's MDP with exploration noise 0.5, a pull towards the setpoint (|p| in the reward), integral action on the position error, episodes that end at 2 m/s and mostly short (0.25 s) training episodes, trained for a real drone: the state up to 2 control steps late and position and velocity up to 5, pushes half again the paper's, learning rates that settle over the last 70 % of the run; it hovers within millimetres and tracks the slow figure eight. Stopped once it flies it is ready for most drones; trained the full run (untick \"until it flies\") it passed the readiness suite on 26 of 30 seeds",
+    about: "the paper's MDP with exploration noise 0.5, a pull towards the setpoint (|p| in the reward), integral action on the position error, episodes that end at 2 m/s and mostly short (0.25 s) training episodes, trained for a real drone: the state up to 2 control steps late and position and velocity up to 5, pushes half again the paper's, learning rates that settle over the last 70 % of the run; it hovers within millimetres and tracks the slow figure eight. stopped once it flies it passed the readiness suite on 9 of 10 seeds, trained the full 300k steps (untick \"Stop once it flies\") on 26 of 30",
     config: null,
   },
   {
