@@ -246,7 +246,8 @@ EMSCRIPTEN_KEEPALIVE const char* rl_timing(TrainerSession* s) {
                              {"action_inference", t.action_inference},
                              {"critic_updates", t.critic_updates},
                              {"actor_updates", t.actor_updates},
-                             {"curriculum", t.curriculum}}
+                             {"curriculum", t.curriculum},
+                             {"helper_tasks_taken_back", s->helper_tasks_taken_back()}}
                   .dump());
 }
 

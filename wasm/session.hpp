@@ -94,6 +94,8 @@ class TrainerSession {
   int64_t kept_step() const { return run_.kept_step(); }
   uint64_t seed() const { return trainer_->seed(); }
   const Trainer& trainer() const { return *trainer_; }
+  // The helper thread's tasks the training thread ran itself (WorkerThread::taken_back).
+  long helper_tasks_taken_back() const { return trainer_->helper().taken_back(); }
   std::string config_json() const;
 
   // The current policy in the training model and MDP, whole or in pieces.

@@ -6,17 +6,21 @@
 //   node tests/bench/browser_train.mjs --default-run --seeds 1,2,3 --drones 64 [--steer]
 // For each run: a fresh page, Start training, wait for the run's end. Reports the
 // wall time from the click to the end (the median over the runs), the worker's own
-// training time, steps/s, the last evaluation, the frame rate while training (per
+// training time and how it split (`slice_seconds`: training, the learning curve's
+// evaluations, the flight checks; `timing`: the training's phases, and the helper thread's
+// tasks the training thread ran itself), steps/s, the last evaluation, the frame rate while training (per
 // second, minimum and median) and the worker's memory (the WebAssembly heap's peak, and
 // the browser's measurement of the whole worker, performance.measureUserAgentSpecificMemory). --native also times the same configuration natively
-// (wasm/native/reference, the same session code) for the ratio. --simd 128 leaves relaxed
+// (wasm/native/reference, the same session code) for the ratio. --threads 0 loads the
+// single-threaded module; --threads 1 the threaded one, training on one thread (the same
+// arithmetic, as `rotorlab train --threads 1`). --simd 128 leaves relaxed
 // SIMD out (web/src/module-choice.js); --simd both alternates the module the browser picks
 // with that one, run by run, and reports each. --query adds the page's other parameters
 // (main.js: maxfps, scale, aa). --default-run times the page's default run as a user
 // meets it: only the seed is set (run k takes the k-th of --seeds), the run trains until
 // it flies (the flight check, core/rl/flight_check.hpp) and the time is the time to a
 // flying policy; --native then times `rotorlab train --seed N` (build/rotorlab, the same
-// stop) on the same seeds, for the ratio. --drones N flies each seed twice in the same
+// stop; with --threads 1, `--threads 1`) on the same seeds, for the ratio. --drones N flies each seed twice in the same
 // browser, one after the other: as the page starts (six drones playing back rollouts), then
 // with N drones flying the policy live beside the training (Fly live, 0.15 m apart); with
 // --steer the benchmark also clicks the grid at a new point every second, holds an arrow
@@ -119,6 +123,7 @@ async function oneRun(index, b, simd, live = null) {
   let tick = 0;
   let peakWasm = 0;
   let timing = null; // the worker's breakdown of its training time (seconds), last seen
+  let sliceSeconds = null; // its time by kind of work: training, evaluations, flight checks
   const deadline = t0 + 20 * 60 * 1000;
   for (;;) {
     const s = await page.evaluate(async () => {
@@ -137,6 +142,7 @@ async function oneRun(index, b, simd, live = null) {
     if (s.stats) {
       peakWasm = Math.max(peakWasm, s.stats.memoryBytes || 0);
       if (s.stats.timing) timing = s.stats.timing;
+      if (s.stats.sliceSeconds) sliceSeconds = s.stats.sliceSeconds;
     }
     if (s.errors.length) throw new Error(`page error: ${s.errors.join('; ')}`);
     if (s.done) break;
@@ -151,6 +157,10 @@ async function oneRun(index, b, simd, live = null) {
   // may have seen first.
   await page.waitForFunction(() => window.__rotorlab.bench.endedAt !== null, null, { timeout: 10000, polling: 50 }).catch(() => {});
   const clock = await page.evaluate(() => window.__rotorlab.bench);
+  // The breakdowns as the run ended (the loop above saw them up to a second before).
+  const last = await page.evaluate(() => window.__rotorlab.client.request('stats').catch(() => null));
+  if (last?.timing) timing = last.timing;
+  if (last?.sliceSeconds) sliceSeconds = last.sliceSeconds;
   if (clock.clickedAt === null || clock.endedAt === null) throw new Error('the page saw no click on Start or no end of the run');
   const wall = (clock.endedAt - clock.clickedAt) / 1000;
   await page.waitForFunction(() => !window.__rotorlab.memory || window.__rotorlab.memoryResult, null, { timeout: 120000, polling: 1000 }).catch(() => {});
@@ -193,6 +203,7 @@ async function oneRun(index, b, simd, live = null) {
     fps_per_second: fps.map((f) => Math.round(f * 10) / 10),
     peak_wasm_heap_mb: peakWasm / 2 ** 20,
     timing,
+    slice_seconds: sliceSeconds,
     worker_memory_mb: measured ? measured.worker / 2 ** 20 : null,
     page_memory_mb: measured ? measured.total / 2 ** 20 : null,
   };
@@ -247,7 +258,9 @@ if (native && defaultRun) {
   for (const r of results) {
     const dir = fs.mkdtempSync('/tmp/rotorlab-native-');
     const t0 = process.hrtime.bigint();
-    const p = spawnSync('build/rotorlab', ['train', '--seed', String(r.seed), '--out', `${dir}/run`], { encoding: 'utf8' });
+    // One trainer thread in the page (--threads 1): one natively too.
+    const oneThread = threads === '1' ? ['--threads', '1'] : [];
+    const p = spawnSync('build/rotorlab', ['train', '--seed', String(r.seed), ...oneThread, '--out', `${dir}/run`], { encoding: 'utf8' });
     const seconds = Number(process.hrtime.bigint() - t0) / 1e9;
     fs.rmSync(dir, { recursive: true, force: true });
     if (p.status !== 0) throw new Error(`rotorlab train failed: ${p.stderr}`);

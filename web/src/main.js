@@ -22,7 +22,7 @@ import {
 import { checkHeader, CHECKPOINT_TYPE, HEADER_TYPE, readFileBytes, saveFile } from './download.js';
 import { checkText, finishedText } from './flight-status.js';
 import { errorText } from './protocol.js';
-import { moduleDescription } from './module-choice.js';
+import { moduleDescription, trainerThreads } from './module-choice.js';
 import { readinessVerdict, renderReadiness } from './readiness-table.js';
 import { RunList } from './run-list.js';
 import { renderRunList } from './run-list-view.js';
@@ -108,7 +108,7 @@ client.on('ready', (m) => {
   page.ready = true;
   page.threads = m.threads;
   page.module = m.module;
-  $('stat-module').textContent = moduleDescription(m.module);
+  $('stat-module').textContent = moduleDescription(m.module, trainerThreads(query.get('threads')));
   page.constants = m.constants;
   live.setConstants(m.constants);
   page.defaults = defaultSettings(m.constants);

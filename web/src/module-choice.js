@@ -35,8 +35,16 @@ export function moduleNames({
   return relaxed && simd !== '128' ? ['rotorlab-threads-relaxed', ...names] : names;
 }
 
-// What the status panel says of a module.
-export function moduleDescription(name) {
-  const threads = name.includes('-threads') ? '2 threads' : '1 thread';
+// How many threads the trainer itself uses in a threaded module: threads '1' (the URL's
+// parameter) keeps the module and its arithmetic but trains on one thread, as `rotorlab
+// train --threads 1` does, so that the benchmark can set one thread beside two; null: the
+// configuration's own (two).
+export function trainerThreads(threads) {
+  return threads === '1' ? 1 : null;
+}
+
+// What the status panel says of a module (trained on `trainer` threads: trainerThreads()).
+export function moduleDescription(name, trainer = null) {
+  const threads = name.includes('-threads') && trainer !== 1 ? '2 threads' : '1 thread';
   return `${threads}, ${name.endsWith('-relaxed') ? 'relaxed SIMD (fused multiply-add)' : 'SIMD128'}`;
 }

@@ -4,7 +4,7 @@
 import { ChunkSizer, RateMeter } from './chunking.js';
 import { LiveClock } from './live-clock.js';
 import { errorText, event, replyError, replyOk, transferables, validateCommand } from './protocol.js';
-import { moduleNames } from './module-choice.js';
+import { moduleNames, trainerThreads } from './module-choice.js';
 import { canResume } from './run-control.js';
 import { EvaluationJob, FlightCheckJob, moduleConstants, ReadinessJob, WasmTrainer } from './wasm-api.js';
 
@@ -22,6 +22,8 @@ let check = null; // {job: FlightCheckJob, step}: the full flight check after a 
 let readiness = null; // ReadinessJob: the readiness suite flying after the run ended
 let live = null; // {clock: LiveClock, timer}: the live flight, flown by the real time between turns
 let elapsedMs = 0; // training time, pauses excluded
+// Of elapsedMs, the slices spent on each kind of work (stats; the benchmark reports them).
+let sliceMs = { training: 0, evaluations: 0, checks: 0 };
 let sliceStart = 0;
 let lastProgress = 0;
 let looping = false;
@@ -52,8 +54,10 @@ function warmUp(m) {
   }
 }
 
+// The page's URL parameters for the worker (main.js passes threads and simd on).
+const params = new URL(self.location.href).searchParams;
+
 async function loadModule() {
-  const params = new URL(self.location.href).searchParams;
   const names = moduleNames({
     isolated: self.crossOriginIsolated === true,
     threads: params.get('threads'),
@@ -168,6 +172,7 @@ function runRecord() {
 // One slice of work: a piece of the pending flight check or evaluation, or a chunk of training.
 function slice() {
   const t0 = performance.now();
+  const kind = check ? 'checks' : job ? 'evaluations' : 'training';
   if (check) {
     const n = evalSizer.next();
     const done = check.job.advance(n);
@@ -197,6 +202,7 @@ function slice() {
   }
   const now = performance.now();
   elapsedMs += now - t0;
+  sliceMs[kind] += now - t0;
   rate.add(elapsedMs, session.step);
   flopRate.add(elapsedMs, session.flops);
   if (now - lastProgress >= PROGRESS_INTERVAL_MS) {
@@ -314,6 +320,7 @@ function destroySession() {
   if (session) session.destroy();
   session = null;
   elapsedMs = 0;
+  sliceMs = { training: 0, evaluations: 0, checks: 0 };
   rate.reset();
   flopRate.reset();
 }
@@ -337,7 +344,8 @@ const handlers = {
     destroySession();
     evaluation = { ...defaultEvaluation(), ...(m.evaluation || {}) };
     try {
-      session = WasmTrainer.create(module, m.config);
+      const threads = trainerThreads(params.get('threads'));
+      session = WasmTrainer.create(module, threads === null ? m.config : { ...m.config, threads });
     } catch (e) {
       setState('idle');
       throw new Error(`Bad settings: ${errorText(e)}`);
@@ -477,6 +485,7 @@ const handlers = {
       step: session ? session.step : 0,
       timing: session ? session.timing() : null,
       elapsed: elapsedMs / 1000,
+      sliceSeconds: Object.fromEntries(Object.entries(sliceMs).map(([k, v]) => [k, v / 1000])),
     };
   },
 };

@@ -5,7 +5,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 
 import { rewriteRelaxedMadd } from '../../../wasm/relaxed_madd.mjs';
-import { moduleDescription, moduleNames, relaxedSimdSupported } from '../../../web/src/module-choice.js';
+import { moduleDescription, moduleNames, relaxedSimdSupported, trainerThreads } from '../../../web/src/module-choice.js';
 import { tempDir } from '../helpers.mjs';
 import { WASM_DIST } from '../../../web/tools/paths.mjs';
 
@@ -103,9 +103,16 @@ describe('module choice', () => {
     expect(moduleNames({ isolated: true, relaxed: true, cores: 16 })[0]).toBe('rotorlab-threads-relaxed');
   });
 
+  test('?threads=1 keeps the threaded module and trains on one thread; anything else keeps two', () => {
+    expect(moduleNames({ isolated: true, relaxed: true, threads: '1' })[0]).toBe('rotorlab-threads-relaxed');
+    expect(trainerThreads('1')).toBe(1);
+    for (const other of [null, '0', '2', '']) expect(trainerThreads(other)).toBeNull();
+  });
+
   test('the status panel names threads and SIMD', () => {
     expect(moduleDescription('rotorlab-threads-relaxed')).toBe('2 threads, relaxed SIMD (fused multiply-add)');
     expect(moduleDescription('rotorlab-threads')).toBe('2 threads, SIMD128');
     expect(moduleDescription('rotorlab')).toBe('1 thread, SIMD128');
+    expect(moduleDescription('rotorlab-threads-relaxed', 1)).toBe('1 thread, relaxed SIMD (fused multiply-add)');
   });
 });

@@ -134,6 +134,12 @@ describe('WebAssembly trainer', () => {
     expect(oneUpdate).toBeGreaterThan(100 * (acting / 499));
     t.run(700);  // through the actor's start at 1000
     expect(t.flops).toBeGreaterThan(acting + 70 * oneUpdate);
+    // The breakdown the page's benchmark reports: every phase ran, and with no helper
+    // thread in this build none of its tasks was taken back.
+    const timing = t.timing();
+    for (const phase of ['simulation', 'action_inference', 'critic_updates', 'actor_updates'])
+      expect(timing[phase]).toBeGreaterThan(0);
+    expect(timing.helper_tasks_taken_back).toBe(0);
     t.destroy();
   });
 
