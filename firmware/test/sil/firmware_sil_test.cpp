@@ -332,7 +332,7 @@ Flight environment_flight(const Scenario& sc) {
   mdp.position_integral_gain = 0;  // integrated here, on the offset to the moving reference
   float shift[3] = {0, 0, 0};
   rotorlab::Environment env(config.model, mdp);
-  rotorlab::EpisodeStart start{sc.start, scenario_disturbance(config, sc)};
+  rotorlab::EpisodeStart start{sc.start, scenario_disturbance(config, sc), std::nullopt};  // mdp's delay (none)
   for (int i = 0; i < 3; ++i) start.state.position()[i] -= sc.target[i];
   env.reset(start);
   rotorlab::Rng rng(sc.noise_seed);
